@@ -1,0 +1,25 @@
+# Small helpers so that each module's CMakeLists.txt stays a list of files.
+
+# fbm_add_library(NAME SOURCES a.cc b.cc DEPS other_targets)
+function(fbm_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS})
+  target_compile_definitions(${name} PUBLIC FBM_VERSION="${PROJECT_VERSION}")
+endfunction()
+
+# fbm_add_test(NAME SOURCES a_test.cc DEPS libs): one GoogleTest binary, tests discovered by CTest.
+function(fbm_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} fbm_test_support GTest::gtest GTest::gmock)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# fbm_add_benchmark(NAME SOURCES a_benchmark.cc DEPS libs)
+function(fbm_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+endfunction()

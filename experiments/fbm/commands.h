@@ -1,0 +1,17 @@
+#pragma once
+// The subcommands of the fbm command line. Each Add*Command registers its options and callback;
+// a callback throws fbm::Error for bad input, which main() turns into one line and exit code 2.
+
+#include <CLI/CLI.hpp>
+
+#include "fbm/io/read_options.h"
+
+namespace fbm::cli {
+
+// --keep-non-markers, --strip-subject, --keep-zeros.
+void AddReadOptions(CLI::App* app, ReadOptions* options);
+
+void AddInfoCommand(CLI::App& app);
+void AddConvertCommand(CLI::App& app);
+
+}  // namespace fbm::cli

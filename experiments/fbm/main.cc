@@ -1,0 +1,43 @@
+// fbm: infer a body's kinematic structure from raw marker trajectories.
+#include <cstdio>
+#include <exception>
+
+#include "experiments/fbm/commands.h"
+#include "fbm/core/error.h"
+
+namespace fbm::cli {
+
+void AddReadOptions(CLI::App* app, ReadOptions* options) {
+  app->add_flag("--keep-non-markers", options->keep_non_markers,
+                "keep C3D points listed as model outputs (POINT:ANGLES, FORCES, ...)");
+  app->add_flag("--strip-subject", options->strip_subject_prefix,
+                "strip 'Subject:' prefixes from labels");
+  app->add_flag("--keep-zeros{false}", options->zero_is_missing,
+                "keep samples at exactly (0,0,0) as data (by default they are gaps)");
+}
+
+}  // namespace fbm::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"fbm: Functional Body Mesh, kinematic structure from marker trajectories",
+               "fbm"};
+  app.set_version_flag("--version", FBM_VERSION);
+  app.require_subcommand(1);
+  fbm::cli::AddInfoCommand(app);
+  fbm::cli::AddConvertCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const fbm::Error& e) {
+    std::fprintf(stderr, "fbm: error: %s\n", e.what());
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "fbm: error: out of memory\n");
+    return 2;
+  }
+  return 0;
+}

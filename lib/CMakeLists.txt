@@ -1,0 +1,11 @@
+fbm_add_library(fbm_core
+  SOURCES fbm/core/error.cc fbm/core/units.cc fbm/core/trajectories.cc fbm/core/parameter_set.cc
+          fbm/core/capture.cc fbm/core/data_dir.cc fbm/core/gaps.cc
+  DEPS Eigen3::Eigen)
+target_compile_definitions(fbm_core PRIVATE FBM_DEFAULT_DATA_DIR="${FBM_DEFAULT_DATA_DIR}")
+
+fbm_add_library(fbm_io
+  SOURCES fbm/io/file.cc fbm/io/internal/binary.cc fbm/io/c3d_reader.cc
+          fbm/io/c3d_writer.cc fbm/io/trc.cc fbm/io/tsv.cc fbm/io/csv_writer.cc
+          fbm/io/internal/text.cc fbm/io/capture_io.cc
+  DEPS fbm_core nlohmann_json::nlohmann_json)

@@ -1,0 +1,60 @@
+#pragma once
+// Marker trajectories: #markers x #frames samples of a 3-D position in millimetres, each with an
+// explicit validity flag. An occluded (missing) sample is never stored as (0,0,0): its stored
+// coordinates are NaN *and* its flag is false, and the checked accessors refuse to return it, so
+// no later code can read a gap as data.
+//
+// Storage is marker-major (all frames of marker 0, then marker 1, ...) because every pairwise
+// statistic of FBM walks two markers over all frames.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace fbm {
+
+class Trajectories {
+ public:
+  Trajectories() = default;
+  // All samples start missing.
+  Trajectories(int num_markers, int num_frames);
+
+  int NumMarkers() const { return num_markers_; }
+  int NumFrames() const { return num_frames_; }
+
+  bool IsValid(int marker, int frame) const { return valid_[Index(marker, frame)] != 0; }
+
+  // The position of a valid sample, in mm. Aborts (FBM_CHECK) on a missing sample.
+  Eigen::Vector3d Position(int marker, int frame) const;
+
+  // Stores a valid sample. Aborts on a non-finite coordinate: readers turn those into gaps.
+  void SetPosition(int marker, int frame, const Eigen::Vector3d& position_mm);
+  void SetMissing(int marker, int frame);
+
+  // Raw access for hot loops: 3 * NumFrames() doubles, x y z per frame; NaN where missing.
+  // Callers must consult MarkerValidity() before using a sample.
+  const double* MarkerData(int marker) const { return &xyz_mm_[3 * Index(marker, 0)]; }
+  // NumFrames() flags, 1 = valid.
+  const std::uint8_t* MarkerValidity(int marker) const { return &valid_[Index(marker, 0)]; }
+
+  int NumValid(int marker) const;
+  // Number of valid samples over all markers and frames.
+  std::int64_t NumValidSamples() const;
+
+  // Keeps only the listed markers, in the listed order.
+  Trajectories SelectMarkers(const std::vector<int>& markers) const;
+
+ private:
+  std::size_t Index(int marker, int frame) const {
+    return static_cast<std::size_t>(marker) * static_cast<std::size_t>(num_frames_) +
+           static_cast<std::size_t>(frame);
+  }
+
+  int num_markers_ = 0;
+  int num_frames_ = 0;
+  std::vector<double> xyz_mm_;
+  std::vector<std::uint8_t> valid_;
+};
+
+}  // namespace fbm

@@ -1,0 +1,22 @@
+#pragma once
+// Whole-file input and all-or-nothing output. Every fbm writer goes through
+// WriteFileAtomically, so a failed or interrupted run never leaves a half-written file.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fbm {
+
+// The bytes of a file. Throws fbm::Error("PATH: cannot open: <reason>") when it cannot be read.
+std::vector<std::uint8_t> ReadFileBytes(const std::string& path);
+
+// Writes `contents` to "PATH.tmp-<pid>" next to `path`, then renames it onto `path`. On failure
+// the temporary file is removed and fbm::Error names the path and the reason.
+void WriteFileAtomically(const std::string& path, std::string_view contents);
+
+// The lower-case extension without the dot ("c3d" for "a/b.C3D"), or "".
+std::string FileExtension(const std::string& path);
+
+}  // namespace fbm

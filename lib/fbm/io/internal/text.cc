@@ -1,0 +1,119 @@
+#include "fbm/io/internal/text.h"
+
+#include <charconv>
+#include <map>
+#include <set>
+
+#include "fbm/core/error.h"
+
+namespace fbm::internal {
+namespace {
+bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\0'; }
+}  // namespace
+
+void FailFile(const std::string& name, const std::string& what) { throw Error(name + ": " + what); }
+
+std::string Trim(std::string_view s) {
+  std::size_t a = 0, e = s.size();
+  while (a < e && IsBlank(s[a])) ++a;
+  while (e > a && IsBlank(s[e - 1])) --e;
+  return std::string(s.substr(a, e - a));
+}
+
+std::string StripSubjectPrefix(const std::string& label) {
+  const auto colon = label.find(':');
+  if (colon == std::string::npos || colon + 1 >= label.size()) return label;
+  return label.substr(colon + 1);
+}
+
+std::vector<std::string> MakeUnique(const std::vector<std::string>& labels,
+                                    std::vector<std::string>* warnings) {
+  std::set<std::string> used(labels.begin(), labels.end());
+  std::set<std::string> seen;
+  std::vector<std::string> out;
+  out.reserve(labels.size());
+  for (const auto& label : labels) {
+    if (seen.insert(label).second) {
+      out.push_back(label);
+      continue;
+    }
+    int k = 2;
+    std::string candidate;
+    do {
+      candidate = label + "_" + std::to_string(k++);
+    } while (used.count(candidate) != 0);
+    used.insert(candidate);
+    seen.insert(candidate);
+    warnings->push_back("duplicate label '" + label + "' renamed '" + candidate + "'");
+    out.push_back(candidate);
+  }
+  return out;
+}
+
+std::vector<std::string_view> SplitKeepEmpty(std::string_view line, char sep) {
+  std::vector<std::string_view> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t p = line.find(sep, start);
+    if (p == std::string_view::npos) {
+      out.push_back(line.substr(start));
+      return out;
+    }
+    out.push_back(line.substr(start, p - start));
+    start = p + 1;
+  }
+}
+
+std::vector<std::string_view> SplitBlanks(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && IsBlank(line[i])) ++i;
+    std::size_t j = i;
+    while (j < line.size() && !IsBlank(line[j])) ++j;
+    if (j > i) out.push_back(line.substr(i, j - i));
+    i = j;
+  }
+  return out;
+}
+
+std::vector<std::string_view> Lines(std::string_view text) {
+  std::vector<std::string_view> out;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    std::size_t p = text.find('\n', start);
+    if (p == std::string_view::npos) p = text.size();
+    std::string_view line = text.substr(start, p - start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    out.push_back(line);
+    start = p + 1;
+  }
+  return out;
+}
+
+std::optional<double> ParseNumber(std::string_view field, bool* is_gap) {
+  std::size_t a = 0, e = field.size();
+  while (a < e && IsBlank(field[a])) ++a;
+  while (e > a && IsBlank(field[e - 1])) --e;
+  field = field.substr(a, e - a);
+  *is_gap = false;
+  if (field.empty() || field == "nan" || field == "NaN" || field == "NAN" || field == "-nan") {
+    *is_gap = true;
+    return std::nullopt;
+  }
+  if (field.front() == '+') field.remove_prefix(1);
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
+  if (ec != std::errc() || ptr != field.data() + field.size()) return std::nullopt;
+  return v;
+}
+
+void AppendNumber(std::string* out, double v, int decimals) {
+  char buf[64];
+  const auto r = decimals >= 0
+                     ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals)
+                     : std::to_chars(buf, buf + sizeof buf, v);
+  out->append(buf, r.ptr);
+}
+
+}  // namespace fbm::internal

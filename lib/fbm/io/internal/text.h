@@ -1,0 +1,42 @@
+#pragma once
+// Small text helpers shared by the readers and writers.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fbm::internal {
+
+// Throws fbm::Error("NAME: WHAT").
+[[noreturn]] void FailFile(const std::string& name, const std::string& what);
+
+// Without leading and trailing blanks (space, tab, CR, LF, NUL).
+std::string Trim(std::string_view s);
+
+// "Subject:LASI" -> "LASI"; a label without ':' is returned as it is.
+std::string StripSubjectPrefix(const std::string& label);
+
+// Makes labels unique: the second "RKNE" becomes "RKNE_2", the third "RKNE_3"; each rename is
+// appended to `warnings`.
+std::vector<std::string> MakeUnique(const std::vector<std::string>& labels,
+                                    std::vector<std::string>* warnings);
+
+// Splits at every `sep` and keeps empty fields ("a\t\tb" -> {"a", "", "b"}).
+std::vector<std::string_view> SplitKeepEmpty(std::string_view line, char sep);
+
+// Splits at runs of blanks (spaces and tabs); no empty fields.
+std::vector<std::string_view> SplitBlanks(std::string_view line);
+
+// The lines of a text, without their "\n" or "\r\n".
+std::vector<std::string_view> Lines(std::string_view text);
+
+// Parses a whole field as a number. Blank, "nan" or "NaN" give nullopt with *is_gap = true;
+// anything else that is not a number gives nullopt with *is_gap = false.
+std::optional<double> ParseNumber(std::string_view field, bool* is_gap);
+
+// Appends a number in the shortest form that reads back to the same double (std::to_chars),
+// or with `decimals` fixed decimals when decimals >= 0.
+void AppendNumber(std::string* out, double v, int decimals = -1);
+
+}  // namespace fbm::internal

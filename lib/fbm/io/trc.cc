@@ -1,0 +1,192 @@
+#include "fbm/io/trc.h"
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "fbm/core/error.h"
+#include "fbm/io/file.h"
+#include "fbm/io/internal/text.h"
+
+namespace fbm {
+namespace {
+
+std::string_view AsText(const std::vector<std::uint8_t>& bytes) {
+  return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
+}
+
+}  // namespace
+
+Capture ReadTrc(const std::string& path, const ReadOptions& options) {
+  const auto bytes = ReadFileBytes(path);
+  return ParseTrc(AsText(bytes), path, options);
+}
+
+Capture ParseTrc(std::string_view text, const std::string& name, const ReadOptions& options) {
+  auto fail = [&](const std::string& what) { internal::FailFile(name, what); };
+  if (text.empty()) fail("empty file");
+  const auto lines = internal::Lines(text);
+  if (lines.empty() || internal::Trim(lines[0]).rfind("PathFileType", 0) != 0) {
+    fail("not a TRC file: the first line does not start with PathFileType");
+  }
+  if (lines.size() < 5) fail("truncated TRC header: fewer than 5 lines");
+  const auto keys = internal::SplitBlanks(lines[1]);
+  const auto values = internal::SplitBlanks(lines[2]);
+  std::map<std::string, std::string> header;
+  for (std::size_t i = 0; i < keys.size() && i < values.size(); ++i) {
+    header[std::string(keys[i])] = std::string(values[i]);
+  }
+  if (keys.size() != values.size()) {
+    fail("malformed TRC header: " + std::to_string(keys.size()) + " names but " +
+         std::to_string(values.size()) + " values on lines 2-3");
+  }
+  auto number = [&](const char* key) -> std::optional<double> {
+    auto it = header.find(key);
+    if (it == header.end()) return std::nullopt;
+    bool gap;
+    return internal::ParseNumber(it->second, &gap);
+  };
+
+  Capture cap;
+  cap.source.path = name;
+  cap.source.format = "trc";
+  double unit_scale = 1.0;
+  if (auto it = header.find("Units"); it != header.end()) {
+    cap.source.units_text = it->second;
+    auto unit = ParseLengthUnit(it->second);
+    if (!unit) fail("unknown Units '" + it->second + "' (expected mm, cm or m)");
+    cap.source.units = *unit;
+    unit_scale = MillimetresPer(*unit);
+  } else {
+    cap.source.warnings.push_back("no Units field; millimetres assumed");
+  }
+
+  // Marker names: line 4, "Frame#<TAB>Time<TAB>name<TAB><TAB><TAB>name ...".
+  std::vector<std::string> names;
+  for (auto field : internal::SplitKeepEmpty(lines[3], '\t')) {
+    std::string t = internal::Trim(field);
+    if (!t.empty()) names.push_back(t);
+  }
+  if (names.size() < 2 || names[0].rfind("Frame", 0) != 0) fail("line 4 is not the Frame#/Time/marker-name row");
+  names.erase(names.begin(), names.begin() + 2);
+  if (names.empty()) fail("no markers named on line 4");
+  if (auto nm = number("NumMarkers"); nm && static_cast<std::size_t>(*nm) != names.size()) {
+    cap.source.warnings.push_back("NumMarkers says " + std::to_string(static_cast<long>(*nm)) +
+                                  " but line 4 names " + std::to_string(names.size()) + " markers");
+  }
+  const std::size_t nm = names.size();
+  cap.labels = internal::MakeUnique(names, &cap.source.warnings);
+
+  // Data rows: everything after line 5 that is not blank.
+  std::vector<std::string_view> rows;
+  std::vector<std::size_t> row_line;
+  for (std::size_t i = 5; i < lines.size(); ++i) {
+    if (internal::Trim(lines[i]).empty()) continue;
+    rows.push_back(lines[i]);
+    row_line.push_back(i + 1);
+  }
+  if (rows.empty()) fail("no data rows");
+  if (auto nf = number("NumFrames"); nf && static_cast<std::size_t>(*nf) != rows.size()) {
+    cap.source.warnings.push_back("NumFrames says " + std::to_string(static_cast<long>(*nf)) +
+                                  " but the file has " + std::to_string(rows.size()) + " rows");
+  }
+  if (rows.size() > 0x7FFFFFFF || nm > 0x7FFFFFFF) fail("absurd size");
+  cap.points = Trajectories(static_cast<int>(nm), static_cast<int>(rows.size()));
+  std::vector<double> times;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const auto fields = rows[r].find('\t') != std::string_view::npos
+                            ? internal::SplitKeepEmpty(rows[r], '\t')
+                            : internal::SplitBlanks(rows[r]);
+    auto cell = [&](std::size_t c, bool* gap) -> std::optional<double> {
+      if (c >= fields.size()) {
+        *gap = true;
+        return std::nullopt;
+      }
+      auto v = internal::ParseNumber(fields[c], gap);
+      if (!v && !*gap) {
+        fail("line " + std::to_string(row_line[r]) + ", column " + std::to_string(c + 1) + ": '" +
+             internal::Trim(fields[c]) + "' is not a number");
+      }
+      if (v && !std::isfinite(*v)) *gap = true;
+      return v;
+    };
+    bool gap = false;
+    if (r == 0) {
+      if (auto frame = cell(0, &gap)) cap.first_frame = static_cast<std::int64_t>(*frame);
+    }
+    if (auto t = cell(1, &gap); t) times.push_back(*t);
+    for (std::size_t m = 0; m < nm; ++m) {
+      double xyz[3] = {0, 0, 0};
+      bool missing = false;
+      for (int c = 0; c < 3; ++c) {
+        auto v = cell(2 + 3 * m + c, &gap);
+        if (!v || gap) {
+          missing = true;
+        } else {
+          xyz[c] = *v;
+        }
+      }
+      if (missing) continue;
+      if (options.zero_is_missing && xyz[0] == 0 && xyz[1] == 0 && xyz[2] == 0) continue;
+      cap.points.SetPosition(static_cast<int>(m), static_cast<int>(r),
+                             Eigen::Vector3d(xyz[0], xyz[1], xyz[2]) * unit_scale);
+    }
+  }
+  if (auto rate = number("DataRate"); rate && *rate > 0) {
+    cap.rate_hz = *rate;
+  } else if (times.size() >= 2 && times.back() > times.front()) {
+    cap.rate_hz = static_cast<double>(times.size() - 1) / (times.back() - times.front());
+    cap.source.warnings.push_back("no usable DataRate; the rate was taken from the Time column");
+  } else {
+    fail("no usable DataRate and no Time column to take the rate from");
+  }
+  return cap;
+}
+
+std::string EncodeTrc(const Capture& cap, const std::string& file_name) {
+  const int nm = cap.NumMarkers();
+  const int nf = cap.NumFrames();
+  std::string out;
+  out.reserve(static_cast<std::size_t>(nm) * nf * 36 + 4096);
+  auto rate = [&] {
+    std::string s;
+    internal::AppendNumber(&s, cap.rate_hz, 6);
+    return s;
+  }();
+  out += "PathFileType\t4\t(X/Y/Z)\t" + file_name + "\n";
+  out += "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n";
+  out += rate + "\t" + rate + "\t" + std::to_string(nf) + "\t" + std::to_string(nm) + "\tmm\t" + rate +
+         "\t" + std::to_string(cap.first_frame) + "\t" + std::to_string(nf) + "\n";
+  out += "Frame#\tTime";
+  for (const auto& l : cap.labels) out += "\t" + l + "\t\t";
+  out += "\n\t";
+  for (int m = 1; m <= nm; ++m) {
+    const std::string k = std::to_string(m);
+    out += "\tX" + k + "\tY" + k + "\tZ" + k;
+  }
+  out += "\n\n";
+  for (int f = 0; f < nf; ++f) {
+    out += std::to_string(cap.first_frame + f);
+    out += '\t';
+    internal::AppendNumber(&out, cap.rate_hz > 0 ? f / cap.rate_hz : 0.0, 6);
+    for (int m = 0; m < nm; ++m) {
+      if (!cap.points.IsValid(m, f)) {
+        out += "\t\t\t";
+        continue;
+      }
+      const double* p = cap.points.MarkerData(m) + 3 * f;
+      for (int c = 0; c < 3; ++c) {
+        out += '\t';
+        internal::AppendNumber(&out, p[c], 6);
+      }
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void WriteTrc(const Capture& capture, const std::string& path) {
+  WriteFileAtomically(path, EncodeTrc(capture, std::filesystem::path(path).filename().string()));
+}
+
+}  // namespace fbm

@@ -1,0 +1,22 @@
+if(FBM_BUILD_TESTS)
+  include(GoogleTest)
+  add_library(fbm_test_support STATIC support/test_data.cc)
+  target_include_directories(fbm_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(fbm_test_support PUBLIC fbm_io GTest::gtest)
+
+  fbm_add_test(core_test
+    SOURCES core/trajectories_test.cc core/parameter_set_test.cc core/units_test.cc core/gaps_test.cc
+    DEPS fbm_core)
+  fbm_add_test(io_test
+    SOURCES io/binary_test.cc io/c3d_roundtrip_test.cc io/c3d_real_files_test.cc io/c3d_malformed_test.cc
+            io/trc_test.cc io/tsv_test.cc io/csv_test.cc io/file_test.cc
+    DEPS fbm_io)
+  if(FBM_BUILD_EXPERIMENTS)
+    fbm_add_test(cli_test SOURCES cli/cli_test.cc DEPS fbm_io)
+    target_compile_definitions(cli_test PRIVATE FBM_BINARY="$<TARGET_FILE:fbm>")
+    add_dependencies(cli_test fbm)
+  endif()
+endif()
+if(FBM_BUILD_BENCHMARKS)
+  fbm_add_benchmark(io_benchmark SOURCES benchmarks/io_benchmark.cc DEPS fbm_io)
+endif()
