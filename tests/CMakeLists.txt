@@ -11,6 +11,7 @@ if(FBM_BUILD_TESTS)
     SOURCES io/binary_test.cc io/c3d_roundtrip_test.cc io/c3d_real_files_test.cc io/c3d_malformed_test.cc
             io/trc_test.cc io/tsv_test.cc io/csv_test.cc io/file_test.cc
     DEPS fbm_io)
+  fbm_add_test(synth_test SOURCES synth/rigid_chain_test.cc DEPS fbm_synth)
   if(FBM_BUILD_EXPERIMENTS)
     fbm_add_test(cli_test SOURCES cli/cli_test.cc DEPS fbm_io)
     target_compile_definitions(cli_test PRIVATE FBM_BINARY="$<TARGET_FILE:fbm>")

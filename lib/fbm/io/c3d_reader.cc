@@ -296,11 +296,10 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   if (start_field && end_field && *end_field >= *start_field) {
     frame_counts.push_back(*end_field - *start_field + 1);
   }
-  if (auto f = NumberParam(params, "POINT", "LONG_FRAMES"); f && *f > 0) {
-    frame_counts.push_back(static_cast<std::uint64_t>(*f));
-  }
-  if (auto f = NumberParam(params, "POINT", "FRAMES"); f && *f > 0) {
-    frame_counts.push_back(static_cast<std::uint64_t>(*f));
+  for (const char* p : {"LONG_FRAMES", "FRAMES"}) {
+    if (auto f = NumberParam(params, "POINT", p); f && *f > 0 && *f < 2147483647.0) {
+      frame_counts.push_back(static_cast<std::uint64_t>(*f));
+    }
   }
   if (frame_counts.empty()) frame_counts.push_back(0);
   std::sort(frame_counts.begin(), frame_counts.end(), std::greater<>());

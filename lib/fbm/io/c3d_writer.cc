@@ -120,6 +120,7 @@ std::string EncodeC3d(const Capture& cap, const C3dWriteOptions& options) {
   }
   double abs_scale = cap.c3d_point_scale > 0 ? cap.c3d_point_scale : 0.1;
   if (!is_float && max_abs / abs_scale > 32000.0) abs_scale = max_abs / 32000.0;
+  abs_scale = static_cast<float>(abs_scale);  // quantise with the scale the file will hold
   const float scale = static_cast<float>(is_float ? -abs_scale : abs_scale);
 
   // Parameters: keep the source's, then set what this writer owns.

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# fbm set-up and entry point on Debian 12.
+#   ./fbm.sh demo   install what is missing, build, run the demo
+#   ./fbm.sh test   install what is missing, build everything, run every test (CTest)
+#   ./fbm.sh build  install and build only; the binary is build/fbm
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(build-essential cmake libeigen3-dev libceres-dev libboost-math-dev libgtest-dev libgmock-dev
+          libbenchmark-dev nlohmann-json3-dev libcli11-dev python3-matplotlib python3-numpy)
+
+install_missing() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "fbm.sh: installing ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -ne 0 ] && sudo="sudo"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}"
+  fi
+}
+
+build() {
+  local dir=$1; shift
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" > "$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; exit 1; }
+  cmake --build "$dir" -j"$(nproc)"
+}
+
+cmd=${1:-demo}
+shift || true
+case "$cmd" in
+  demo)
+    install_missing
+    build build -DFBM_BUILD_TESTS=OFF -DFBM_BUILD_BENCHMARKS=OFF
+    ./build/fbm demo "$@"
+    ;;
+  test)
+    install_missing
+    build build -DFBM_BUILD_TESTS=ON -DFBM_BUILD_BENCHMARKS=ON
+    cd build && ctest --output-on-failure -j"$(nproc)" "$@"
+    ;;
+  build)
+    install_missing
+    build build "$@"
+    ;;
+  *)
+    echo "usage: ./fbm.sh demo|test|build" >&2
+    exit 2
+    ;;
+esac

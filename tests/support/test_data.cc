@@ -1,0 +1,61 @@
+#include "tests/support/test_data.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <random>
+
+namespace fbm::testing {
+
+std::string RealFile(const std::string& relative) { return DataDir() + "/" + relative; }
+
+Capture MakeRandomCapture(const RandomCaptureOptions& o) {
+  std::mt19937_64 rng(o.seed);
+  std::normal_distribution<double> step(0.0, 2.0);
+  std::uniform_real_distribution<double> start(-1500.0, 1500.0);
+  std::uniform_int_distribution<int> run_length(1, 20);
+  std::uniform_int_distribution<int> residual_steps(0, 60);
+  std::uniform_int_distribution<int> mask(0, 127);
+  Capture cap;
+  cap.rate_hz = 100.0;
+  cap.source.format = "synthetic";
+  cap.points = Trajectories(o.num_markers, o.num_frames);
+  const std::size_t n = static_cast<std::size_t>(o.num_markers) * o.num_frames;
+  if (o.with_quality) {
+    cap.residuals_mm.assign(n, -1.0f);
+    cap.camera_masks.assign(n, 0);
+    cap.c3d_point_scale = 0.1;
+  }
+  for (int m = 0; m < o.num_markers; ++m) {
+    char label[16];
+    std::snprintf(label, sizeof label, "M%03d", m);
+    cap.labels.emplace_back(label);
+    Eigen::Vector3d p(start(rng), start(rng), start(rng) + 1500.0);
+    int gap_left = 0;
+    std::bernoulli_distribution gap_starts(o.gap_fraction / 10.5);  // mean run length 10.5
+    for (int f = 0; f < o.num_frames; ++f) {
+      p += Eigen::Vector3d(step(rng), step(rng), step(rng));
+      if (gap_left == 0 && gap_starts(rng)) gap_left = run_length(rng);
+      if (gap_left > 0) {
+        --gap_left;
+        continue;
+      }
+      // Multiples of 1/256 mm below 2^16 mm have at most 24 significant bits: exact in float.
+      const Eigen::Vector3d q = (p * 256.0).array().round().matrix() / 256.0;
+      cap.points.SetPosition(m, f, q);
+      if (o.with_quality) {
+        const std::size_t i = static_cast<std::size_t>(m) * o.num_frames + f;
+        cap.residuals_mm[i] = static_cast<float>(residual_steps(rng) * 0.1);
+        cap.camera_masks[i] = static_cast<std::uint8_t>(mask(rng));
+      }
+    }
+  }
+  return cap;
+}
+
+std::string TempPath(const std::string& name) {
+  static int counter = 0;
+  return ::testing::TempDir() + "fbm_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" + name;
+}
+
+}  // namespace fbm::testing
