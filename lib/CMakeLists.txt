@@ -9,3 +9,11 @@ fbm_add_library(fbm_io
           fbm/io/c3d_writer.cc fbm/io/trc.cc fbm/io/tsv.cc fbm/io/csv_writer.cc
           fbm/io/internal/text.cc fbm/io/capture_io.cc
   DEPS fbm_core nlohmann_json::nlohmann_json)
+
+fbm_add_library(fbm_stats
+  SOURCES fbm/stats/quantile.cc fbm/stats/pairwise_ranges.cc
+  DEPS fbm_core Threads::Threads)
+
+fbm_add_library(fbm_gmm
+  SOURCES fbm/gmm/gaussian_mixture.cc fbm/gmm/em.cc
+  DEPS fbm_stats)

@@ -19,7 +19,8 @@ fbm::Capture Generate(int markers, int frames) {
   cap.rate_hz = 100;
   cap.points = fbm::Trajectories(markers, frames);
   for (int m = 0; m < markers; ++m) {
-    cap.labels.push_back("M" + std::to_string(m));
+    cap.labels.push_back(std::to_string(m));
+    cap.labels.back().insert(0, 1, 'M');
     for (int f = 0; f < frames; ++f) {
       if (!gap(rng)) cap.points.SetPosition(m, f, {n(rng), n(rng), n(rng)});
     }

@@ -167,8 +167,8 @@ TEST(RealC3dSuite, Sample01FirstSampleResidualAndCameraMask) {
     EXPECT_NEAR(p.y(), 226.833, 1e-3) << v;
     EXPECT_NEAR(p.z(), 37.417, 1e-3) << v;
     EXPECT_EQ(c.camera_masks[0], 62) << v;
-    EXPECT_NEAR(c.residuals_mm[0], 16 * c.c3d_point_scale, 1e-5) << v;
-    EXPECT_NEAR(c.residuals_mm[0], 1.333, 1e-3) << v;
+    EXPECT_EQ(c.residual_steps[0], 16) << v;
+    EXPECT_NEAR(c.ResidualMm(0, 0), 1.333, 1e-3) << v;
   }
 }
 

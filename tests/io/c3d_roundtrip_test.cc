@@ -14,8 +14,9 @@
 namespace fbm {
 namespace {
 
-// Residuals go through |POINT:SCALE| as a float: one float rounding.
-constexpr double kResidualTolerance = 1e-6;
+// The residual unit goes through |POINT:SCALE| as a float: one float rounding of 0.1 mm, times
+// at most 255 steps.
+constexpr double kResidualTolerance = 1e-5;
 
 std::span<const std::uint8_t> Bytes(const std::string& s) {
   return {reinterpret_cast<const std::uint8_t*>(s.data()), s.size()};
@@ -44,10 +45,14 @@ TEST(C3dRoundTrip, FloatIsExactWithGapsResidualsAndMasks) {
   ExpectSameSamples(cap, back, 0.0);
   EXPECT_DOUBLE_EQ(back.rate_hz, 100.0);
   EXPECT_EQ(back.source.storage, "float");
-  for (std::size_t i = 0; i < cap.residuals_mm.size(); ++i) {
-    if (cap.residuals_mm[i] < 0) continue;
-    EXPECT_NEAR(back.residuals_mm[i], cap.residuals_mm[i], kResidualTolerance);
-    EXPECT_EQ(back.camera_masks[i], cap.camera_masks[i]);
+  for (int m = 0; m < cap.NumMarkers(); ++m) {
+    for (int f = 0; f < cap.NumFrames(); ++f) {
+      if (!cap.points.IsValid(m, f)) continue;
+      const std::size_t i = static_cast<std::size_t>(m) * cap.NumFrames() + f;
+      EXPECT_EQ(back.residual_steps[i], cap.residual_steps[i]);
+      EXPECT_EQ(back.camera_masks[i], cap.camera_masks[i]);
+      EXPECT_NEAR(back.ResidualMm(m, f), cap.ResidualMm(m, f), kResidualTolerance);
+    }
   }
 }
 
@@ -55,7 +60,8 @@ TEST(C3dRoundTrip, Int16IsWithinQuantisation) {
   const Capture cap = testing::MakeRandomCapture({.num_markers = 5, .num_frames = 300, .seed = 4});
   const Capture back = ParseC3d(Bytes(EncodeC3d(cap, {.storage = C3dStorage::kInt16})), "mem.c3d");
   EXPECT_EQ(back.source.storage, "int16");
-  const double half_step = back.c3d_point_scale / 2 + 1e-9;
+  // Half a quantisation step, plus the float storage of the value read back (2.4e-4 mm at 4 m).
+  const double half_step = back.c3d_point_scale / 2 + 2.5e-4;
   ExpectSameSamples(cap, back, half_step);
 }
 

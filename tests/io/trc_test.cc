@@ -8,8 +8,9 @@
 namespace fbm {
 namespace {
 
-// TRC writes 6 decimals: half a unit of the last digit, plus double rounding.
-constexpr double kTextTolerance_mm = 1e-6;
+// TRC writes 6 decimals of a float-stored coordinate; reading it back rounds to float again:
+// half an ulp of float at 4096 mm is 2.4e-4 mm.
+constexpr double kTextTolerance_mm = 5e-4;
 
 // The quirks of real files in one: CRLF, a header-value line with double tabs and padding,
 // trailing tabs, a blank line, blank cells for a gap, NaN for another.

@@ -22,7 +22,7 @@ Capture MakeRandomCapture(const RandomCaptureOptions& o) {
   cap.points = Trajectories(o.num_markers, o.num_frames);
   const std::size_t n = static_cast<std::size_t>(o.num_markers) * o.num_frames;
   if (o.with_quality) {
-    cap.residuals_mm.assign(n, -1.0f);
+    cap.residual_steps.assign(n, 0);
     cap.camera_masks.assign(n, 0);
     cap.c3d_point_scale = 0.1;
   }
@@ -45,7 +45,7 @@ Capture MakeRandomCapture(const RandomCaptureOptions& o) {
       cap.points.SetPosition(m, f, q);
       if (o.with_quality) {
         const std::size_t i = static_cast<std::size_t>(m) * o.num_frames + f;
-        cap.residuals_mm[i] = static_cast<float>(residual_steps(rng) * 0.1);
+        cap.residual_steps[i] = static_cast<std::uint8_t>(residual_steps(rng));
         cap.camera_masks[i] = static_cast<std::uint8_t>(mask(rng));
       }
     }

@@ -29,7 +29,7 @@ struct RandomCaptureOptions {
   int num_markers = 10;
   int num_frames = 200;
   double gap_fraction = 0.1;  // fraction of samples missing, in runs
-  bool with_quality = true;   // residuals (multiples of 0.1 mm) and camera masks
+  bool with_quality = true;   // residuals (steps of 0.1 mm) and camera masks
   std::uint64_t seed = 1;
 };
 

@@ -7,8 +7,9 @@
 namespace fbm::synth {
 namespace {
 
-// Rigid motion is computed in double precision: distances hold to rounding error.
-constexpr double kRigidTolerance_mm = 1e-9;
+// Rigid motion is computed in double, then stored as float: half an ulp at 4 m is 2.4e-4 mm per
+// coordinate, so distances hold to about 1e-3 mm.
+constexpr double kRigidTolerance_mm = 1e-3;
 
 TEST(RigidChain, SameSegmentMarkersAreRigid) {
   RigidChainTruth truth;

@@ -34,9 +34,10 @@ struct Capture {
   double rate_hz = 0.0;
   std::int64_t first_frame = 1;  // number of the first frame as the source counts frames
 
-  // Optional, empty or NumMarkers() * NumFrames() entries, marker-major like `points`.
-  // Residual in mm of a valid sample (-1 for a missing one) and its camera mask (C3D bits 8-14).
-  std::vector<float> residuals_mm;
+  // Optional, empty or NumMarkers() * NumFrames() entries, marker-major like `points`: the C3D
+  // residual word of a valid sample, as the residual in steps of c3d_point_scale mm (its low
+  // byte) and the camera mask (bits 8-14). Meaningless for a missing sample.
+  std::vector<std::uint8_t> residual_steps;
   std::vector<std::uint8_t> camera_masks;
   // Optional, empty or one per marker.
   std::vector<std::string> descriptions;
@@ -44,14 +45,17 @@ struct Capture {
   // Every C3D parameter of the source file (empty for other formats). The C3D writer rewrites
   // the POINT and TRIAL entries it owns and keeps the rest.
   ParameterSet c3d_parameters;
-  // |POINT:SCALE| of a C3D source: the unit of its residuals. 0 when unknown.
+  // |POINT:SCALE| of a C3D source in mm: the unit of its residuals. 0 when unknown.
   double c3d_point_scale = 0.0;
 
   SourceInfo source;
 
   int NumMarkers() const { return points.NumMarkers(); }
   int NumFrames() const { return points.NumFrames(); }
-  bool HasQuality() const { return !residuals_mm.empty(); }
+  bool HasQuality() const { return !residual_steps.empty(); }
+  double ResidualMm(int marker, int frame) const {
+    return residual_steps[static_cast<std::size_t>(marker) * NumFrames() + frame] * c3d_point_scale;
+  }
   // Index of a label, or -1.
   int FindMarker(const std::string& label) const;
 };

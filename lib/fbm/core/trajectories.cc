@@ -12,31 +12,37 @@ Trajectories::Trajectories(int num_markers, int num_frames)
     : num_markers_(num_markers), num_frames_(num_frames) {
   FBM_CHECK(num_markers >= 0 && num_frames >= 0);
   const std::size_t n = static_cast<std::size_t>(num_markers) * static_cast<std::size_t>(num_frames);
-  xyz_mm_.assign(3 * n, std::numeric_limits<double>::quiet_NaN());
-  valid_.assign(n, 0);
+  xyz_mm_.resize(3 * n);
+  valid_.resize(n);
+  internal::ParallelFor(n, [&](std::size_t b, std::size_t e) {
+    std::fill(xyz_mm_.begin() + static_cast<long>(3 * b), xyz_mm_.begin() + static_cast<long>(3 * e),
+              std::numeric_limits<float>::quiet_NaN());
+    std::fill(valid_.begin() + static_cast<long>(b), valid_.begin() + static_cast<long>(e), 0);
+  }, std::size_t{1} << 20);
 }
 
 Eigen::Vector3d Trajectories::Position(int marker, int frame) const {
   FBM_CHECK(marker >= 0 && marker < num_markers_ && frame >= 0 && frame < num_frames_);
   FBM_CHECK(IsValid(marker, frame));
-  const double* p = &xyz_mm_[3 * Index(marker, frame)];
+  const float* p = &xyz_mm_[3 * Index(marker, frame)];
   return {p[0], p[1], p[2]};
 }
 
 void Trajectories::SetPosition(int marker, int frame, const Eigen::Vector3d& position_mm) {
   FBM_CHECK(marker >= 0 && marker < num_markers_ && frame >= 0 && frame < num_frames_);
   FBM_CHECK(position_mm.allFinite());
+  FBM_CHECK(position_mm.cwiseAbs().maxCoeff() < 3e38);  // representable as float
   const std::size_t i = Index(marker, frame);
-  xyz_mm_[3 * i + 0] = position_mm.x();
-  xyz_mm_[3 * i + 1] = position_mm.y();
-  xyz_mm_[3 * i + 2] = position_mm.z();
+  xyz_mm_[3 * i + 0] = static_cast<float>(position_mm.x());
+  xyz_mm_[3 * i + 1] = static_cast<float>(position_mm.y());
+  xyz_mm_[3 * i + 2] = static_cast<float>(position_mm.z());
   valid_[i] = 1;
 }
 
 void Trajectories::SetMissing(int marker, int frame) {
   FBM_CHECK(marker >= 0 && marker < num_markers_ && frame >= 0 && frame < num_frames_);
   const std::size_t i = Index(marker, frame);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
   xyz_mm_[3 * i + 0] = nan;
   xyz_mm_[3 * i + 1] = nan;
   xyz_mm_[3 * i + 2] = nan;

@@ -5,12 +5,16 @@
 // no later code can read a gap as data.
 //
 // Storage is marker-major (all frames of marker 0, then marker 1, ...) because every pairwise
-// statistic of FBM walks two markers over all frames.
+// statistic of FBM walks two markers over all frames. Coordinates are stored as float: a 24-bit
+// mantissa resolves 0.5 um at 8 m, the precision of C3D float files and far below any marker
+// system's noise, and it halves the memory of long captures. Arithmetic is done in double.
 
 #include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "fbm/core/internal/parallel.h"
 
 namespace fbm {
 
@@ -32,9 +36,9 @@ class Trajectories {
   void SetPosition(int marker, int frame, const Eigen::Vector3d& position_mm);
   void SetMissing(int marker, int frame);
 
-  // Raw access for hot loops: 3 * NumFrames() doubles, x y z per frame; NaN where missing.
+  // Raw access for hot loops: 3 * NumFrames() floats, x y z per frame; NaN where missing.
   // Callers must consult MarkerValidity() before using a sample.
-  const double* MarkerData(int marker) const { return &xyz_mm_[3 * Index(marker, 0)]; }
+  const float* MarkerData(int marker) const { return &xyz_mm_[3 * Index(marker, 0)]; }
   // NumFrames() flags, 1 = valid.
   const std::uint8_t* MarkerValidity(int marker) const { return &valid_[Index(marker, 0)]; }
 
@@ -53,8 +57,8 @@ class Trajectories {
 
   int num_markers_ = 0;
   int num_frames_ = 0;
-  std::vector<double> xyz_mm_;
-  std::vector<std::uint8_t> valid_;
+  std::vector<float, internal::DefaultInitAllocator<float>> xyz_mm_;
+  std::vector<std::uint8_t, internal::DefaultInitAllocator<std::uint8_t>> valid_;
 };
 
 }  // namespace fbm

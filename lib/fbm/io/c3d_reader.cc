@@ -9,6 +9,7 @@
 
 #include "fbm/core/error.h"
 #include "fbm/io/file.h"
+#include "fbm/core/internal/parallel.h"
 #include "fbm/io/internal/binary.h"
 #include "fbm/io/internal/text.h"
 
@@ -229,8 +230,8 @@ std::optional<std::uint32_t> FieldParam(const ParameterSet& params, const char* 
 }  // namespace
 
 Capture ReadC3d(const std::string& path, const ReadOptions& options) {
-  const auto bytes = ReadFileBytes(path);
-  return ParseC3d(bytes, path, options);
+  const MappedFile file(path);
+  return ParseC3d(file.bytes(), path, options);
 }
 
 Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
@@ -409,41 +410,50 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   const int nf = static_cast<int>(num_frames);
   cap.points = Trajectories(nm, nf);
   const std::size_t ns = static_cast<std::size_t>(nm) * static_cast<std::size_t>(nf);
-  cap.residuals_mm.assign(ns, -1.0f);
+  cap.residual_steps.assign(ns, 0);
   cap.camera_masks.assign(ns, 0);
   const double abs_scale = std::abs(scale);
   cap.c3d_point_scale = abs_scale * unit_scale;
   const double coord_scale = (is_float ? 1.0 : scale) * unit_scale;
   const std::uint8_t* data = &b[(data_start_block - 1) * kBlock];
-  for (int f = 0; f < nf; ++f) {
-    const std::uint8_t* frame = data + static_cast<std::size_t>(f) * frame_bytes;
-    for (int k = 0; k < nm; ++k) {
-      const std::uint8_t* w = frame + static_cast<std::size_t>(kept[k]) * 4 * word_size;
-      double x, y, z;
-      long residual_word;
-      if (is_float) {
-        x = dec.Float(w);
-        y = dec.Float(w + 4);
-        z = dec.Float(w + 8);
-        const float r = dec.Float(w + 12);
-        residual_word = (r >= 0.0f && r < 32768.0f) ? static_cast<long>(r) : -1;
-      } else {
-        x = dec.Int16(w);
-        y = dec.Int16(w + 2);
-        z = dec.Int16(w + 4);
-        residual_word = dec.Int16(w + 6);
+  // Frames are stored frame-major and held marker-major: decode in tiles of frames so that the
+  // reads of a tile stay in cache while each marker's samples are written contiguously.
+  constexpr int kTile = 256;
+  // Markers are shared out over threads (each writes only its own markers' samples).
+  internal::ParallelFor(static_cast<std::size_t>(nm), [&](std::size_t k_begin, std::size_t k_end) {
+  for (int f0 = 0; f0 < nf; f0 += kTile) {
+    const int f1 = std::min(nf, f0 + kTile);
+    for (int k = static_cast<int>(k_begin); k < static_cast<int>(k_end); ++k) {
+      const std::size_t point_offset = static_cast<std::size_t>(kept[k]) * 4 * word_size;
+      for (int f = f0; f < f1; ++f) {
+        const std::uint8_t* w = data + static_cast<std::size_t>(f) * frame_bytes + point_offset;
+        double x, y, z;
+        long residual_word;
+        if (is_float) {
+          x = dec.Float(w);
+          y = dec.Float(w + 4);
+          z = dec.Float(w + 8);
+          const float r = dec.Float(w + 12);
+          residual_word = (r >= 0.0f && r < 32768.0f) ? static_cast<long>(r) : -1;
+        } else {
+          x = dec.Int16(w);
+          y = dec.Int16(w + 2);
+          z = dec.Int16(w + 4);
+          residual_word = dec.Int16(w + 6);
+        }
+        const bool zero = x == 0.0 && y == 0.0 && z == 0.0;
+        if (residual_word < 0 || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) ||
+            (zero && options.zero_is_missing)) {
+          continue;  // stays missing
+        }
+        cap.points.SetPosition(k, f, Eigen::Vector3d(x, y, z) * coord_scale);
+        const std::size_t i = static_cast<std::size_t>(k) * nf + f;
+        cap.residual_steps[i] = static_cast<std::uint8_t>(residual_word & 0xFF);
+        cap.camera_masks[i] = static_cast<std::uint8_t>((residual_word >> 8) & 0x7F);
       }
-      const bool zero = x == 0.0 && y == 0.0 && z == 0.0;
-      if (residual_word < 0 || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) ||
-          (zero && options.zero_is_missing)) {
-        continue;  // stays missing
-      }
-      cap.points.SetPosition(k, f, Eigen::Vector3d(x, y, z) * coord_scale);
-      const std::size_t i = static_cast<std::size_t>(k) * nf + f;
-      cap.residuals_mm[i] = static_cast<float>((residual_word & 0xFF) * abs_scale * unit_scale);
-      cap.camera_masks[i] = static_cast<std::uint8_t>((residual_word >> 8) & 0x7F);
     }
   }
+  }, static_cast<std::size_t>(std::max(1, (1 << 20) / std::max(1, nf))));
   return cap;
 }
 

@@ -112,16 +112,19 @@ std::string EncodeC3d(const Capture& cap, const C3dWriteOptions& options) {
   // Scale: float files keep the source's residual unit; int16 files need the coordinates to fit.
   double max_abs = 0.0;
   for (int m = 0; m < nm; ++m) {
-    const double* d = cap.points.MarkerData(m);
+    const float* d = cap.points.MarkerData(m);
     const std::uint8_t* v = cap.points.MarkerValidity(m);
     for (int f = 0; f < nf; ++f) {
-      if (v[f]) max_abs = std::max({max_abs, std::abs(d[3 * f]), std::abs(d[3 * f + 1]), std::abs(d[3 * f + 2])});
+      if (v[f]) max_abs = std::max({max_abs, std::abs(double{d[3 * f]}), std::abs(double{d[3 * f + 1]}), std::abs(double{d[3 * f + 2]})});
     }
   }
   double abs_scale = cap.c3d_point_scale > 0 ? cap.c3d_point_scale : 0.1;
   if (!is_float && max_abs / abs_scale > 32000.0) abs_scale = max_abs / 32000.0;
   abs_scale = static_cast<float>(abs_scale);  // quantise with the scale the file will hold
   const float scale = static_cast<float>(is_float ? -abs_scale : abs_scale);
+  // Residual steps are in units of the source's scale; rescale when the written scale differs.
+  const bool same_residual_unit = std::abs(abs_scale - cap.c3d_point_scale) <= 1e-6 * abs_scale;
+  const double residual_rescale = cap.c3d_point_scale / abs_scale;
 
   // Parameters: keep the source's, then set what this writer owns.
   ParameterSet params = cap.c3d_parameters;
@@ -199,7 +202,7 @@ std::string EncodeC3d(const Capture& cap, const C3dWriteOptions& options) {
   // Data.
   std::uint8_t* data = u + (data_start - 1) * kBlock;
   for (int m = 0; m < nm; ++m) {
-    const double* d = cap.points.MarkerData(m);
+    const float* d = cap.points.MarkerData(m);
     const std::uint8_t* v = cap.points.MarkerValidity(m);
     for (int f = 0; f < nf; ++f) {
       std::uint8_t* w = data + static_cast<std::size_t>(f) * frame_bytes + static_cast<std::size_t>(m) * 4 * word;
@@ -208,12 +211,12 @@ std::string EncodeC3d(const Capture& cap, const C3dWriteOptions& options) {
         residual_word = 0;
         if (has_quality) {
           const std::size_t i = static_cast<std::size_t>(m) * nf + f;
-          const double r = cap.residuals_mm[i] >= 0 ? std::round(cap.residuals_mm[i] / abs_scale) : 0.0;
+          const double r = same_residual_unit ? cap.residual_steps[i] : std::round(cap.residual_steps[i] * residual_rescale);
           residual_word = ((cap.camera_masks[i] & 0x7F) << 8) | static_cast<int>(std::clamp(r, 0.0, 255.0));
         }
       }
       for (int c = 0; c < 3; ++c) {
-        const double x = v[f] ? d[3 * f + c] : 0.0;
+        const double x = v[f] ? double{d[3 * f + c]} : 0.0;
         if (is_float) {
           PutFloat(w + 4 * c, static_cast<float>(x));
         } else {

@@ -11,7 +11,7 @@
 namespace fbm {
 namespace {
 
-std::optional<FileFormat> SniffFormat(const std::vector<std::uint8_t>& b) {
+std::optional<FileFormat> SniffFormat(std::span<const std::uint8_t> b) {
   const std::string_view text(reinterpret_cast<const char*>(b.data()), std::min<std::size_t>(b.size(), 65536));
   if (text.rfind("PathFileType", 0) == 0) return FileFormat::kTrc;
   if (text.find("MARKER_NAMES\t") != std::string_view::npos) return FileFormat::kTsv;
@@ -33,11 +33,12 @@ std::optional<FileFormat> FormatFromExtension(const std::string& path) {
 Capture ReadCapture(const std::string& path, const ReadOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw Error(path + ": " + error);
-  const auto bytes = ReadFileBytes(path);
+  const MappedFile file(path);
+  const auto bytes = file.bytes();
   auto format = FormatFromExtension(path);
   if (!format || *format == FileFormat::kCsv) format = SniffFormat(bytes);
   if (!format) throw Error(path + ": unknown file format (fbm reads .c3d, .trc and .tsv)");
-  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  const std::string_view text = file.text();
   Capture cap;
   switch (*format) {
     case FileFormat::kC3d: cap = ParseC3d(bytes, path, options); break;

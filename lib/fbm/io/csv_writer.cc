@@ -20,7 +20,7 @@ std::string EncodeCsv(const Capture& cap) {
         out += ",,,";
         continue;
       }
-      const double* p = cap.points.MarkerData(m) + 3 * f;
+      const float* p = cap.points.MarkerData(m) + 3 * f;
       for (int c = 0; c < 3; ++c) {
         out += ',';
         internal::AppendNumber(&out, p[c], 6);

@@ -3,6 +3,7 @@
 // WriteFileAtomically, so a failed or interrupted run never leaves a half-written file.
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -11,6 +12,23 @@ namespace fbm {
 
 // The bytes of a file. Throws fbm::Error("PATH: cannot open: <reason>") when it cannot be read.
 std::vector<std::uint8_t> ReadFileBytes(const std::string& path);
+
+// A file mapped read-only into memory (no copy: a cached file costs no page zeroing), for the
+// readers. Throws fbm::Error("PATH: cannot open: <reason>").
+class MappedFile {
+ public:
+  explicit MappedFile(const std::string& path);
+  ~MappedFile();
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+
+  std::span<const std::uint8_t> bytes() const { return {data_, size_}; }
+  std::string_view text() const { return {reinterpret_cast<const char*>(data_), size_}; }
+
+ private:
+  const std::uint8_t* data_ = nullptr;
+  std::size_t size_ = 0;
+};
 
 // Writes `contents` to "PATH.tmp-<pid>" next to `path`, then renames it onto `path`. On failure
 // the temporary file is removed and fbm::Error names the path and the reason.

@@ -9,17 +9,10 @@
 #include "fbm/io/internal/text.h"
 
 namespace fbm {
-namespace {
-
-std::string_view AsText(const std::vector<std::uint8_t>& bytes) {
-  return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
-}
-
-}  // namespace
 
 Capture ReadTrc(const std::string& path, const ReadOptions& options) {
-  const auto bytes = ReadFileBytes(path);
-  return ParseTrc(AsText(bytes), path, options);
+  const MappedFile file(path);
+  return ParseTrc(file.text(), path, options);
 }
 
 Capture ParseTrc(std::string_view text, const std::string& name, const ReadOptions& options) {
@@ -174,7 +167,7 @@ std::string EncodeTrc(const Capture& cap, const std::string& file_name) {
         out += "\t\t\t";
         continue;
       }
-      const double* p = cap.points.MarkerData(m) + 3 * f;
+      const float* p = cap.points.MarkerData(m) + 3 * f;
       for (int c = 0; c < 3; ++c) {
         out += '\t';
         internal::AppendNumber(&out, p[c], 6);

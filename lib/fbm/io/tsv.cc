@@ -10,8 +10,8 @@
 namespace fbm {
 
 Capture ReadTsv(const std::string& path, const ReadOptions& options) {
-  const auto bytes = ReadFileBytes(path);
-  return ParseTsv({reinterpret_cast<const char*>(bytes.data()), bytes.size()}, path, options);
+  const MappedFile file(path);
+  return ParseTsv(file.text(), path, options);
 }
 
 Capture ParseTsv(std::string_view text, const std::string& name, const ReadOptions& options) {

@@ -1,0 +1,151 @@
+#include "fbm/gmm/em.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "fbm/core/error.h"
+
+namespace fbm {
+namespace {
+
+struct Moments {
+  double mean, sd;
+};
+
+Moments ComputeMoments(std::span<const double> x) {
+  const double n = static_cast<double>(x.size());
+  const double mean = std::accumulate(x.begin(), x.end(), 0.0) / n;
+  double ss = 0;
+  for (double v : x) ss += (v - mean) * (v - mean);
+  return {mean, std::sqrt(ss / n)};
+}
+
+// One EM run from initial means; returns the final mixture and log-likelihood.
+EmResult RunEm(const EmOptions& o, std::span<const double> x, std::vector<double> means, double data_sd, double sd_floor) {
+  const int k = static_cast<int>(means.size());
+  const std::size_t n = x.size();
+  GaussianMixture g;
+  for (double m : means) g.components.push_back({1.0 / k, m, std::max(data_sd / k, sd_floor)});
+  std::vector<double> resp(n * static_cast<std::size_t>(k));
+  double previous = -INFINITY;
+  EmResult r;
+  for (int it = 1; it <= o.max_iterations; ++it) {
+    // E step in the log domain.
+    double ll = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      double* ri = &resp[i * k];
+      double top = -INFINITY;
+      for (int j = 0; j < k; ++j) {
+        const GaussianComponent& c = g.components[j];
+        ri[j] = std::log(c.weight) + LogNormalDensity(x[i], c.mean, c.sd);
+        top = std::max(top, ri[j]);
+      }
+      double s = 0;
+      for (int j = 0; j < k; ++j) s += (ri[j] = std::exp(ri[j] - top));
+      for (int j = 0; j < k; ++j) ri[j] /= s;
+      ll += top + std::log(s);
+    }
+    r.iterations = it;
+    if (std::abs(ll - previous) <= o.tolerance * std::abs(ll)) {
+      r.converged = true;
+      previous = ll;
+      break;
+    }
+    previous = ll;
+    // M step.
+    for (int j = 0; j < k; ++j) {
+      double nk = 0, sx = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        nk += resp[i * k + j];
+        sx += resp[i * k + j] * x[i];
+      }
+      GaussianComponent& c = g.components[j];
+      if (nk < 1e-12) {  // an empty component keeps its place with a negligible weight
+        c.weight = 1e-300;
+        continue;
+      }
+      c.mean = sx / nk;
+      double ss = 0;
+      for (std::size_t i = 0; i < n; ++i) ss += resp[i * k + j] * (x[i] - c.mean) * (x[i] - c.mean);
+      c.sd = std::max(std::sqrt(ss / nk), sd_floor);
+      c.weight = nk / static_cast<double>(n);
+    }
+  }
+  r.log_likelihood = previous;
+  g.SortByMean();
+  r.mixture = std::move(g);
+  return r;
+}
+
+}  // namespace
+
+bool EmOptions::IsValid(std::string* error) const {
+  if (num_starts < 1 || max_iterations < 1) {
+    *error = "EM needs num_starts >= 1 and max_iterations >= 1";
+    return false;
+  }
+  if (!(tolerance > 0) || !(min_sd_fraction >= 0) || !(min_sd_absolute > 0)) {
+    *error = "EM needs tolerance > 0, min_sd_fraction >= 0 and min_sd_absolute > 0";
+    return false;
+  }
+  return true;
+}
+
+double SdFloor(const EmOptions& o, std::span<const double> data) {
+  return std::max(o.min_sd_absolute, o.min_sd_fraction * ComputeMoments(data).sd);
+}
+
+EmResult FitGaussianMixtureEm(const EmOptions& o, std::span<const double> x, int k) {
+  std::string error;
+  if (!o.IsValid(&error)) throw Error("gmm: " + error);
+  FBM_CHECK(!x.empty());
+  FBM_CHECK(k >= 1 && static_cast<std::size_t>(k) <= x.size());
+  const Moments mom = ComputeMoments(x);
+  const double floor = SdFloor(o, x);
+  std::vector<double> sorted(x.begin(), x.end());
+  std::sort(sorted.begin(), sorted.end());
+  std::mt19937_64 rng(o.seed);
+  EmResult best;
+  best.log_likelihood = -INFINITY;
+  for (int start = 0; start < o.num_starts; ++start) {
+    std::vector<double> means;
+    if (start == 0) {
+      for (int j = 0; j < k; ++j) {
+        means.push_back(sorted[static_cast<std::size_t>((j + 0.5) / k * static_cast<double>(sorted.size()))]);
+      }
+    } else {
+      // k-means++ seeding: each next mean drawn with probability proportional to the squared
+      // distance from the nearest chosen one.
+      std::uniform_int_distribution<std::size_t> pick(0, x.size() - 1);
+      means.push_back(x[pick(rng)]);
+      std::vector<double> d2(x.size());
+      while (static_cast<int>(means.size()) < k) {
+        double total = 0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+          double d = INFINITY;
+          for (double m : means) d = std::min(d, (x[i] - m) * (x[i] - m));
+          total += (d2[i] = d);
+        }
+        if (total <= 0) {
+          means.push_back(x[pick(rng)]);
+          continue;
+        }
+        std::uniform_real_distribution<double> u(0.0, total);
+        double target = u(rng), acc = 0;
+        std::size_t i = 0;
+        for (; i + 1 < x.size(); ++i) {
+          acc += d2[i];
+          if (acc >= target) break;
+        }
+        means.push_back(x[i]);
+      }
+    }
+    EmResult r = RunEm(o, x, std::move(means), mom.sd, floor);
+    if (r.log_likelihood > best.log_likelihood) best = std::move(r);
+  }
+  return best;
+}
+
+}  // namespace fbm

@@ -1,0 +1,43 @@
+#pragma once
+// Expectation-maximisation for a 1-D Gaussian mixture with a fixed number of components, from
+// several seeded starts (the first at evenly spaced quantiles, the others k-means++-style at
+// data points drawn with the seed); the start with the highest log-likelihood wins.
+
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "fbm/gmm/gaussian_mixture.h"
+
+namespace fbm {
+
+struct EmOptions {
+  // Independent starts; >= 1. Five keep the chance of a poor local optimum small for K <= 10.
+  int num_starts = 5;
+  int max_iterations = 1000;
+  // Stop when the log-likelihood improves by less than this, relative to |log-likelihood|.
+  double tolerance = 1e-9;
+  // Variance floor: a component's sd never drops below
+  // max(min_sd_absolute, min_sd_fraction x sd of the data). Without it a component collapses
+  // onto one repeated value and the likelihood diverges (duplicated or quantised data).
+  double min_sd_fraction = 1e-3;
+  double min_sd_absolute = 1e-9;
+  std::uint64_t seed = 1;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct EmResult {
+  GaussianMixture mixture;  // sorted by mean
+  double log_likelihood = 0.0;
+  int iterations = 0;  // of the winning start
+  bool converged = false;
+};
+
+// Fits `k` components (1 <= k <= data.size(), data non-empty and finite: FBM_CHECK).
+EmResult FitGaussianMixtureEm(const EmOptions& options, std::span<const double> data, int k);
+
+// The sd floor that EmOptions implies for `data`.
+double SdFloor(const EmOptions& options, std::span<const double> data);
+
+}  // namespace fbm

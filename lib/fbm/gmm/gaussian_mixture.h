@@ -1,0 +1,31 @@
+#pragma once
+// A one-dimensional Gaussian mixture: the type every fitter (EM with BIC, a fixed K, and later
+// Figueiredo-Jain) returns and the thresholds of eq. (5) consume.
+
+#include <span>
+#include <vector>
+
+namespace fbm {
+
+struct GaussianComponent {
+  double weight = 1.0;  // mixing proportion, the weights sum to 1
+  double mean = 0.0;
+  double sd = 1.0;      // standard deviation, > 0
+};
+
+struct GaussianMixture {
+  std::vector<GaussianComponent> components;  // sorted by increasing mean
+
+  int NumComponents() const { return static_cast<int>(components.size()); }
+  // Weighted density of component k at x: w_k N(x; mu_k, sd_k^2).
+  double WeightedDensity(int k, double x) const;
+  double Density(double x) const;
+  double LogLikelihood(std::span<const double> data) const;
+  // Sorts the components by mean (ties by weight, descending).
+  void SortByMean();
+};
+
+// log N(x; mean, sd^2).
+double LogNormalDensity(double x, double mean, double sd);
+
+}  // namespace fbm
