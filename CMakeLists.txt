@@ -34,6 +34,10 @@ endif()
 include(cmake/FbmHelpers.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports false -Wrestrict positives inside std::string concatenation (GCC bug 105651).
+  add_compile_options(-Wno-restrict)
+endif()
 if(FBM_SANITIZE)
   string(REPLACE ";" "," _fbm_san "${FBM_SANITIZE}")
   add_compile_options(-fsanitize=${_fbm_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -14,5 +14,6 @@ void AddReadOptions(CLI::App* app, ReadOptions* options);
 void AddInfoCommand(CLI::App& app);
 void AddConvertCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
+void AddInferCommand(CLI::App& app);
 
 }  // namespace fbm::cli

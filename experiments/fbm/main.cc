@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   fbm::cli::AddInfoCommand(app);
   fbm::cli::AddConvertCommand(app);
+  fbm::cli::AddInferCommand(app);
   fbm::cli::AddDemoCommand(app);
   try {
     app.parse(argc, argv);

@@ -74,6 +74,11 @@ EmResult RunEm(const EmOptions& o, std::span<const double> x, std::vector<double
     }
   }
   r.log_likelihood = previous;
+  // A component that lost all support carries no information: drop it.
+  std::erase_if(g.components, [](const GaussianComponent& c) { return c.weight < 1e-12; });
+  double total = 0;
+  for (const auto& c : g.components) total += c.weight;
+  for (auto& c : g.components) c.weight /= total;
   g.SortByMean();
   r.mixture = std::move(g);
   return r;

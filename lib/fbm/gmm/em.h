@@ -28,7 +28,9 @@ struct EmOptions {
 };
 
 struct EmResult {
-  GaussianMixture mixture;  // sorted by mean
+  // Sorted by mean. A component that lost all support (weight < 1e-12) is dropped, so the
+  // mixture may have fewer than k components.
+  GaussianMixture mixture;
   double log_likelihood = 0.0;
   int iterations = 0;  // of the winning start
   bool converged = false;

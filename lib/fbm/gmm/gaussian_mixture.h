@@ -5,13 +5,10 @@
 #include <span>
 #include <vector>
 
+#include "fbm/core/gaussian_component.h"
+
 namespace fbm {
 
-struct GaussianComponent {
-  double weight = 1.0;  // mixing proportion, the weights sum to 1
-  double mean = 0.0;
-  double sd = 1.0;      // standard deviation, > 0
-};
 
 struct GaussianMixture {
   std::vector<GaussianComponent> components;  // sorted by increasing mean

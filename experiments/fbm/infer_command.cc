@@ -1,0 +1,133 @@
+// fbm infer FILE: the seed paper's FBM inference on one capture.
+#include <cstdio>
+#include <iostream>
+
+#include "experiments/fbm/commands.h"
+#include "fbm/core/error.h"
+#include "fbm/io/capture_io.h"
+#include "fbm/io/file.h"
+#include "fbm/io/model_io.h"
+#include "fbm/structure/pipeline.h"
+
+namespace fbm::cli {
+namespace {
+
+struct InferArgs {
+  std::string file, model_out, dot_out, matrices_prefix;
+  std::optional<double> s, s_distance, s_coherence;
+  std::string up, root, gmm = "bic", cosine = "product", quantile = "linear";
+  int gmm_kmax = 6;
+  int min_common_frames = 20;
+  int threads = 0;
+  double min_motion_mm = 20.0;
+  std::uint64_t seed = 1;
+  bool drop_unseen = false;
+  ReadOptions read;
+};
+
+void PrintSummary(const FbmModel& m, const std::vector<std::string>& dropped) {
+  std::printf("%s: %d markers, %d frames at %.4g Hz\n", m.source.file.c_str(), m.source.markers, m.source.frames,
+              m.source.rate_hz);
+  if (!dropped.empty()) std::printf("dropped %zu never-seen markers\n", dropped.size());
+  for (const FbmThreshold* t : {&m.distance_threshold, &m.coherence_threshold}) {
+    std::printf("threshold %-9s T = %.4g (s = %g, mu1 = %.4g, o = %.4g, %zu components by %s over %d pairs)%s%s\n",
+                t->criterion.c_str(), t->value, t->s, t->mu1, t->crossing, t->components.size(), t->selector.c_str(),
+                t->num_values, t->note.empty() ? "" : ": ", t->note.c_str());
+  }
+  std::printf("peak marker P0: %s; %zu groups, root G%d\n\n", m.markers[m.peak_marker].c_str(), m.groups.size(),
+              m.root_group);
+  for (const auto& g : m.groups) {
+    std::string markers;
+    for (std::size_t k = 0; k < g.markers.size(); ++k) markers += (k ? " " : "") + m.markers[g.markers[k]];
+    std::string parent = g.parent < 0 ? "root" : "parent G" + std::to_string(g.parent);
+    if (g.parent >= 0) {
+      int total = 0;
+      for (const auto& [h, c] : g.votes) total += c;
+      parent += " (" + std::to_string(g.votes.at(g.parent)) + "/" + std::to_string(total) + " votes)";
+    }
+    std::printf("G%-3d %-28s %s\n", g.id, parent.c_str(), markers.c_str());
+  }
+  for (const auto& n : m.notes) std::printf("note: %s\n", n.c_str());
+}
+
+}  // namespace
+
+void AddInferCommand(CLI::App& app) {
+  auto a = std::make_shared<InferArgs>();
+  CLI::App* cmd = app.add_subcommand("infer", "infer the FBM (body parts and their tree) of a capture");
+  cmd->add_option("FILE", a->file, "capture (.c3d, .trc, .tsv)")->required();
+  cmd->add_option("-o,--output", a->model_out, "write the model as JSON (without: print a summary)");
+  cmd->add_option("--dot", a->dot_out, "write the tree as Graphviz DOT");
+  cmd->add_option("--matrices", a->matrices_prefix, "write PREFIX_distance_range.csv and PREFIX_coherence_range.csv");
+  cmd->add_option("--s", a->s, "tuning parameter s of eq. (5) for both criteria (default 1)");
+  cmd->add_option("--s-distance", a->s_distance, "s for the distance criterion R^E");
+  cmd->add_option("--s-coherence", a->s_coherence, "s for the coherence criterion R^c");
+  cmd->add_option("--up", a->up, "vertical axis x|y|z (default: y for .trc, z otherwise)");
+  cmd->add_option("--root", a->root, "marker label to use as P0 instead of the peak marker");
+  cmd->add_option("--gmm", a->gmm, "mixture selector: bic or fixed:K")->capture_default_str();
+  cmd->add_option("--gmm-kmax", a->gmm_kmax, "largest number of components for bic")->capture_default_str();
+  cmd->add_option("--cosine", a->cosine, "cosine denominator: product (true cosine) or sum (eq. 2 as printed)")
+      ->capture_default_str();
+  cmd->add_option("--quantile", a->quantile, "percentile definition: linear|lower|higher|nearest|midpoint")
+      ->capture_default_str();
+  cmd->add_option("--min-common-frames", a->min_common_frames, "fewer shared usable frames make a pair unknown")
+      ->capture_default_str();
+  cmd->add_option("--min-motion", a->min_motion_mm, "refuse captures where no marker moves this far (mm); 0: off")
+      ->capture_default_str();
+  cmd->add_option("--seed", a->seed, "seed of the mixture fits")->capture_default_str();
+  cmd->add_option("--threads", a->threads, "threads for the pairwise statistics (0: all)")->capture_default_str();
+  cmd->add_flag("--drop-unseen", a->drop_unseen, "drop markers that are valid in no frame instead of refusing");
+  AddReadOptions(cmd, &a->read);
+  cmd->callback([a] {
+    Capture cap = ReadCapture(a->file, a->read);
+    std::vector<std::string> dropped;
+    if (a->drop_unseen) cap = DropNeverSeenMarkers(cap, &dropped);
+    FbmOptions o;
+    const double s = a->s.value_or(1.0);
+    o.s_distance = a->s_distance.value_or(s);
+    o.s_coherence = a->s_coherence.value_or(s);
+    const std::string up = a->up.empty() ? (cap.source.format == "trc" ? "y" : "z") : a->up;
+    const auto axis = ParseAxis(up);
+    if (!axis) throw Error("--up: expected x, y or z, got '" + up + "'");
+    o.tdcb.up = *axis;
+    if (!a->root.empty()) {
+      o.tdcb.root_marker = cap.FindMarker(a->root);
+      if (o.tdcb.root_marker < 0) throw Error("--root: " + a->file + " has no marker '" + a->root + "'");
+    }
+    if (!ParseMixtureSelector(a->gmm, &o.gmm)) throw Error("--gmm: expected bic or fixed:K, got '" + a->gmm + "'");
+    o.gmm.kmax = a->gmm_kmax;
+    o.gmm.em.seed = a->seed;
+    if (a->cosine == "product") {
+      o.ranges.cosine = CosineDenominator::kProductOfNorms;
+    } else if (a->cosine == "sum") {
+      o.ranges.cosine = CosineDenominator::kSumOfNorms;
+    } else {
+      throw Error("--cosine: expected product or sum, got '" + a->cosine + "'");
+    }
+    const auto q = ParseQuantileMethod(a->quantile);
+    if (!q) throw Error("--quantile: unknown method '" + a->quantile + "'");
+    o.ranges.quantile = *q;
+    o.ranges.min_common_frames = a->min_common_frames;
+    o.ranges.num_threads = a->threads;
+    o.min_motion_mm = a->min_motion_mm;
+    std::string error;
+    if (!o.IsValid(&error)) throw Error(error);
+
+    const FbmResult r = InferFbm(o, cap);
+    if (!a->matrices_prefix.empty()) {
+      WriteFileAtomically(a->matrices_prefix + "_distance_range.csv",
+                          EncodeLabelledMatrixCsv(cap.labels, r.ranges.distance_range));
+      WriteFileAtomically(a->matrices_prefix + "_coherence_range.csv",
+                          EncodeLabelledMatrixCsv(cap.labels, r.ranges.coherence_range));
+    }
+    if (!a->dot_out.empty()) WriteFileAtomically(a->dot_out, ModelToDot(r.model));
+    if (!a->model_out.empty()) {
+      WriteModelJson(r.model, a->model_out);
+      std::printf("wrote %s: %zu groups\n", a->model_out.c_str(), r.model.groups.size());
+    } else {
+      PrintSummary(r.model, dropped);
+    }
+  });
+}
+
+}  // namespace fbm::cli

@@ -1,0 +1,169 @@
+#include "fbm/io/model_io.h"
+
+#include <cmath>
+
+#include "fbm/core/error.h"
+#include "fbm/io/file.h"
+#include "fbm/io/internal/text.h"
+
+namespace fbm {
+namespace {
+
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+double NumberOr(const nlohmann::json& j, double fallback = NAN) { return j.is_number() ? j.get<double>() : fallback; }
+
+nlohmann::json ThresholdToJson(const FbmThreshold& t) {
+  nlohmann::json comps = nlohmann::json::array();
+  for (const auto& c : t.components) comps.push_back({{"weight", c.weight}, {"mean", c.mean}, {"sd", c.sd}});
+  return {{"value", Number(t.value)}, {"s", t.s}, {"mu1", Number(t.mu1)}, {"o", Number(t.crossing)},
+          {"selector", t.selector}, {"num_values", t.num_values}, {"criterion_path", t.criterion_path},
+          {"components", comps}, {"note", t.note}};
+}
+
+FbmThreshold ThresholdFromJson(const nlohmann::json& j, const std::string& criterion) {
+  FbmThreshold t;
+  t.criterion = criterion;
+  t.value = NumberOr(j.at("value"));
+  t.s = j.at("s").get<double>();
+  t.mu1 = NumberOr(j.at("mu1"));
+  t.crossing = NumberOr(j.at("o"));
+  t.selector = j.value("selector", "");
+  t.num_values = j.value("num_values", 0);
+  t.criterion_path = j.value("criterion_path", std::vector<double>{});
+  for (const auto& c : j.at("components")) t.components.push_back({c.at("weight"), c.at("mean"), c.at("sd")});
+  t.note = j.value("note", "");
+  return t;
+}
+
+}  // namespace
+
+nlohmann::json ModelToJson(const FbmModel& m) {
+  const auto& L = m.markers;
+  nlohmann::json order = nlohmann::json::array();
+  for (const auto& e : m.tdcb) order.push_back({{"marker", L[e.marker]}, {"d_td", e.d_td}, {"d_cb", e.d_cb}, {"bucket", e.bucket}});
+  nlohmann::json groups = nlohmann::json::array();
+  for (const auto& g : m.groups) {
+    nlohmann::json markers = nlohmann::json::array(), votes = nlohmann::json::object();
+    for (int k : g.markers) markers.push_back(L[k]);
+    for (const auto& [h, n] : g.votes) votes[std::to_string(h)] = n;
+    groups.push_back({{"id", g.id}, {"markers", markers}, {"initial", L[g.initial]},
+                      {"parent", g.parent < 0 ? nlohmann::json(nullptr) : nlohmann::json(g.parent)}, {"votes", votes}});
+  }
+  nlohmann::json unknown = nlohmann::json::array();
+  for (const auto& [a, b] : m.unknown_pairs) unknown.push_back({L[a], L[b]});
+  return {{"schema", "fbm-model"},
+          {"schema_version", m.schema_version},
+          {"fbm_version", m.fbm_version},
+          {"source", {{"file", m.source.file}, {"format", m.source.format}, {"frames", m.source.frames},
+                      {"markers", m.source.markers}, {"rate_hz", m.source.rate_hz}}},
+          {"markers", L},
+          {"tdcb", {{"up", m.up_axis}, {"static_frame", m.static_frame}, {"peak_marker", L[m.peak_marker]}, {"order", order}}},
+          {"groups", groups},
+          {"root_group", m.root_group},
+          {"thresholds", {{"distance", ThresholdToJson(m.distance_threshold)},
+                          {"coherence", ThresholdToJson(m.coherence_threshold)}}},
+          {"unknown_pairs", unknown},
+          {"notes", m.notes},
+          {"options", m.options}};
+}
+
+FbmModel ModelFromJson(const nlohmann::json& j, const std::string& name) {
+  try {
+    if (j.value("schema", "") != "fbm-model") throw Error(name + ": not an fbm model (no \"schema\": \"fbm-model\")");
+    FbmModel m;
+    m.schema_version = j.at("schema_version").get<int>();
+    if (m.schema_version != kFbmModelSchemaVersion) {
+      throw Error(name + ": fbm model schema version " + std::to_string(m.schema_version) + " is not supported (expected " +
+                  std::to_string(kFbmModelSchemaVersion) + ")");
+    }
+    m.fbm_version = j.value("fbm_version", "");
+    const auto& s = j.at("source");
+    m.source = {s.value("file", ""), s.value("format", ""), s.value("frames", 0), s.value("markers", 0), s.value("rate_hz", 0.0)};
+    m.markers = j.at("markers").get<std::vector<std::string>>();
+    auto index = [&](const std::string& label) {
+      for (std::size_t i = 0; i < m.markers.size(); ++i) {
+        if (m.markers[i] == label) return static_cast<int>(i);
+      }
+      throw Error(name + ": model refers to an unknown marker '" + label + "'");
+    };
+    const auto& t = j.at("tdcb");
+    m.up_axis = t.value("up", "z");
+    m.static_frame = t.value("static_frame", 0);
+    m.peak_marker = index(t.at("peak_marker"));
+    for (const auto& e : t.at("order")) m.tdcb.push_back({index(e.at("marker")), e.at("d_td"), e.at("d_cb"), e.at("bucket")});
+    for (const auto& g : j.at("groups")) {
+      FbmGroup group;
+      group.id = g.at("id");
+      for (const auto& l : g.at("markers")) group.markers.push_back(index(l));
+      group.initial = index(g.at("initial"));
+      group.parent = g.at("parent").is_null() ? -1 : g.at("parent").get<int>();
+      for (const auto& [k, v] : g.at("votes").items()) group.votes[std::stoi(k)] = v.get<int>();
+      m.groups.push_back(std::move(group));
+    }
+    m.root_group = j.at("root_group");
+    m.distance_threshold = ThresholdFromJson(j.at("thresholds").at("distance"), "distance");
+    m.coherence_threshold = ThresholdFromJson(j.at("thresholds").at("coherence"), "coherence");
+    for (const auto& p : j.value("unknown_pairs", nlohmann::json::array())) m.unknown_pairs.emplace_back(index(p[0]), index(p[1]));
+    m.notes = j.value("notes", std::vector<std::string>{});
+    m.options = j.value("options", nlohmann::json::object());
+    return m;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(name + ": malformed fbm model: " + e.what());
+  }
+}
+
+void WriteModelJson(const FbmModel& model, const std::string& path) {
+  WriteFileAtomically(path, ModelToJson(model).dump(2) + "\n");
+}
+
+FbmModel ReadModelJson(const std::string& path) {
+  const MappedFile file(path);
+  nlohmann::json j = nlohmann::json::parse(file.text(), nullptr, false);
+  if (j.is_discarded()) throw Error(path + ": not valid JSON");
+  return ModelFromJson(j, path);
+}
+
+std::string ModelToDot(const FbmModel& m) {
+  auto quote = [](const std::string& s) {
+    std::string q;
+    for (char c : s) {
+      if (c == '"' || c == '\\') q += '\\';
+      q += c;
+    }
+    return q;
+  };
+  std::string out = "digraph fbm {\n  node [shape=box, fontname=\"Helvetica\"];\n";
+  for (const auto& g : m.groups) {
+    std::string label = "G" + std::to_string(g.id) + (g.id == m.root_group ? " (root)" : "") + "\\n";
+    for (std::size_t k = 0; k < g.markers.size(); ++k) label += (k ? ", " : "") + quote(m.markers[g.markers[k]]);
+    out += "  g" + std::to_string(g.id) + " [label=\"" + label + "\"];\n";
+  }
+  for (const auto& g : m.groups) {
+    if (g.parent < 0) continue;
+    const auto it = g.votes.find(g.parent);
+    const int n = it == g.votes.end() ? 0 : it->second;
+    int total = 0;
+    for (const auto& [h, c] : g.votes) total += c;
+    out += "  g" + std::to_string(g.parent) + " -> g" + std::to_string(g.id) + " [label=\"" + std::to_string(n) + "/" +
+           std::to_string(total) + "\"];\n";
+  }
+  out += "}\n";
+  return out;
+}
+
+std::string EncodeLabelledMatrixCsv(const std::vector<std::string>& labels, const Eigen::MatrixXd& x) {
+  std::string out;
+  for (const auto& l : labels) out += "," + l;
+  out += '\n';
+  for (int r = 0; r < x.rows(); ++r) {
+    out += labels[r];
+    for (int c = 0; c < x.cols(); ++c) {
+      out += ',';
+      if (std::isfinite(x(r, c))) internal::AppendNumber(&out, x(r, c));
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace fbm

@@ -1,0 +1,192 @@
+#include "fbm/structure/pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fbm/core/error.h"
+#include "fbm/gmm/threshold.h"
+#include "fbm/stats/quantile.h"
+#include "fbm/structure/parent_votes.h"
+#include "fbm/structure/sibling_clusters.h"
+
+namespace fbm {
+namespace {
+
+// The norm of a marker's per-axis 1-99 percentile ranges: how far it moves, robust to spikes.
+double MotionExtent(const Trajectories& t, int m) {
+  std::vector<double> v;
+  double sq = 0;
+  for (int c = 0; c < 3; ++c) {
+    v.clear();
+    const float* p = t.MarkerData(m);
+    const std::uint8_t* valid = t.MarkerValidity(m);
+    for (int f = 0; f < t.NumFrames(); ++f) {
+      if (valid[f]) v.push_back(p[3 * f + c]);
+    }
+    if (v.empty()) return 0.0;
+    const double r = InterPercentileRange(v, 1.0, 99.0);
+    sq += r * r;
+  }
+  return std::sqrt(sq);
+}
+
+FbmThreshold MakeThreshold(const char* criterion, const MixtureFitOptions& gmm, const Eigen::MatrixXd& range, double s) {
+  std::vector<double> values;
+  for (int a = 0; a < range.rows(); ++a) {
+    for (int b = a + 1; b < range.cols(); ++b) {
+      if (!std::isnan(range(a, b))) values.push_back(range(a, b));
+    }
+  }
+  const MixtureFit fit = FitMixture(gmm, values);
+  const ThresholdResult t = ComputeThreshold(fit.mixture, s);
+  FbmThreshold out;
+  out.criterion = criterion;
+  out.value = t.value;
+  out.s = s;
+  out.mu1 = t.mu1;
+  out.crossing = t.crossing;
+  out.components = fit.mixture.components;
+  out.selector = gmm.SelectorName();
+  out.criterion_path = fit.criterion;
+  out.num_values = fit.num_values;
+  out.note = t.note;
+  if (!fit.message.empty()) out.note += (out.note.empty() ? "" : "; ") + fit.message;
+  return out;
+}
+
+}  // namespace
+
+bool FbmOptions::IsValid(std::string* error) const {
+  if (!ranges.IsValid(error) || !gmm.IsValid(error) || !tdcb.IsValid(error)) return false;
+  if (!std::isfinite(s_distance) || !std::isfinite(s_coherence)) {
+    *error = "s must be finite";
+    return false;
+  }
+  if (!(min_motion_mm >= 0)) {
+    *error = "min_motion_mm must be >= 0";
+    return false;
+  }
+  return true;
+}
+
+nlohmann::json FbmOptions::ToJson() const {
+  return {
+      {"distance_percentiles", {ranges.distance_low_percent, ranges.distance_high_percent}},
+      {"coherence_percentiles", {ranges.coherence_low_percent, ranges.coherence_high_percent}},
+      {"cosine", ranges.cosine == CosineDenominator::kProductOfNorms ? "product" : "sum"},
+      {"quantile_method", std::string(QuantileMethodName(ranges.quantile))},
+      {"min_common_frames", ranges.min_common_frames},
+      {"gmm", gmm.SelectorName()},
+      {"gmm_kmax", gmm.kmax},
+      {"gmm_transform", "identity"},
+      {"em", {{"starts", gmm.em.num_starts}, {"max_iterations", gmm.em.max_iterations},
+              {"tolerance", gmm.em.tolerance}, {"min_sd_fraction", gmm.em.min_sd_fraction},
+              {"min_sd_absolute", gmm.em.min_sd_absolute}, {"seed", gmm.em.seed}}},
+      {"s_distance", s_distance},
+      {"s_coherence", s_coherence},
+      {"up", std::string(AxisName(tdcb.up))},
+      {"root_marker", tdcb.root_marker},
+      {"tdcb_buckets", tdcb.num_buckets},
+      {"min_motion_mm", min_motion_mm},
+  };
+}
+
+Capture DropNeverSeenMarkers(const Capture& cap, std::vector<std::string>* dropped) {
+  std::vector<int> keep;
+  for (int m = 0; m < cap.NumMarkers(); ++m) {
+    if (cap.points.NumValid(m) > 0) {
+      keep.push_back(m);
+    } else {
+      dropped->push_back(cap.labels[m]);
+    }
+  }
+  Capture out = cap;
+  out.points = cap.points.SelectMarkers(keep);
+  out.labels.clear();
+  out.descriptions.clear();
+  out.residual_steps.clear();
+  out.camera_masks.clear();
+  const std::size_t nf = static_cast<std::size_t>(cap.NumFrames());
+  for (int m : keep) {
+    out.labels.push_back(cap.labels[m]);
+    if (m < static_cast<int>(cap.descriptions.size())) out.descriptions.push_back(cap.descriptions[m]);
+    if (cap.HasQuality()) {
+      out.residual_steps.insert(out.residual_steps.end(), cap.residual_steps.begin() + static_cast<long>(m * nf),
+                                cap.residual_steps.begin() + static_cast<long>((m + 1) * nf));
+      out.camera_masks.insert(out.camera_masks.end(), cap.camera_masks.begin() + static_cast<long>(m * nf),
+                              cap.camera_masks.begin() + static_cast<long>((m + 1) * nf));
+    }
+  }
+  if (out.descriptions.size() != keep.size()) out.descriptions.clear();
+  return out;
+}
+
+FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
+  const std::string& name = cap.source.path.empty() ? std::string("capture") : cap.source.path;
+  std::string error;
+  if (!options.IsValid(&error)) throw Error(error);
+  const Trajectories& t = cap.points;
+  const int M = t.NumMarkers();
+  if (M < 2) throw Error(name + ": FBM needs at least 2 markers, the capture has " + std::to_string(M));
+  if (t.NumFrames() < options.ranges.min_common_frames + 1) {
+    throw Error(name + ": too few frames (" + std::to_string(t.NumFrames()) + "); FBM needs at least " +
+                std::to_string(options.ranges.min_common_frames + 1));
+  }
+  std::vector<std::string> unseen;
+  for (int m = 0; m < M; ++m) {
+    if (t.NumValid(m) == 0) unseen.push_back(cap.labels[m]);
+  }
+  if (!unseen.empty()) {
+    throw Error(name + ": marker '" + unseen[0] + "' is never seen" +
+                (unseen.size() > 1 ? " (and " + std::to_string(unseen.size() - 1) + " more)" : "") +
+                "; drop never-seen markers with --drop-unseen");
+  }
+  if (options.tdcb.root_marker >= M) throw Error(name + ": root marker index out of range");
+  if (options.min_motion_mm > 0) {
+    double most = 0;
+    for (int m = 0; m < M; ++m) most = std::max(most, MotionExtent(t, m));
+    if (most < options.min_motion_mm) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "static capture: no marker moves more than %.1f mm (the minimum is %.1f mm)", most,
+                    options.min_motion_mm);
+      throw Error(name + ": " + buf);
+    }
+  }
+
+  FbmResult r;
+  r.ranges = ComputePairwiseRanges(options.ranges, t);
+  r.tdcb = ComputeTdcbOrder(options.tdcb, t);
+  FbmModel& model = r.model;
+  model.fbm_version = FBM_VERSION;
+  model.source = {cap.source.path, cap.source.format, t.NumFrames(), M, cap.rate_hz};
+  model.markers = cap.labels;
+  for (int m : r.tdcb.order) model.tdcb.push_back({m, r.tdcb.d_td[m], r.tdcb.d_cb[m], r.tdcb.bucket[m]});
+  model.peak_marker = r.tdcb.peak_marker;
+  model.static_frame = r.tdcb.static_frame;
+  model.up_axis = std::string(AxisName(options.tdcb.up));
+  if (!r.tdcb.note.empty()) model.notes.push_back(r.tdcb.note);
+  model.distance_threshold = MakeThreshold("distance", options.gmm, r.ranges.distance_range, options.s_distance);
+  model.coherence_threshold = MakeThreshold("coherence", options.gmm, r.ranges.coherence_range, options.s_coherence);
+  model.unknown_pairs = r.ranges.unknown_pairs;
+  if (!model.unknown_pairs.empty()) {
+    model.notes.push_back(std::to_string(model.unknown_pairs.size()) + " marker pairs share fewer than " +
+                          std::to_string(options.ranges.min_common_frames) + " usable frames and have no statistics");
+  }
+
+  const auto groups = ComputeSiblingClusters(r.tdcb.order, r.ranges.distance_range, r.ranges.coherence_range,
+                                             model.distance_threshold.value, model.coherence_threshold.value);
+  int root = 0;
+  for (int g = 0; g < static_cast<int>(groups.size()); ++g) {
+    if (std::find(groups[g].begin(), groups[g].end(), r.tdcb.peak_marker) != groups[g].end()) root = g;
+  }
+  const ParentVotesResult votes = ComputeParentVotes(groups, r.ranges.distance_range, root);
+  for (int g = 0; g < static_cast<int>(groups.size()); ++g) {
+    model.groups.push_back({g, groups[g], groups[g].front(), votes.parent[g], votes.votes[g]});
+  }
+  model.root_group = root;
+  model.notes.insert(model.notes.end(), votes.notes.begin(), votes.notes.end());
+  model.options = options.ToJson();
+  return r;
+}
+
+}  // namespace fbm

@@ -1,0 +1,48 @@
+#pragma once
+// FBM inference end to end, as the seed paper describes it: pairwise ranges (eqs. 1-3),
+// thresholds from Gaussian mixtures (eq. 5), the TDCB order (eq. 4), sibling clustering and
+// parent voting. Every choice the paper leaves open is an option here, with its default stated
+// where the option is declared.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "fbm/core/capture.h"
+#include "fbm/core/fbm_model.h"
+#include "fbm/gmm/mixture_fit.h"
+#include "fbm/stats/pairwise_ranges.h"
+#include "fbm/structure/tdcb.h"
+
+namespace fbm {
+
+struct FbmOptions {
+  PairwiseRangeOptions ranges;
+  // The mixtures of both criteria; fitted to the raw values of the known pairs, as the paper.
+  MixtureFitOptions gmm;
+  // The tuning parameter s of eq. (5), per criterion; the paper's default 1.
+  double s_distance = 1.0;
+  double s_coherence = 1.0;
+  TdcbOptions tdcb;
+  // A capture in which no marker moves more than this (the norm of its per-axis 1-99 percentile
+  // ranges) is refused as static: FBM needs motion. 20 mm; 0 disables the check.
+  double min_motion_mm = 20.0;
+
+  bool IsValid(std::string* error) const;
+  nlohmann::json ToJson() const;
+};
+
+struct FbmResult {
+  FbmModel model;
+  PairwiseRanges ranges;
+  TdcbResult tdcb;
+};
+
+// Throws fbm::Error naming the capture's file for input FBM cannot use: fewer than 2 markers,
+// too few frames, a marker never seen, a static capture.
+FbmResult InferFbm(const FbmOptions& options, const Capture& capture);
+
+// The capture without markers that are valid in no frame; their labels go to *dropped.
+Capture DropNeverSeenMarkers(const Capture& capture, std::vector<std::string>* dropped);
+
+}  // namespace fbm
