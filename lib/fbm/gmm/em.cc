@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+
+#include <Eigen/Core>
 #include <numeric>
 #include <random>
 
@@ -22,33 +25,34 @@ Moments ComputeMoments(std::span<const double> x) {
   return {mean, std::sqrt(ss / n)};
 }
 
-// One EM run from initial means; returns the final mixture and log-likelihood.
-EmResult RunEm(const EmOptions& o, std::span<const double> x, std::vector<double> means, double data_sd, double sd_floor) {
+// One EM run from initial means; returns the final mixture and log-likelihood. Vectorised with
+// Eigen arrays: responsibilities are an n x k column-major array.
+EmResult RunEm(const EmOptions& o, std::span<const double> data, std::vector<double> means, double data_sd,
+               double sd_floor) {
   const int k = static_cast<int>(means.size());
-  const std::size_t n = x.size();
-  GaussianMixture g;
-  for (double m : means) g.components.push_back({1.0 / k, m, std::max(data_sd / k, sd_floor)});
-  std::vector<double> resp(n * static_cast<std::size_t>(k));
+  const auto n = static_cast<Eigen::Index>(data.size());
+  const Eigen::Map<const Eigen::ArrayXd> x(data.data(), n);
+  Eigen::ArrayXd mean = Eigen::Map<const Eigen::ArrayXd>(means.data(), k);
+  Eigen::ArrayXd sd = Eigen::ArrayXd::Constant(k, std::max(data_sd / k, sd_floor));
+  Eigen::ArrayXd weight = Eigen::ArrayXd::Constant(k, 1.0 / k);
+  Eigen::ArrayXXd resp(n, k);
+  Eigen::ArrayXd top(n);
   double previous = -INFINITY;
   EmResult r;
   for (int it = 1; it <= o.max_iterations; ++it) {
-    // E step in the log domain.
-    double ll = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      double* ri = &resp[i * k];
-      double top = -INFINITY;
-      for (int j = 0; j < k; ++j) {
-        const GaussianComponent& c = g.components[j];
-        ri[j] = std::log(c.weight) + LogNormalDensity(x[i], c.mean, c.sd);
-        top = std::max(top, ri[j]);
-      }
-      double s = 0;
-      for (int j = 0; j < k; ++j) s += (ri[j] = std::exp(ri[j] - top));
-      for (int j = 0; j < k; ++j) ri[j] /= s;
-      ll += top + std::log(s);
+    // E step in the log domain: log(w_j N(x; m_j, s_j)) = offset_j - (x - m_j)^2 / (2 s_j^2).
+    for (int j = 0; j < k; ++j) {
+      const double offset = std::log(weight[j]) - std::log(sd[j]) - 0.5 * std::log(2.0 * std::numbers::pi);
+      resp.col(j) = offset - (x - mean[j]).square() * (0.5 / (sd[j] * sd[j]));
     }
+    top = resp.rowwise().maxCoeff();
+    resp.colwise() -= top;
+    resp = resp.exp();
+    const Eigen::ArrayXd total = resp.rowwise().sum();
+    const double ll = (top + total.log()).sum();
+    resp.colwise() /= total;
     r.iterations = it;
-    if (std::abs(ll - previous) <= o.tolerance * std::abs(ll)) {
+    if (std::abs(ll - previous) <= o.tolerance * static_cast<double>(n)) {
       r.converged = true;
       previous = ll;
       break;
@@ -56,29 +60,25 @@ EmResult RunEm(const EmOptions& o, std::span<const double> x, std::vector<double
     previous = ll;
     // M step.
     for (int j = 0; j < k; ++j) {
-      double nk = 0, sx = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        nk += resp[i * k + j];
-        sx += resp[i * k + j] * x[i];
-      }
-      GaussianComponent& c = g.components[j];
+      const double nk = resp.col(j).sum();
       if (nk < 1e-12) {  // an empty component keeps its place with a negligible weight
-        c.weight = 1e-300;
+        weight[j] = 1e-300;
         continue;
       }
-      c.mean = sx / nk;
-      double ss = 0;
-      for (std::size_t i = 0; i < n; ++i) ss += resp[i * k + j] * (x[i] - c.mean) * (x[i] - c.mean);
-      c.sd = std::max(std::sqrt(ss / nk), sd_floor);
-      c.weight = nk / static_cast<double>(n);
+      mean[j] = (resp.col(j) * x).sum() / nk;
+      sd[j] = std::max(std::sqrt((resp.col(j) * (x - mean[j]).square()).sum() / nk), sd_floor);
+      weight[j] = nk / static_cast<double>(n);
     }
   }
   r.log_likelihood = previous;
-  // A component that lost all support carries no information: drop it.
-  std::erase_if(g.components, [](const GaussianComponent& c) { return c.weight < 1e-12; });
-  double total = 0;
-  for (const auto& c : g.components) total += c.weight;
-  for (auto& c : g.components) c.weight /= total;
+  GaussianMixture g;
+  for (int j = 0; j < k; ++j) {
+    // A component that lost all support carries no information: drop it.
+    if (weight[j] >= 1e-12) g.components.push_back({weight[j], mean[j], sd[j]});
+  }
+  double sum = 0;
+  for (const auto& c : g.components) sum += c.weight;
+  for (auto& c : g.components) c.weight /= sum;
   g.SortByMean();
   r.mixture = std::move(g);
   return r;

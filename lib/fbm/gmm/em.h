@@ -12,11 +12,14 @@
 namespace fbm {
 
 struct EmOptions {
-  // Independent starts; >= 1. Five keep the chance of a poor local optimum small for K <= 10.
-  int num_starts = 5;
-  int max_iterations = 1000;
-  // Stop when the log-likelihood improves by less than this, relative to |log-likelihood|.
-  double tolerance = 1e-9;
+  // Independent starts; >= 1. The deterministic quantile start plus two k-means++ starts; more
+  // cost time linearly and changed no selected mixture in the tests.
+  int num_starts = 3;
+  int max_iterations = 500;
+  // Stop when the mean log-likelihood per value changes by less than this (nats); scikit-learn
+  // uses 1e-3 on the same scale, 1e-6 leaves the means converged to well below their
+  // sampling error.
+  double tolerance = 1e-6;
   // Variance floor: a component's sd never drops below
   // max(min_sd_absolute, min_sd_fraction x sd of the data). Without it a component collapses
   // onto one repeated value and the likelihood diverges (duplicated or quantised data).

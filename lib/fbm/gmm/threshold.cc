@@ -16,8 +16,8 @@ double WeightedDensityCrossing(const GaussianComponent& g1, const GaussianCompon
   const double b = g1.mean / v1 - g2.mean / v2;
   const double c = 0.5 * g2.mean * g2.mean / v2 - 0.5 * g1.mean * g1.mean / v1 +
                    std::log(g1.weight / g1.sd) - std::log(g2.weight / g2.sd);
-  // f(x) > 0 where g1's weighted density is the larger.
-  auto f = [&](double x) { return -(a * x * x + b * x + c); };
+  // f(x) = log(w1 N1(x)) - log(w2 N2(x)): positive where g1's weighted density is the larger.
+  auto f = [&](double x) { return a * x * x + b * x + c; };
   std::vector<double> roots;
   const double scale = std::abs(b) + std::abs(a) * (std::abs(g1.mean) + std::abs(g2.mean));
   if (std::abs(a) <= 1e-12 * scale) {

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <utility>
+#include <vector>
 
 #include "fbm/core/error.h"
 
@@ -51,6 +54,66 @@ double PercentileFrom(std::span<double> v, std::size_t from, double p, QuantileM
   FBM_CHECK(false);
 }
 
+// The order statistics x_k and x_{k+1} (0-based) the percentile p needs under `method`.
+std::pair<std::size_t, std::size_t> NeededRanks(std::size_t n, double p, QuantileMethod method) {
+  const double h = (static_cast<double>(n) - 1.0) * p / 100.0;
+  if (method == QuantileMethod::kNearest) {
+    const auto k = static_cast<std::size_t>(std::nearbyint(h));
+    return {k, k};
+  }
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  return {lo, std::min(lo + 1, n - 1)};
+}
+
+double Combine(double a, double b, double h, QuantileMethod method) {
+  const double frac = h - std::floor(h);
+  switch (method) {
+    case QuantileMethod::kLower: return a;
+    case QuantileMethod::kHigher: return frac > 0 ? b : a;
+    case QuantileMethod::kNearest: return a;
+    case QuantileMethod::kMidpoint: return frac > 0 ? 0.5 * (a + b) : a;
+    case QuantileMethod::kLinear: return frac > 0 ? a + frac * (b - a) : a;
+  }
+  FBM_CHECK(false);
+}
+
+// Both tails in one pass: the `small` smallest values in a max-heap and the `large` largest in
+// a min-heap; most values are rejected by one comparison with each heap's top. Exact.
+bool TailRanges(std::span<const double> v, double low, double high, QuantileMethod method, double* result) {
+  const std::size_t n = v.size();
+  const auto [lo_a, lo_b] = NeededRanks(n, low, method);
+  const auto [hi_a, hi_b] = NeededRanks(n, high, method);
+  const std::size_t small = lo_b + 1, large = n - hi_a;  // ranks 0..lo_b and hi_a..n-1
+  if (small + large > n / 4 || small == 0 || large == 0) return false;
+  thread_local std::vector<double> lo_heap, hi_heap;
+  lo_heap.assign(v.begin(), v.begin() + static_cast<long>(small));
+  std::make_heap(lo_heap.begin(), lo_heap.end());  // max-heap
+  hi_heap.assign(v.begin(), v.begin() + static_cast<long>(large));
+  std::make_heap(hi_heap.begin(), hi_heap.end(), std::greater<>());  // min-heap
+  for (std::size_t i = small; i < n; ++i) {
+    if (v[i] < lo_heap.front()) {
+      std::pop_heap(lo_heap.begin(), lo_heap.end());
+      lo_heap.back() = v[i];
+      std::push_heap(lo_heap.begin(), lo_heap.end());
+    }
+  }
+  for (std::size_t i = large; i < n; ++i) {
+    if (v[i] > hi_heap.front()) {
+      std::pop_heap(hi_heap.begin(), hi_heap.end(), std::greater<>());
+      hi_heap.back() = v[i];
+      std::push_heap(hi_heap.begin(), hi_heap.end(), std::greater<>());
+    }
+  }
+  std::sort(lo_heap.begin(), lo_heap.end());  // ranks 0..lo_b
+  std::sort(hi_heap.begin(), hi_heap.end());  // ranks hi_a..n-1
+  const double h_lo = (static_cast<double>(n) - 1.0) * low / 100.0;
+  const double h_hi = (static_cast<double>(n) - 1.0) * high / 100.0;
+  const double q_lo = Combine(lo_heap[lo_a], lo_heap[lo_b], h_lo, method);
+  const double q_hi = Combine(hi_heap[0], hi_heap[hi_b - hi_a], h_hi, method);
+  *result = q_hi - q_lo;
+  return true;
+}
+
 }  // namespace
 
 std::string_view QuantileMethodName(QuantileMethod m) {
@@ -82,6 +145,9 @@ double Percentile(std::span<double> values, double p, QuantileMethod method) {
 double InterPercentileRange(std::span<double> values, double low, double high, QuantileMethod method) {
   FBM_CHECK(!values.empty());
   FBM_CHECK(low >= 0.0 && low <= high && high <= 100.0);
+  // Outer percentiles of long series (the paper's 0.5/99.5 and 1/99) touch few order
+  // statistics: select both tails in one pass instead of two partitions.
+  if (double r; TailRanges(values, low, high, method, &r)) return r;
   std::size_t lo_index;
   const double q_low = PercentileFrom(values, 0, low, method, &lo_index);
   // Everything at or after lo_index is >= q_low's order statistic: select high within it.

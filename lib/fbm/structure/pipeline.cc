@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <thread>
 
 #include "fbm/core/error.h"
 #include "fbm/gmm/threshold.h"
@@ -165,8 +167,18 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
   model.static_frame = r.tdcb.static_frame;
   model.up_axis = std::string(AxisName(options.tdcb.up));
   if (!r.tdcb.note.empty()) model.notes.push_back(r.tdcb.note);
+  // The two mixtures are independent: fit them side by side.
+  std::exception_ptr failure;
+  std::thread coherence_fit([&] {
+    try {
+      model.coherence_threshold = MakeThreshold("coherence", options.gmm, r.ranges.coherence_range, options.s_coherence);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
   model.distance_threshold = MakeThreshold("distance", options.gmm, r.ranges.distance_range, options.s_distance);
-  model.coherence_threshold = MakeThreshold("coherence", options.gmm, r.ranges.coherence_range, options.s_coherence);
+  coherence_fit.join();
+  if (failure) std::rethrow_exception(failure);
   model.unknown_pairs = r.ranges.unknown_pairs;
   if (!model.unknown_pairs.empty()) {
     model.notes.push_back(std::to_string(model.unknown_pairs.size()) + " marker pairs share fewer than " +

@@ -1,0 +1,74 @@
+#include "fbm/io/model_io.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "fbm/core/error.h"
+#include "fbm/io/internal/text.h"
+
+namespace fbm {
+namespace {
+
+FbmModel HandModel() {
+  FbmModel m;
+  m.fbm_version = "test";
+  m.source = {"a.c3d", "c3d", 100, 3, 50.0};
+  m.markers = {"A", "B", "C"};
+  m.tdcb = {{0, 0.0, 1.0, 0}, {1, 5.0, 2.0, 3}, {2, 9.0, 0.5, 9}};
+  m.peak_marker = 0;
+  m.up_axis = "z";
+  m.groups = {{0, {0, 1}, 0, -1, {}}, {1, {2}, 2, 0, {{0, 1}}}};
+  m.root_group = 0;
+  m.distance_threshold = {"distance", 7.5, 1.0, 4.0, 7.5, {{0.5, 4, 1}, {0.5, 11, 1}}, "bic", {10, 5}, 3, ""};
+  m.coherence_threshold = {"coherence", NAN, 1.0, NAN, NAN, {}, "bic", {}, 0, "no values"};
+  m.unknown_pairs = {{1, 2}};
+  m.options = {{"s_distance", 1.0}};
+  return m;
+}
+
+TEST(ModelIo, JsonRoundTrip) {
+  const FbmModel m = HandModel();
+  const nlohmann::json j = ModelToJson(m);
+  EXPECT_EQ(j["schema_version"], kFbmModelSchemaVersion);
+  EXPECT_EQ(j["groups"][1]["parent"], 0);
+  EXPECT_TRUE(j["groups"][0]["parent"].is_null());
+  EXPECT_EQ(j["groups"][0]["markers"][1], "B");
+  EXPECT_TRUE(j["thresholds"]["coherence"]["value"].is_null());  // NaN as null
+  const FbmModel back = ModelFromJson(nlohmann::json::parse(j.dump()), "m.json");
+  EXPECT_EQ(back.markers, m.markers);
+  EXPECT_EQ(back.groups[1].votes.at(0), 1);
+  EXPECT_EQ(back.groups[1].parent, 0);
+  EXPECT_EQ(back.groups[0].parent, -1);
+  EXPECT_EQ(back.tdcb[1].d_td, 5.0);
+  EXPECT_EQ(back.distance_threshold.components[1].mean, 11);
+  EXPECT_TRUE(std::isnan(back.coherence_threshold.value));
+  EXPECT_EQ(back.unknown_pairs, m.unknown_pairs);
+  EXPECT_EQ(back.GroupOf(2), 1);
+}
+
+TEST(ModelIo, RefusesOtherSchemas) {
+  nlohmann::json j = ModelToJson(HandModel());
+  j["schema_version"] = 99;
+  EXPECT_THROW(ModelFromJson(j, "m.json"), Error);
+  EXPECT_THROW(ModelFromJson(nlohmann::json{{"a", 1}}, "m.json"), Error);
+  j = ModelToJson(HandModel());
+  j["groups"][0]["markers"][0] = "NOPE";
+  EXPECT_THROW(ModelFromJson(j, "m.json"), Error);
+}
+
+TEST(ModelIo, DotHasOneNodePerGroupAndVotedEdges) {
+  const std::string dot = ModelToDot(HandModel());
+  EXPECT_NE(dot.find("g0 [label=\"G0 (root)\\nA, B\"]"), std::string::npos) << dot;
+  EXPECT_NE(dot.find("g0 -> g1 [label=\"1/1\"]"), std::string::npos) << dot;
+}
+
+TEST(ModelIo, MatrixCsvLeavesUnknownEmpty) {
+  Eigen::MatrixXd x(2, 2);
+  x << 0, NAN, NAN, 0;
+  const std::string csv = EncodeLabelledMatrixCsv({"A", "B"}, x);
+  EXPECT_EQ(csv, ",A,B\nA,0,\nB,,0\n");
+}
+
+}  // namespace
+}  // namespace fbm

@@ -1,0 +1,141 @@
+#include "fbm/stats/pairwise_ranges.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "fbm/core/error.h"
+#include "fbm/synth/rigid_chain.h"
+#include "tests/support/test_data.h"
+
+namespace fbm {
+namespace {
+
+double SortedPercentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  const double h = (static_cast<double>(v.size()) - 1) * p / 100.0;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (h - std::floor(h)) * (v[hi] - v[lo]);
+}
+
+// Eqs. (1)-(3) written out directly, one pair at a time, with Eigen vectors and a full sort.
+void BruteForce(const Trajectories& t, int a, int b, bool sum_denominator, double* re, double* rc) {
+  std::vector<double> de, dc;
+  for (int f = 0; f < t.NumFrames(); ++f) {
+    if (!t.IsValid(a, f) || !t.IsValid(b, f)) continue;
+    de.push_back((t.Position(a, f) - t.Position(b, f)).norm());
+    if (f == 0 || !t.IsValid(a, f - 1) || !t.IsValid(b, f - 1)) continue;
+    const Eigen::Vector3d ga = t.Position(a, f) - t.Position(a, f - 1), gb = t.Position(b, f) - t.Position(b, f - 1);
+    if (ga.norm() == 0 || gb.norm() == 0) continue;
+    const double cosine = ga.dot(gb) / (sum_denominator ? ga.norm() + gb.norm() : ga.norm() * gb.norm());
+    dc.push_back(0.5 * (ga.norm() + gb.norm()) * (1 - cosine));
+  }
+  *re = SortedPercentile(de, 99.5) - SortedPercentile(de, 0.5);
+  *rc = SortedPercentile(dc, 99) - SortedPercentile(dc, 1);
+}
+
+TEST(PairwiseRanges, AgreesWithBruteForceWithGaps) {
+  const Capture cap = testing::MakeRandomCapture({.num_markers = 7, .num_frames = 400, .gap_fraction = 0.15, .seed = 12});
+  for (auto cosine : {CosineDenominator::kProductOfNorms, CosineDenominator::kSumOfNorms}) {
+    PairwiseRangeOptions o;
+    o.cosine = cosine;
+    const PairwiseRanges r = ComputePairwiseRanges(o, cap.points);
+    for (int a = 0; a < 7; ++a) {
+      EXPECT_EQ(r.distance_range(a, a), 0.0);
+      for (int b = a + 1; b < 7; ++b) {
+        double re, rc;
+        BruteForce(cap.points, a, b, cosine == CosineDenominator::kSumOfNorms, &re, &rc);
+        EXPECT_NEAR(r.distance_range(a, b), re, 1e-9 * (1 + re));
+        EXPECT_NEAR(r.coherence_range(a, b), rc, 1e-9 * (1 + rc));
+        EXPECT_EQ(r.distance_range(b, a), r.distance_range(a, b));
+      }
+    }
+  }
+}
+
+TEST(PairwiseRanges, ThreadCountDoesNotChangeTheResult) {
+  const Capture cap = testing::MakeRandomCapture({.num_markers = 20, .num_frames = 300, .seed = 13});
+  PairwiseRangeOptions one, two;
+  one.num_threads = 1;
+  two.num_threads = 2;
+  const PairwiseRanges a = ComputePairwiseRanges(one, cap.points), b = ComputePairwiseRanges(two, cap.points);
+  EXPECT_EQ(a.distance_range, b.distance_range);
+  EXPECT_EQ(a.coherence_range, b.coherence_range);
+}
+
+TEST(PairwiseRanges, RigidPairWithNoiseIsTheNoiseFloor) {
+  // Two markers of one segment with isotropic noise sigma each: D = |d + e|, e ~ N(0, 2 sigma^2 I);
+  // for |d| >> sigma, D ~ |d| + N(0, 2 sigma^2), so R^E = (z_0.995 - z_0.005) sqrt(2) sigma.
+  constexpr double kSigma = 0.5;
+  const double expected = 2 * 2.5758293035489 * std::sqrt(2.0) * kSigma;
+  synth::RigidChainTruth truth;
+  const Capture c = synth::GenerateRigidChain({.num_segments = 1, .markers_per_segment = 2, .noise_mm = kSigma,
+                                               .seconds = 200, .seed = 3}, &truth);
+  const PairwiseRanges r = ComputePairwiseRanges({}, c.points);
+  EXPECT_NEAR(r.distance_range(0, 1), expected, 0.05 * expected);  // 20 000 frames: a few % sampling error
+}
+
+TEST(PairwiseRanges, RigidPairWithoutNoiseHasNoRange) {
+  const Capture c = synth::GenerateRigidChain({.num_segments = 2, .markers_per_segment = 2, .seconds = 10});
+  const PairwiseRanges r = ComputePairwiseRanges({}, c.points);
+  EXPECT_LT(r.distance_range(0, 1), 2e-3);  // float storage only
+  EXPECT_GT(r.distance_range(0, 2), 10.0);  // across the joint
+}
+
+TEST(PairwiseRanges, IdenticalMotionHasZeroCoherence) {
+  // Pure translation: every gradient of A equals B's, so cos = 1 and D^c = 0 in every frame.
+  Trajectories t(2, 100);
+  for (int f = 0; f < 100; ++f) {
+    const Eigen::Vector3d p(std::sin(0.1 * f) * 100, f * 3.0, std::cos(0.05 * f) * 50);
+    t.SetPosition(0, f, p);
+    t.SetPosition(1, f, p + Eigen::Vector3d(64, 32, 16));
+  }
+  const PairwiseRanges r = ComputePairwiseRanges({}, t);
+  EXPECT_LT(r.coherence_range(0, 1), 1e-3);
+  EXPECT_LT(r.distance_range(0, 1), 1e-3);
+}
+
+TEST(PairwiseRanges, TooFewCommonFramesIsUnknownNotZero) {
+  Trajectories t(3, 100);
+  for (int f = 0; f < 100; ++f) {
+    const Eigen::Vector3d p(f, 2.0 * f, 0.5 * f * f);
+    if (f < 50) t.SetPosition(0, f, p);
+    if (f >= 50) t.SetPosition(1, f, p);
+    t.SetPosition(2, f, p * 1.5);
+  }
+  const PairwiseRanges r = ComputePairwiseRanges({}, t);
+  EXPECT_TRUE(std::isnan(r.distance_range(0, 1)));
+  EXPECT_TRUE(std::isnan(r.coherence_range(0, 1)));
+  EXPECT_FALSE(r.Known(0, 1));
+  EXPECT_TRUE(r.Known(0, 2));
+  ASSERT_EQ(r.unknown_pairs.size(), 1u);
+  EXPECT_EQ(r.unknown_pairs[0], (std::pair<int, int>{0, 1}));
+  EXPECT_EQ(r.common_frames(0, 1), 0);
+  EXPECT_EQ(r.common_frames(0, 2), 50);
+}
+
+TEST(PairwiseRanges, ZeroLengthGradientsAreExcluded) {
+  // Marker 0 rests for the first half: only the moving half contributes to R^c.
+  Trajectories t(2, 200);
+  for (int f = 0; f < 200; ++f) {
+    const Eigen::Vector3d p(f < 100 ? 0.0 : f - 100.0, 1, 2);
+    t.SetPosition(0, f, p);
+    t.SetPosition(1, f, Eigen::Vector3d(10.0 * f, 0, 0));
+  }
+  const PairwiseRanges r = ComputePairwiseRanges({}, t);
+  EXPECT_EQ(r.gradient_frames(0, 1), 99);
+  EXPECT_EQ(r.common_frames(0, 1), 200);
+}
+
+TEST(PairwiseRanges, InvalidOptionsAreRefused) {
+  PairwiseRangeOptions o;
+  o.distance_low_percent = 60;
+  o.distance_high_percent = 40;
+  EXPECT_THROW(ComputePairwiseRanges(o, Trajectories(2, 2)), Error);
+}
+
+}  // namespace
+}  // namespace fbm

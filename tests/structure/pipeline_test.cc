@@ -1,0 +1,99 @@
+#include "fbm/structure/pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include "fbm/core/error.h"
+#include "fbm/synth/rigid_chain.h"
+
+namespace fbm {
+namespace {
+
+std::string ErrorOf(const FbmOptions& o, const Capture& c) {
+  try {
+    InferFbm(o, c);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The generator's truth, with segment s's markers at s*k .. s*k+k-1 and parent s - 1.
+void ExpectChainRecovered(const FbmModel& m, const synth::RigidChainTruth& truth, int k) {
+  const int S = static_cast<int>(truth.segment_parent.size());
+  ASSERT_EQ(static_cast<int>(m.groups.size()), S);
+  std::vector<int> group_of_segment(S, -1);
+  for (const auto& g : m.groups) {
+    ASSERT_EQ(static_cast<int>(g.markers.size()), k);
+    const int s = truth.marker_segment[g.markers[0]];
+    for (int marker : g.markers) ASSERT_EQ(truth.marker_segment[marker], s);
+    group_of_segment[s] = g.id;
+  }
+  EXPECT_EQ(m.root_group, group_of_segment[0]);
+  for (int s = 1; s < S; ++s) EXPECT_EQ(m.groups[group_of_segment[s]].parent, group_of_segment[s - 1]) << s;
+}
+
+// A chain of 4 segments x 3 markers with 30-degree joint motion and 0.3 mm noise: conditions in
+// which the paper's method separates every segment (R^E of rigid pairs ~2 mm against > 30 mm
+// across joints). Faster distal motion raises the coherence range of rigid pairs, and with 45
+// degrees some seeds split the last segment: the method's own limit, measured by experiments.
+TEST(Pipeline, RecoversARigidChainExactly) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    synth::RigidChainTruth truth;
+    const Capture c = synth::GenerateRigidChain(
+        {.num_segments = 4, .markers_per_segment = 3, .amplitude_deg = 30, .noise_mm = 0.3, .seconds = 20, .seed = seed}, &truth);
+    const FbmResult r = InferFbm({}, c);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ExpectChainRecovered(r.model, truth, 3);
+    EXPECT_EQ(r.model.markers, c.labels);
+    EXPECT_EQ(r.model.tdcb.size(), 12u);
+    EXPECT_EQ(r.model.options["s_distance"], 1.0);
+  }
+}
+
+TEST(Pipeline, PaperCosineOptionIsUsedAndRecorded) {
+  // Eq. (2) as printed (sum of norms) is not a cosine; the option must reach the statistics.
+  const Capture c = synth::GenerateRigidChain({.num_segments = 3, .amplitude_deg = 30, .noise_mm = 0.3, .seed = 2});
+  FbmOptions paper;
+  paper.ranges.cosine = CosineDenominator::kSumOfNorms;
+  const FbmResult a = InferFbm({}, c), b = InferFbm(paper, c);
+  EXPECT_EQ(b.model.options["cosine"], "sum");
+  EXPECT_EQ(a.model.options["cosine"], "product");
+  EXPECT_EQ(a.ranges.distance_range, b.ranges.distance_range);
+  EXPECT_NE(a.ranges.coherence_range, b.ranges.coherence_range);
+}
+
+TEST(Pipeline, SameInputSameModel) {
+  const Capture c = synth::GenerateRigidChain({.num_segments = 3, .noise_mm = 0.5, .seed = 4});
+  const FbmModel a = InferFbm({}, c).model, b = InferFbm({}, c).model;
+  EXPECT_EQ(a.distance_threshold.value, b.distance_threshold.value);
+  ASSERT_EQ(a.groups.size(), b.groups.size());
+  for (std::size_t g = 0; g < a.groups.size(); ++g) EXPECT_EQ(a.groups[g].markers, b.groups[g].markers);
+}
+
+TEST(Pipeline, RefusesInputItCannotUse) {
+  Capture c = synth::GenerateRigidChain({.num_segments = 2, .markers_per_segment = 2, .seconds = 5});
+  c.source.path = "x.c3d";
+  Capture one = c;
+  one.points = c.points.SelectMarkers({0});
+  one.labels = {c.labels[0]};
+  EXPECT_EQ(ErrorOf({}, one), "x.c3d: FBM needs at least 2 markers, the capture has 1");
+  Capture unseen = c;
+  for (int f = 0; f < c.NumFrames(); ++f) unseen.points.SetMissing(2, f);
+  EXPECT_NE(ErrorOf({}, unseen).find("marker 'S1M0' is never seen"), std::string::npos);
+  std::vector<std::string> dropped;
+  const Capture kept = DropNeverSeenMarkers(unseen, &dropped);
+  EXPECT_EQ(dropped, (std::vector<std::string>{"S1M0"}));
+  EXPECT_EQ(kept.NumMarkers(), 3);
+  EXPECT_EQ(ErrorOf({}, kept), "");
+  Capture short_capture = c;
+  short_capture.points = Trajectories(4, 10);
+  EXPECT_NE(ErrorOf({}, short_capture).find("too few frames"), std::string::npos);
+  Capture still = c;
+  for (int m = 0; m < 4; ++m) {
+    for (int f = 0; f < c.NumFrames(); ++f) still.points.SetPosition(m, f, c.points.Position(m, 0));
+  }
+  EXPECT_NE(ErrorOf({}, still).find("static capture"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fbm
