@@ -4,12 +4,16 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fbm/core/fbm_model.h"
 #include "fbm/io/read_options.h"
 
 namespace fbm::cli {
 
 // --keep-non-markers, --strip-subject, --keep-zeros.
 void AddReadOptions(CLI::App* app, ReadOptions* options);
+
+// The readable summary of `fbm infer`: thresholds, then one line per group.
+void PrintModelSummary(const FbmModel& model);
 
 void AddInfoCommand(CLI::App& app);
 void AddConvertCommand(CLI::App& app);

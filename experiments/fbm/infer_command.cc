@@ -25,10 +25,11 @@ struct InferArgs {
   ReadOptions read;
 };
 
-void PrintSummary(const FbmModel& m, const std::vector<std::string>& dropped) {
+}  // namespace
+
+void PrintModelSummary(const FbmModel& m) {
   std::printf("%s: %d markers, %d frames at %.4g Hz\n", m.source.file.c_str(), m.source.markers, m.source.frames,
               m.source.rate_hz);
-  if (!dropped.empty()) std::printf("dropped %zu never-seen markers\n", dropped.size());
   for (const FbmThreshold* t : {&m.distance_threshold, &m.coherence_threshold}) {
     std::printf("threshold %-9s T = %.4g (s = %g, mu1 = %.4g, o = %.4g, %zu components by %s over %d pairs)%s%s\n",
                 t->criterion.c_str(), t->value, t->s, t->mu1, t->crossing, t->components.size(), t->selector.c_str(),
@@ -49,8 +50,6 @@ void PrintSummary(const FbmModel& m, const std::vector<std::string>& dropped) {
   }
   for (const auto& n : m.notes) std::printf("note: %s\n", n.c_str());
 }
-
-}  // namespace
 
 void AddInferCommand(CLI::App& app) {
   auto a = std::make_shared<InferArgs>();
@@ -125,7 +124,8 @@ void AddInferCommand(CLI::App& app) {
       WriteModelJson(r.model, a->model_out);
       std::printf("wrote %s: %zu groups\n", a->model_out.c_str(), r.model.groups.size());
     } else {
-      PrintSummary(r.model, dropped);
+      if (!dropped.empty()) std::printf("dropped %zu never-seen markers\n", dropped.size());
+      PrintModelSummary(r.model);
     }
   });
 }

@@ -8,6 +8,8 @@
 
 #include "fbm/io/capture_io.h"
 #include "fbm/io/file.h"
+#include "fbm/io/model_io.h"
+#include "fbm/synth/rigid_chain.h"
 #include "tests/support/test_data.h"
 
 namespace fbm {
@@ -86,6 +88,87 @@ TEST(Cli, UsageErrorsExitWith2) {
   EXPECT_EQ(RunFbm("").exit_code, 2);
   EXPECT_EQ(RunFbm("info").exit_code, 2);
   EXPECT_EQ(RunFbm("--help").exit_code, 0);
+}
+
+}  // namespace
+}  // namespace fbm
+
+namespace fbm {
+namespace {
+
+std::string ChainFile(const std::string& name) {
+  const std::string path = testing::TempPath(name);
+  WriteCapture(synth::GenerateRigidChain({.num_segments = 3, .amplitude_deg = 30, .noise_mm = 0.3, .seconds = 10}), path);
+  return path;
+}
+
+TEST(CliInfer, PrintsGroupsAndThresholds) {
+  const RunResult r = RunFbm("infer " + ChainFile("i.c3d"));
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("threshold distance"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("G0   root"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("parent G1"), std::string::npos) << r.out;
+}
+
+TEST(CliInfer, WritesModelDotAndMatrices) {
+  const std::string in = ChainFile("j.trc");
+  const std::string model = testing::TempPath("model.json"), dot = testing::TempPath("tree.dot");
+  const std::string prefix = testing::TempPath("m");
+  const RunResult r = RunFbm("infer " + in + " -o " + model + " --dot " + dot + " --matrices " + prefix + " --s 1.5");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const FbmModel m = ReadModelJson(model);
+  EXPECT_EQ(m.groups.size(), 3u);
+  EXPECT_EQ(m.distance_threshold.s, 1.5);
+  EXPECT_EQ(m.up_axis, "y");  // the TRC default
+  const auto d = ReadFileBytes(dot);
+  EXPECT_EQ(std::string(d.begin(), d.end()).rfind("digraph fbm {", 0), 0u);
+  const auto csv = ReadFileBytes(prefix + "_distance_range.csv");
+  EXPECT_EQ(std::string(csv.begin(), csv.begin() + 10), ",S0M0,S0M1");
+  EXPECT_TRUE(std::filesystem::exists(prefix + "_coherence_range.csv"));
+}
+
+TEST(CliInfer, BadInputAndOptionsExitWith2) {
+  const std::string in = ChainFile("k.c3d");
+  const RunResult up = RunFbm("infer " + in + " --up w");
+  EXPECT_EQ(up.exit_code, 2);
+  EXPECT_EQ(up.out, "fbm: error: --up: expected x, y or z, got 'w'\n");
+  EXPECT_EQ(RunFbm("infer " + in + " --root NOPE").exit_code, 2);
+  EXPECT_EQ(RunFbm("infer " + in + " --gmm magic").exit_code, 2);
+  // A still capture.
+  Capture still = synth::GenerateRigidChain({.num_segments = 2, .seconds = 5});
+  for (int m = 0; m < still.NumMarkers(); ++m) {
+    for (int f = 0; f < still.NumFrames(); ++f) still.points.SetPosition(m, f, still.points.Position(m, 0));
+  }
+  const std::string still_path = testing::TempPath("still.c3d");
+  WriteCapture(still, still_path);
+  const std::string model = testing::TempPath("never.json");
+  const RunResult s = RunFbm("infer " + still_path + " -o " + model);
+  EXPECT_EQ(s.exit_code, 2);
+  EXPECT_NE(s.out.find("static capture"), std::string::npos) << s.out;
+  EXPECT_FALSE(std::filesystem::exists(model));
+}
+
+TEST(CliInfer, NeverSeenMarkersAreRefusedOrDropped) {
+  Capture c = synth::GenerateRigidChain({.num_segments = 3, .amplitude_deg = 30, .noise_mm = 0.3, .seconds = 10});
+  for (int f = 0; f < c.NumFrames(); ++f) c.points.SetMissing(4, f);
+  const std::string path = testing::TempPath("unseen.c3d");
+  WriteCapture(c, path);
+  const RunResult refused = RunFbm("infer " + path);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.out.find("'S1M1' is never seen"), std::string::npos) << refused.out;
+  const RunResult dropped = RunFbm("infer " + path + " --drop-unseen");
+  EXPECT_EQ(dropped.exit_code, 0) << dropped.out;
+  EXPECT_NE(dropped.out.find("dropped 1 never-seen markers"), std::string::npos);
+}
+
+TEST(CliDemo, RunsAndWritesItsFiles) {
+  const std::string dir = testing::TempPath("demo");
+  const RunResult r = RunFbm("demo -o " + dir);
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  for (const char* f : {"chain.c3d", "chain.trc", "model.json", "tree.dot"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+  }
+  EXPECT_NE(r.out.find("5 groups for 5 true segments, 5 of them within one segment"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -80,10 +80,17 @@ TEST(MixtureFit, DegenerateInputs) {
   const MixtureFit empty = FitMixture({}, std::vector<double>{});
   EXPECT_TRUE(empty.mixture.components.empty());
   EXPECT_EQ(empty.message, "no values to fit");
-  const MixtureFit few = FitMixture({}, std::vector<double>{1, 1, 2});  // 2 distinct values
+  MixtureFitOptions one_each;
+  one_each.min_values_per_component = 1;
+  const MixtureFit few = FitMixture(one_each, std::vector<double>{1, 1, 2});  // 2 distinct values
   EXPECT_LE(few.mixture.NumComponents(), 2);
   EXPECT_EQ(few.criterion.size(), 2u);
   EXPECT_NE(few.message.find("2 distinct"), std::string::npos);
+  std::vector<double> small(36);
+  for (std::size_t i = 0; i < small.size(); ++i) small[i] = static_cast<double>(i * i % 17);
+  const MixtureFit capped = FitMixture({}, small);  // 36 values: at most 3 components
+  EXPECT_EQ(capped.criterion.size(), 3u);
+  EXPECT_NE(capped.message.find("at most 3"), std::string::npos);
   MixtureFitOptions fixed;
   ASSERT_TRUE(ParseMixtureSelector("fixed:3", &fixed));
   EXPECT_EQ(fixed.SelectorName(), "fixed:3");

@@ -13,6 +13,10 @@ bool MixtureFitOptions::IsValid(std::string* error) const {
     *error = "gmm kmax must be between 1 and 20";
     return false;
   }
+  if (min_values_per_component < 1) {
+    *error = "gmm min_values_per_component must be at least 1";
+    return false;
+  }
   if (fixed_k < 1 || fixed_k > 20) {
     *error = "a fixed number of gmm components must be between 1 and 20";
     return false;
@@ -55,10 +59,18 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
   std::sort(sorted.begin(), sorted.end());
   fit.num_distinct = static_cast<int>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
   const int wanted = options.selector == MixtureSelector::kBic ? options.kmax : options.fixed_k;
-  const int kmax = std::min(wanted, fit.num_distinct);
+  int kmax = std::min(wanted, fit.num_distinct);
   if (kmax < wanted) {
     fit.message = "only " + std::to_string(fit.num_distinct) + " distinct values: at most " + std::to_string(kmax) +
                   " components";
+  }
+  if (options.selector == MixtureSelector::kBic) {
+    const int by_size = std::max(1, fit.num_values / options.min_values_per_component);
+    if (by_size < kmax) {
+      kmax = by_size;
+      fit.message = std::to_string(fit.num_values) + " values: BIC tries at most " + std::to_string(kmax) +
+                    " components (" + std::to_string(options.min_values_per_component) + " values each)";
+    }
   }
   const double n = static_cast<double>(values.size());
   if (options.selector == MixtureSelector::kFixed) {

@@ -23,6 +23,10 @@ struct MixtureFitOptions {
   int kmax = 6;
   // Components for MixtureSelector::kFixed; >= 1.
   int fixed_k = 2;
+  // BIC tries at most n / min_values_per_component components: with few values, components
+  // that hug one or two values win on likelihood faster than BIC's penalty grows (36 pairs of
+  // 9 markers otherwise select 6 components). 10 values per component; >= 1.
+  int min_values_per_component = 10;
   EmOptions em;
 
   bool IsValid(std::string* error) const;
@@ -46,7 +50,8 @@ struct MixtureFit {
 };
 
 // Fits the values (non-finite values are FBM_CHECK failures: callers drop unknown pairs).
-// The number of components never exceeds the number of distinct values. No values give an
+// The number of components never exceeds the number of distinct values, nor (for BIC)
+// n / min_values_per_component. No values give an
 // empty mixture with a message.
 MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> values);
 

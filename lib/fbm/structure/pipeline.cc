@@ -80,6 +80,7 @@ nlohmann::json FbmOptions::ToJson() const {
       {"min_common_frames", ranges.min_common_frames},
       {"gmm", gmm.SelectorName()},
       {"gmm_kmax", gmm.kmax},
+      {"gmm_min_values_per_component", gmm.min_values_per_component},
       {"gmm_transform", "identity"},
       {"em", {{"starts", gmm.em.num_starts}, {"max_iterations", gmm.em.max_iterations},
               {"tolerance", gmm.em.tolerance}, {"min_sd_fraction", gmm.em.min_sd_fraction},
