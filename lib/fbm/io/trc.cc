@@ -158,23 +158,7 @@ std::string EncodeTrc(const Capture& cap, const std::string& file_name) {
     out += "\tX" + k + "\tY" + k + "\tZ" + k;
   }
   out += "\n\n";
-  for (int f = 0; f < nf; ++f) {
-    out += std::to_string(cap.first_frame + f);
-    out += '\t';
-    internal::AppendNumber(&out, cap.rate_hz > 0 ? f / cap.rate_hz : 0.0, 6);
-    for (int m = 0; m < nm; ++m) {
-      if (!cap.points.IsValid(m, f)) {
-        out += "\t\t\t";
-        continue;
-      }
-      const float* p = cap.points.MarkerData(m) + 3 * f;
-      for (int c = 0; c < 3; ++c) {
-        out += '\t';
-        internal::AppendNumber(&out, p[c], 6);
-      }
-    }
-    out += '\n';
-  }
+  for (int f = 0; f < nf; ++f) internal::AppendFrameRow(&out, cap, f, '\t');
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "fbm/core/capture.h"
 #include "fbm/core/error.h"
 
 namespace fbm::internal {
@@ -106,6 +107,24 @@ std::optional<double> ParseNumber(std::string_view field, bool* is_gap) {
   const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
   if (ec != std::errc() || ptr != field.data() + field.size()) return std::nullopt;
   return v;
+}
+
+void AppendFrameRow(std::string* out, const Capture& cap, int f, char sep) {
+  *out += std::to_string(cap.first_frame + f);
+  *out += sep;
+  AppendNumber(out, cap.rate_hz > 0 ? f / cap.rate_hz : 0.0, 6);
+  for (int m = 0; m < cap.NumMarkers(); ++m) {
+    if (!cap.points.IsValid(m, f)) {
+      out->append(3, sep);
+      continue;
+    }
+    const float* p = cap.points.MarkerData(m) + 3 * f;
+    for (int c = 0; c < 3; ++c) {
+      *out += sep;
+      AppendNumber(out, p[c], 6);
+    }
+  }
+  *out += '\n';
 }
 
 void AppendNumber(std::string* out, double v, int decimals) {

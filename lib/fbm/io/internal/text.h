@@ -6,6 +6,10 @@
 #include <string_view>
 #include <vector>
 
+namespace fbm {
+struct Capture;
+}
+
 namespace fbm::internal {
 
 // Throws fbm::Error("NAME: WHAT").
@@ -34,6 +38,10 @@ std::vector<std::string_view> Lines(std::string_view text);
 // Parses a whole field as a number. Blank, "nan" or "NaN" give nullopt with *is_gap = true;
 // anything else that is not a number gives nullopt with *is_gap = false.
 std::optional<double> ParseNumber(std::string_view field, bool* is_gap);
+
+// Appends one data row of a text export: frame number (as the source counts), time in s from the
+// first frame, then x y z per marker with 6 decimals, a gap as three empty cells; then '\n'.
+void AppendFrameRow(std::string* out, const Capture& capture, int frame, char separator);
 
 // Appends a number in the shortest form that reads back to the same double (std::to_chars),
 // or with `decimals` fixed decimals when decimals >= 0.
