@@ -1,17 +1,17 @@
 fbm_add_library(fbm_core
   SOURCES fbm/core/error.cc fbm/core/units.cc fbm/core/trajectories.cc fbm/core/parameter_set.cc
-          fbm/core/capture.cc fbm/core/data_dir.cc fbm/core/gaps.cc fbm/core/fbm_model.cc
+          fbm/core/capture.cc fbm/core/data_dir.cc fbm/core/gaps.cc fbm/core/fbm_model.cc fbm/core/reference_structure.cc
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(fbm_core PRIVATE FBM_DEFAULT_DATA_DIR="${FBM_DEFAULT_DATA_DIR}")
 
 fbm_add_library(fbm_io
   SOURCES fbm/io/file.cc fbm/io/internal/binary.cc fbm/io/c3d_reader.cc
           fbm/io/c3d_writer.cc fbm/io/trc.cc fbm/io/tsv.cc fbm/io/csv_writer.cc
-          fbm/io/internal/text.cc fbm/io/capture_io.cc fbm/io/model_io.cc
+          fbm/io/internal/text.cc fbm/io/capture_io.cc fbm/io/model_io.cc fbm/io/truth_io.cc
   DEPS fbm_core nlohmann_json::nlohmann_json)
 
 fbm_add_library(fbm_stats
-  SOURCES fbm/stats/quantile.cc fbm/stats/pairwise_ranges.cc
+  SOURCES fbm/stats/quantile.cc fbm/stats/pairwise_ranges.cc fbm/stats/partition_metrics.cc
   DEPS fbm_core Threads::Threads)
 
 fbm_add_library(fbm_gmm
@@ -20,5 +20,5 @@ fbm_add_library(fbm_gmm
 
 fbm_add_library(fbm_structure
   SOURCES fbm/structure/tdcb.cc fbm/structure/sibling_clusters.cc fbm/structure/parent_votes.cc
-          fbm/structure/pipeline.cc
+          fbm/structure/pipeline.cc fbm/structure/score.cc
   DEPS fbm_gmm fbm_stats)

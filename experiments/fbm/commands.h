@@ -6,6 +6,8 @@
 
 #include "fbm/core/fbm_model.h"
 #include "fbm/io/read_options.h"
+#include "fbm/structure/score.h"
+#include "fbm/synth/synthesize.h"
 
 namespace fbm::cli {
 
@@ -15,7 +17,16 @@ void AddReadOptions(CLI::App* app, ReadOptions* options);
 // The readable summary of `fbm infer`: thresholds, then one line per group.
 void PrintModelSummary(const FbmModel& model);
 
+// The options of a synthetic capture (fbm synth and fbm demo), and their check.
+void AddSynthOptions(CLI::App* cmd, synth::SynthOptions* options, std::string* motion);
+void ApplyMotion(const std::string& motion, synth::SynthOptions* options);
+
+// The readable report of `fbm score`.
+std::string ScoreReport(const StructureScore& score, const FbmModel& model, const ReferenceStructure& truth);
+
 void AddInfoCommand(CLI::App& app);
+void AddSynthCommand(CLI::App& app);
+void AddScoreCommand(CLI::App& app);
 void AddConvertCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddInferCommand(CLI::App& app);

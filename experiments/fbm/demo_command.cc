@@ -1,5 +1,7 @@
-// fbm demo: the README's first command. Synthesizes a capture with known structure, writes it,
-// reads it back, infers its FBM and compares the groups with the generator's segments.
+// fbm demo: the README's first command. Synthesizes a human range-of-motion capture with
+// realistic artefacts, infers its FBM with the paper's method, scores it against the truth and
+// writes the capture, the model, the DOT tree and a short report into one folder.
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -9,58 +11,55 @@
 #include "fbm/io/file.h"
 #include "fbm/io/model_io.h"
 #include "fbm/structure/pipeline.h"
-#include "fbm/synth/rigid_chain.h"
+#include "fbm/structure/score.h"
+#include "fbm/synth/synthesize.h"
 
 namespace fbm::cli {
-namespace {
-
-struct DemoArgs {
-  std::string out_dir = "fbm-demo";
-  std::uint64_t seed = 7;
-};
-
-}  // namespace
 
 void AddDemoCommand(CLI::App& app) {
-  auto args = std::make_shared<DemoArgs>();
-  CLI::App* cmd = app.add_subcommand("demo", "synthesize a capture with known structure and analyse it");
-  cmd->add_option("-o,--out", args->out_dir, "folder to write into")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "random seed")->capture_default_str();
-  cmd->callback([args] {
-    std::error_code ec;
-    std::filesystem::create_directories(args->out_dir, ec);
-    if (ec) throw Error(args->out_dir + ": cannot create the folder: " + ec.message());
-    synth::RigidChainOptions o;
-    o.num_segments = 5;
-    o.markers_per_segment = 3;
-    o.noise_mm = 0.5;
-    o.amplitude_deg = 30;
-    o.seconds = 30;
-    o.seed = args->seed;
-    synth::RigidChainTruth truth;
-    Capture cap = GenerateRigidChain(o, &truth);
-    const std::string c3d = args->out_dir + "/chain.c3d", trc = args->out_dir + "/chain.trc";
-    WriteCapture(cap, c3d);
-    WriteCapture(cap, trc);
-    const Capture back = ReadCapture(c3d);
-    std::printf("fbm demo (seed %llu): a rigid chain of %d segments x %d markers, %d frames at %.0f Hz,\n"
-                "%.0f-degree joint motion, %.1f mm noise; wrote %s and %s.\n\n",
-                static_cast<unsigned long long>(args->seed), o.num_segments, o.markers_per_segment, back.NumFrames(),
-                back.rate_hz, o.amplitude_deg, o.noise_mm, c3d.c_str(), trc.c_str());
-    const FbmResult r = InferFbm(FbmOptions{}, back);
-    const std::string model = args->out_dir + "/model.json", dot = args->out_dir + "/tree.dot";
+  struct Args {
+    std::string out_dir = "fbm-demo";
+    synth::SynthOptions o;
+    std::string motion = "rom";
+  };
+  auto a = std::make_shared<Args>();
+  // Realistic defaults: 60 s of ROM at 100 Hz, 0.5 mm noise, 5 mm breathing, 10 mm/rad STA
+  // with 2 mm wobble, 2 % occlusion in gaps of 20 frames.
+  a->o.motion.seconds = 60;
+  a->o.artefacts.noise_mm = 0.5;
+  a->o.artefacts.breathing_mm = 5;
+  a->o.artefacts.sta_mm_per_rad = 10;
+  a->o.artefacts.sta_wobble_mm = 2;
+  a->o.artefacts.occluded_fraction = 0.02;
+  a->o.seed = 7;
+  CLI::App* cmd = app.add_subcommand("demo", "synthesize a human ROM, infer its FBM, score it against the truth");
+  cmd->add_option("-o,--out", a->out_dir, "folder to write into")->capture_default_str();
+  AddSynthOptions(cmd, &a->o, &a->motion);
+  cmd->callback([a] {
+    const auto start = std::chrono::steady_clock::now();
+    ApplyMotion(a->motion, &a->o);
+    const synth::SynthResult sr = synth::Synthesize(a->o);
+    const std::string name = sr.capture.source.path;
+    const auto files = synth::WriteSynthOutput(sr, a->out_dir, name);
+    const Capture cap = ReadCapture(files[0]);  // what a user's file would give
+    const FbmResult r = InferFbm(FbmOptions{}, cap);
+    const std::string model = a->out_dir + "/model.json", dot = a->out_dir + "/tree.dot";
     WriteModelJson(r.model, model);
     WriteFileAtomically(dot, ModelToDot(r.model));
+    const ReferenceStructure truth = sr.truth.structure;
+    const StructureScore score = ScoreStructure(r.model, truth);
+    const std::string report_text = ScoreReport(score, r.model, truth);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::string report = "# fbm demo\n\n";
+    report += "Capture: `" + files[0] + "` (" + a->o.body + ", " + a->motion + ", " + std::to_string(cap.NumMarkers()) +
+              " markers, " + std::to_string(cap.NumFrames()) + " frames at " + std::to_string(static_cast<int>(cap.rate_hz)) +
+              " Hz), synthesized with `" + sr.truth.parameters.dump() + "`.\n\n";
+    report += "FBM inferred with the paper's method (default options); model `" + model + "`, tree `" + dot + "`.\n\n";
+    report += "```\n" + report_text + "```\n";
+    WriteFileAtomically(a->out_dir + "/report.md", report);
     PrintModelSummary(r.model);
-    // The generator's segments against the groups found: each group should hold one segment.
-    int pure = 0;
-    for (const auto& g : r.model.groups) {
-      bool same = true;
-      for (int m : g.markers) same &= truth.marker_segment[m] == truth.marker_segment[g.markers.front()];
-      pure += same;
-    }
-    std::printf("\n%zu groups for %d true segments, %d of them within one segment; wrote %s and %s.\n",
-                r.model.groups.size(), o.num_segments, pure, model.c_str(), dot.c_str());
+    std::printf("\nscore against the truth (%s/truth.json):\n%s\nwrote %s, model.json, tree.dot, report.md in %s (%.1f s)\n",
+                a->out_dir.c_str(), report_text.c_str(), files[0].c_str(), a->out_dir.c_str(), seconds);
   });
 }
 

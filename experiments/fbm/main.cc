@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   fbm::cli::AddInfoCommand(app);
   fbm::cli::AddConvertCommand(app);
   fbm::cli::AddInferCommand(app);
+  fbm::cli::AddSynthCommand(app);
+  fbm::cli::AddScoreCommand(app);
   fbm::cli::AddDemoCommand(app);
   try {
     app.parse(argc, argv);

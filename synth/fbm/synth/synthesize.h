@@ -1,0 +1,69 @@
+#pragma once
+// A synthetic capture with its ground truth: body (perturbed per subject), motion, artefacts.
+//
+// Randomness: one seed. The subject's anthropometry, the motion and each artefact draw from
+// their own generators derived from (seed, stream index), so that switching one artefact on or
+// off leaves the others' draws unchanged.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "fbm/core/capture.h"
+#include "fbm/core/reference_structure.h"
+#include "fbm/synth/artefacts.h"
+#include "fbm/synth/body.h"
+#include "fbm/synth/motion.h"
+
+namespace fbm::synth {
+
+struct SynthOptions {
+  std::string body = "human";  // a built-in name or a JSON file
+  int chain_segments = 5;      // for body "chain"
+  int chain_markers = 3;
+  bool perturb_anthropometry = true;
+  AnthropometryOptions anthropometry;
+  MotionOptions motion;
+  ArtefactOptions artefacts;
+  std::uint64_t seed = 1;
+
+  bool IsValid(std::string* error) const;
+  nlohmann::json ToJson() const;
+};
+
+struct LabelSwap {
+  int marker_a = 0, marker_b = 0;
+  int first_frame = 0, last_frame = 0;  // inclusive, 0-based
+};
+
+struct Truth {
+  ReferenceStructure structure;   // markers (ghosts: segment -1), segments, tree rooted at the head
+  std::vector<int> anatomical_parent;  // per segment, rooted at the body's root (pelvis)
+  int anatomical_root = 0;
+  // Per frame, per segment: the segment's pose (world_from_segment) and the world position of
+  // its proximal joint centre (its origin); mm.
+  std::vector<std::vector<Eigen::Isometry3d>> world_from_segment;
+  // Per segment, per frame: the rotation of its proximal joint from rest (rad).
+  std::vector<std::vector<double>> joint_angle_rad;
+  std::vector<LabelSwap> swaps;
+  nlohmann::json parameters;  // SynthOptions::ToJson(), with the seed
+};
+
+struct SynthResult {
+  Body body;  // as perturbed
+  Capture capture;
+  Truth truth;
+};
+
+SynthResult Synthesize(const SynthOptions& options);
+
+// Writes DIR/<name>.c3d, DIR/<name>.trc, DIR/truth.json, DIR/joint_centres.csv and
+// DIR/segment_poses.csv (schemas in README.md); returns the capture paths written.
+std::vector<std::string> WriteSynthOutput(const SynthResult& result, const std::string& dir, const std::string& name);
+
+nlohmann::json TruthToJson(const SynthResult& result, const std::string& capture_name);
+
+}  // namespace fbm::synth
