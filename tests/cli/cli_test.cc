@@ -163,12 +163,33 @@ TEST(CliInfer, NeverSeenMarkersAreRefusedOrDropped) {
 
 TEST(CliDemo, RunsAndWritesItsFiles) {
   const std::string dir = testing::TempPath("demo");
-  const RunResult r = RunFbm("demo -o " + dir);
+  const RunResult r = RunFbm("demo -o " + dir + " --seconds 30");
   EXPECT_EQ(r.exit_code, 0) << r.out;
-  for (const char* f : {"chain.c3d", "chain.trc", "model.json", "tree.dot"}) {
+  for (const char* f : {"human_rom.c3d", "human_rom.trc", "truth.json", "model.json", "tree.dot", "report.md"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
   }
-  EXPECT_NE(r.out.find("5 groups for 5 true segments, 5 of them within one segment"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("partition        ARI"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("rooted accuracy"), std::string::npos) << r.out;
+}
+
+TEST(CliSynth, SameSeedSameBytesAndScoresAgainstItsTruth) {
+  const std::string a = testing::TempPath("sa"), b = testing::TempPath("sb");
+  const std::string args = " --body chain --chain-segments 4 --motion rom --seconds 20 --noise 0.3 --seed 5";
+  const RunResult ra = RunFbm("synth -o " + a + args), rb = RunFbm("synth -o " + b + args);
+  ASSERT_EQ(ra.exit_code, 0) << ra.out;
+  ASSERT_EQ(rb.exit_code, 0) << rb.out;
+  EXPECT_EQ(ReadFileBytes(a + "/chain_rom.c3d"), ReadFileBytes(b + "/chain_rom.c3d"));
+  EXPECT_EQ(ReadFileBytes(a + "/truth.json"), ReadFileBytes(b + "/truth.json"));
+  const std::string model = testing::TempPath("chain_model.json");
+  ASSERT_EQ(RunFbm("infer " + a + "/chain_rom.c3d -o " + model).exit_code, 0);
+  const RunResult score = RunFbm("score " + model + " " + a + "/truth.json --json");
+  ASSERT_EQ(score.exit_code, 0) << score.out;
+  const auto j = nlohmann::json::parse(score.out);
+  EXPECT_EQ(j["markers_scored"], 12);
+  EXPECT_TRUE(j.contains("adjusted_rand_index"));
+  EXPECT_EQ(RunFbm("score " + model + " " + model).exit_code, 2);  // not a truth file
+  EXPECT_EQ(RunFbm("synth -o " + a + " --motion dance").exit_code, 2);
+  EXPECT_EQ(RunFbm("synth -o " + a + " --body octopus").exit_code, 2);
 }
 
 }  // namespace

@@ -25,9 +25,12 @@ struct Wave {
   double operator()(double t) const { return 0.6 * std::sin(2 * kPi * f1 * t + p1) + 0.4 * std::sin(2 * kPi * f2 * t + p2); }
 };
 
-// Maps s in [-1, 1] into [lo, hi] (degrees) with 0 at rest, as radians.
+// Maps s in [-1, 1] into [lo, hi] (degrees) with 0 at rest, as radians. A one-sided range (a
+// knee: [0, 120]) folds s, so that the joint moves whatever the sign of the wave.
 double ToRange(double s, const std::array<double, 2>& limits_deg) {
   s = std::clamp(s, -1.0, 1.0);
+  if (limits_deg[0] == 0) s = std::abs(s);
+  if (limits_deg[1] == 0) s = -std::abs(s);
   return (s >= 0 ? s * limits_deg[1] : -s * limits_deg[0]) * kDeg;
 }
 
