@@ -15,7 +15,7 @@ namespace {
 struct InferArgs {
   std::string file, model_out, dot_out, matrices_prefix;
   std::optional<double> s, s_distance, s_coherence;
-  std::string up, root, gmm = "bic", cosine = "product", quantile = "linear";
+  std::string up, root, gmm = "bic", gmm_transform = "identity", cosine = "product", quantile = "linear";
   int gmm_kmax = 6;
   int min_common_frames = 20;
   int threads = 0;
@@ -31,9 +31,9 @@ void PrintModelSummary(const FbmModel& m) {
   std::printf("%s: %d markers, %d frames at %.4g Hz\n", m.source.file.c_str(), m.source.markers, m.source.frames,
               m.source.rate_hz);
   for (const FbmThreshold* t : {&m.distance_threshold, &m.coherence_threshold}) {
-    std::printf("threshold %-9s T = %.4g (s = %g, mu1 = %.4g, o = %.4g, %zu components by %s over %d pairs)%s%s\n",
-                t->criterion.c_str(), t->value, t->s, t->mu1, t->crossing, t->components.size(), t->selector.c_str(),
-                t->num_values, t->note.empty() ? "" : ": ", t->note.c_str());
+    std::printf("threshold %-9s T = %.4g (s = %g, mu1 = %.4g, o = %.4g%s, %zu components by %s over %d pairs)%s%s\n",
+                t->criterion.c_str(), t->value, t->s, t->mu1, t->crossing, t->transform == "log" ? " in log" : "",
+                t->components.size(), t->selector.c_str(), t->num_values, t->note.empty() ? "" : ": ", t->note.c_str());
   }
   std::printf("peak marker P0: %s; %zu groups, root G%d\n\n", m.markers[m.peak_marker].c_str(), m.groups.size(),
               m.root_group);
@@ -63,8 +63,9 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_option("--s-coherence", a->s_coherence, "s for the coherence criterion R^c");
   cmd->add_option("--up", a->up, "vertical axis x|y|z (default: y for .trc, z otherwise)");
   cmd->add_option("--root", a->root, "marker label to use as P0 instead of the peak marker");
-  cmd->add_option("--gmm", a->gmm, "mixture selector: bic or fixed:K")->capture_default_str();
-  cmd->add_option("--gmm-kmax", a->gmm_kmax, "largest number of components for bic")->capture_default_str();
+  cmd->add_option("--gmm", a->gmm, "mixture selector: bic, aic, fj (Figueiredo-Jain) or fixed:K")->capture_default_str();
+  cmd->add_option("--gmm-kmax", a->gmm_kmax, "largest number of components")->capture_default_str();
+  cmd->add_option("--gmm-transform", a->gmm_transform, "fit identity (the paper) or log values")->capture_default_str();
   cmd->add_option("--cosine", a->cosine, "cosine denominator: product (true cosine) or sum (eq. 2 as printed)")
       ->capture_default_str();
   cmd->add_option("--quantile", a->quantile, "percentile definition: linear|lower|higher|nearest|midpoint")
@@ -93,7 +94,12 @@ void AddInferCommand(CLI::App& app) {
       o.tdcb.root_marker = cap.FindMarker(a->root);
       if (o.tdcb.root_marker < 0) throw Error("--root: " + a->file + " has no marker '" + a->root + "'");
     }
-    if (!ParseMixtureSelector(a->gmm, &o.gmm)) throw Error("--gmm: expected bic or fixed:K, got '" + a->gmm + "'");
+    if (!ParseMixtureSelector(a->gmm, &o.gmm)) throw Error("--gmm: expected fj, bic, aic or fixed:K, got '" + a->gmm + "'");
+    if (a->gmm_transform == "log") {
+      o.gmm.transform = MixtureTransform::kLog;
+    } else if (a->gmm_transform != "identity") {
+      throw Error("--gmm-transform: expected identity or log, got '" + a->gmm_transform + "'");
+    }
     o.gmm.kmax = a->gmm_kmax;
     o.gmm.em.seed = a->seed;
     if (a->cosine == "product") {

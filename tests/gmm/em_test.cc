@@ -68,11 +68,13 @@ TEST(Em, QuantisedValuesDoNotCollapse) {
 }
 
 TEST(MixtureFit, BicChoosesTheTrueNumberWhenSeparated) {
+  MixtureFitOptions bic;
+  bic.selector = MixtureSelector::kBic;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const auto two = Sample(seed, {{0.4, 0.0, 1.0}, {0.6, 12.0, 1.5}}, 600);
-    EXPECT_EQ(FitMixture({}, two).mixture.NumComponents(), 2) << seed;
+    EXPECT_EQ(FitMixture(bic, two).mixture.NumComponents(), 2) << seed;
     const auto one = Sample(seed, {{1.0, 5.0, 2.0}}, 600);
-    EXPECT_EQ(FitMixture({}, one).mixture.NumComponents(), 1) << seed;
+    EXPECT_EQ(FitMixture(bic, one).mixture.NumComponents(), 1) << seed;
   }
 }
 
@@ -81,14 +83,18 @@ TEST(MixtureFit, DegenerateInputs) {
   EXPECT_TRUE(empty.mixture.components.empty());
   EXPECT_EQ(empty.message, "no values to fit");
   MixtureFitOptions one_each;
+  one_each.selector = MixtureSelector::kBic;
   one_each.min_values_per_component = 1;
   const MixtureFit few = FitMixture(one_each, std::vector<double>{1, 1, 2});  // 2 distinct values
   EXPECT_LE(few.mixture.NumComponents(), 2);
   EXPECT_EQ(few.criterion.size(), 2u);
+  EXPECT_EQ(few.criterion_k, (std::vector<int>{1, 2}));
   EXPECT_NE(few.message.find("2 distinct"), std::string::npos);
   std::vector<double> small(36);
   for (std::size_t i = 0; i < small.size(); ++i) small[i] = static_cast<double>(i * i % 17);
-  const MixtureFit capped = FitMixture({}, small);  // 36 values: at most 3 components
+  MixtureFitOptions bic;
+  bic.selector = MixtureSelector::kBic;
+  const MixtureFit capped = FitMixture(bic, small);  // 36 values: at most 3 components
   EXPECT_EQ(capped.criterion.size(), 3u);
   EXPECT_NE(capped.message.find("at most 3"), std::string::npos);
   MixtureFitOptions fixed;
@@ -98,7 +104,9 @@ TEST(MixtureFit, DegenerateInputs) {
   EXPECT_EQ(FitMixture(fixed, x).mixture.NumComponents(), 3);
   EXPECT_TRUE(FitMixture(fixed, x).criterion.empty());
   EXPECT_FALSE(ParseMixtureSelector("fixed:0", &fixed));
-  EXPECT_FALSE(ParseMixtureSelector("aic", &fixed));
+  EXPECT_FALSE(ParseMixtureSelector("hannan-quinn", &fixed));
+  EXPECT_TRUE(ParseMixtureSelector("aic", &fixed));
+  EXPECT_EQ(fixed.SelectorName(), "aic");
 }
 
 }  // namespace

@@ -20,8 +20,8 @@ FbmModel HandModel() {
   m.up_axis = "z";
   m.groups = {{0, {0, 1}, 0, -1, {}}, {1, {2}, 2, 0, {{0, 1}}}};
   m.root_group = 0;
-  m.distance_threshold = {"distance", 7.5, 1.0, 4.0, 7.5, {{0.5, 4, 1}, {0.5, 11, 1}}, "bic", {10, 5}, 3, ""};
-  m.coherence_threshold = {"coherence", NAN, 1.0, NAN, NAN, {}, "bic", {}, 0, "no values"};
+  m.distance_threshold = {"distance", 7.5, 1.0, 4.0, 7.5, {{0.5, 4, 1}, {0.5, 11, 1}}, "bic", "log", {10, 5}, 3, ""};
+  m.coherence_threshold = {"coherence", NAN, 1.0, NAN, NAN, {}, "bic", "identity", {}, 0, "no values"};
   m.unknown_pairs = {{1, 2}};
   m.options = {{"s_distance", 1.0}};
   return m;
@@ -42,6 +42,7 @@ TEST(ModelIo, JsonRoundTrip) {
   EXPECT_EQ(back.groups[0].parent, -1);
   EXPECT_EQ(back.tdcb[1].d_td, 5.0);
   EXPECT_EQ(back.distance_threshold.components[1].mean, 11);
+  EXPECT_EQ(back.distance_threshold.transform, "log");
   EXPECT_TRUE(std::isnan(back.coherence_threshold.value));
   EXPECT_EQ(back.unknown_pairs, m.unknown_pairs);
   EXPECT_EQ(back.GroupOf(2), 1);

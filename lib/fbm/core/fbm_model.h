@@ -31,8 +31,9 @@ struct FbmThreshold {
   double mu1 = 0.0;
   double crossing = 0.0;  // o(g1, g2)
   std::vector<GaussianComponent> components;  // sorted by mean
-  std::string selector;                       // "bic", "fixed:K", ...
-  std::vector<double> criterion_path;         // BIC for k = 1, 2, ...
+  std::string selector;                       // "fj", "bic", "aic", "fixed:K"
+  std::string transform = "identity";         // "log": components, mu1 and o are of log(R + 1e-6)
+  std::vector<double> criterion_path;         // FJ message lengths, or BIC/AIC for k = 1, 2, ...
   int num_values = 0;                         // known pairs fitted
   std::string note;                           // degenerate cases, "" otherwise
 };

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "fbm/core/error.h"
+#include "fbm/gmm/figueiredo_jain.h"
 
 namespace fbm {
 
@@ -25,13 +26,23 @@ bool MixtureFitOptions::IsValid(std::string* error) const {
 }
 
 std::string MixtureFitOptions::SelectorName() const {
-  return selector == MixtureSelector::kBic ? "bic" : "fixed:" + std::to_string(fixed_k);
+  switch (selector) {
+    case MixtureSelector::kFigueiredoJain: return "fj";
+    case MixtureSelector::kBic: return "bic";
+    case MixtureSelector::kAic: return "aic";
+    case MixtureSelector::kFixed: return "fixed:" + std::to_string(fixed_k);
+  }
+  return "?";
 }
 
 bool ParseMixtureSelector(std::string_view text, MixtureFitOptions* options) {
-  if (text == "bic") {
-    options->selector = MixtureSelector::kBic;
-    return true;
+  for (auto s : {MixtureSelector::kFigueiredoJain, MixtureSelector::kBic, MixtureSelector::kAic}) {
+    MixtureFitOptions probe;
+    probe.selector = s;
+    if (text == probe.SelectorName()) {
+      options->selector = s;
+      return true;
+    }
   }
   if (text.rfind("fixed:", 0) == 0) {
     const std::string_view n = text.substr(6);
@@ -58,17 +69,41 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
   std::vector<double> sorted(values.begin(), values.end());
   std::sort(sorted.begin(), sorted.end());
   fit.num_distinct = static_cast<int>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
-  const int wanted = options.selector == MixtureSelector::kBic ? options.kmax : options.fixed_k;
+  if (options.selector == MixtureSelector::kFigueiredoJain) {
+    FigueiredoJainOptions fj;
+    // FJ's message length favours components of fewer than 12 values (log(n alpha / 12) < 0):
+    // like BIC, start from at most n / min_values_per_component components.
+    fj.kmax = std::max(1, std::min(options.kmax, fit.num_values / options.min_values_per_component));
+    fj.seed = options.em.seed;
+    fj.min_sd_fraction = options.em.min_sd_fraction;
+    fj.min_sd_absolute = options.em.min_sd_absolute;
+    const Eigen::MatrixXd x = Eigen::Map<const Eigen::MatrixXd>(values.data(), 1, static_cast<Eigen::Index>(values.size()));
+    const FigueiredoJainResult r = FitFigueiredoJain(fj, x);
+    fit.mixture = ToGaussianMixture(r.mixture);
+    fit.log_likelihood = r.log_likelihood;
+    for (const auto& step : r.path) {
+      fit.criterion.push_back(step.message_length);
+      fit.criterion_k.push_back(step.num_components);
+    }
+    fit.message = r.message;
+    if (fj.kmax < options.kmax && fit.message.empty()) {
+      fit.message = std::to_string(fit.num_values) + " values: fj starts from " + std::to_string(fj.kmax) + " components (" +
+                    std::to_string(options.min_values_per_component) + " values each)";
+    }
+    return fit;
+  }
+  const bool by_criterion = options.selector == MixtureSelector::kBic || options.selector == MixtureSelector::kAic;
+  const int wanted = by_criterion ? options.kmax : options.fixed_k;
   int kmax = std::min(wanted, fit.num_distinct);
   if (kmax < wanted) {
     fit.message = "only " + std::to_string(fit.num_distinct) + " distinct values: at most " + std::to_string(kmax) +
                   " components";
   }
-  if (options.selector == MixtureSelector::kBic) {
+  if (by_criterion) {
     const int by_size = std::max(1, fit.num_values / options.min_values_per_component);
     if (by_size < kmax) {
       kmax = by_size;
-      fit.message = std::to_string(fit.num_values) + " values: BIC tries at most " + std::to_string(kmax) +
+      fit.message = std::to_string(fit.num_values) + " values: " + options.SelectorName() + " tries at most " + std::to_string(kmax) +
                     " components (" + std::to_string(options.min_values_per_component) + " values each)";
     }
   }
@@ -82,8 +117,11 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
   double best = INFINITY;
   for (int k = 1; k <= kmax; ++k) {
     EmResult r = FitGaussianMixtureEm(options.em, values, k);
-    const double bic = -2.0 * r.log_likelihood + (3.0 * k - 1.0) * std::log(n);  // 3k - 1 free parameters
+    // 3k - 1 free parameters.
+    const double penalty = options.selector == MixtureSelector::kBic ? std::log(n) : 2.0;
+    const double bic = -2.0 * r.log_likelihood + (3.0 * k - 1.0) * penalty;
     fit.criterion.push_back(bic);
+    fit.criterion_k.push_back(k);
     if (bic < best) {
       best = bic;
       fit.mixture = std::move(r.mixture);

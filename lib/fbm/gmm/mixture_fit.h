@@ -1,7 +1,10 @@
 #pragma once
 // Choosing and fitting the mixture behind a threshold: the one interface the thresholds of
-// eq. (5) consume. Selectors: BIC over 1..kmax components (the default until the
-// Figueiredo-Jain selector lands), or a fixed number of components.
+// eq. (5) consume. Selectors: BIC over 1..kmax components of EM (the default), AIC, the
+// Figueiredo-Jain minimum message length, or a fixed number of components. BIC stays the
+// default for now: on rigid chains of 12 markers (66 pairs) FJ recovered the structure in
+// 3-8 of 10 seeds where BIC did in 8-10 (see the note of the FJ issue). Values may be fitted raw
+// (the paper) or as log(value + 1e-6).
 
 #include <optional>
 #include <span>
@@ -14,35 +17,41 @@
 
 namespace fbm {
 
-enum class MixtureSelector { kBic, kFixed };
+enum class MixtureSelector { kFigueiredoJain, kBic, kAic, kFixed };
+enum class MixtureTransform { kIdentity, kLog };
 
 struct MixtureFitOptions {
   MixtureSelector selector = MixtureSelector::kBic;
-  // Largest number of components BIC tries; 1..20. Pairwise ranges of a body have a few modes
-  // (same part, adjacent parts, distant parts); 6 leaves room for more.
+  // Largest number of components (BIC's and AIC's last, FJ's start); 1..20. Pairwise ranges of
+  // a body have a few modes (same part, adjacent parts, distant parts); 6 leaves room.
   int kmax = 6;
+  // The paper fits the raw values; kLog fits log(value + 1e-6) and maps the threshold back.
+  MixtureTransform transform = MixtureTransform::kIdentity;
   // Components for MixtureSelector::kFixed; >= 1.
   int fixed_k = 2;
-  // BIC tries at most n / min_values_per_component components: with few values, components
+  // FJ starts from, and BIC and AIC try, at most n / min_values_per_component components: with few values, components
   // that hug one or two values win on likelihood faster than BIC's penalty grows (36 pairs of
   // 9 markers otherwise select 6 components). 10 values per component; >= 1.
   int min_values_per_component = 10;
   EmOptions em;
 
   bool IsValid(std::string* error) const;
-  // "bic" or "fixed:K".
+  // "fj", "bic", "aic" or "fixed:K".
   std::string SelectorName() const;
+  std::string TransformName() const { return transform == MixtureTransform::kLog ? "log" : "identity"; }
 };
 
-// Parses "bic" or "fixed:K" into options->selector / fixed_k; false when the text is neither.
+// Parses "fj", "bic", "aic" or "fixed:K" into options->selector / fixed_k; false otherwise.
 bool ParseMixtureSelector(std::string_view text, MixtureFitOptions* options);
 
 struct MixtureFit {
-  GaussianMixture mixture;  // sorted by mean; empty when there were no values
+  GaussianMixture mixture;  // sorted by mean, in the transformed domain; empty without values
   int num_values = 0;
   int num_distinct = 0;
-  // The selection criterion (BIC) for k = 1, 2, ... as tried; empty for a fixed k.
+  // The selection criterion as tried: BIC or AIC for k = 1, 2, ...; FJ's message length along
+  // its outer loop (k = criterion_k); empty for a fixed k.
   std::vector<double> criterion;
+  std::vector<int> criterion_k;
   double log_likelihood = 0.0;
   // Why fewer components than asked were possible (too few distinct values), or why the fit is
   // empty; "" otherwise.

@@ -16,7 +16,7 @@ nlohmann::json ThresholdToJson(const FbmThreshold& t) {
   nlohmann::json comps = nlohmann::json::array();
   for (const auto& c : t.components) comps.push_back({{"weight", c.weight}, {"mean", c.mean}, {"sd", c.sd}});
   return {{"value", Number(t.value)}, {"s", t.s}, {"mu1", Number(t.mu1)}, {"o", Number(t.crossing)},
-          {"selector", t.selector}, {"num_values", t.num_values}, {"criterion_path", t.criterion_path},
+          {"selector", t.selector}, {"transform", t.transform}, {"num_values", t.num_values}, {"criterion_path", t.criterion_path},
           {"components", comps}, {"note", t.note}};
 }
 
@@ -28,6 +28,7 @@ FbmThreshold ThresholdFromJson(const nlohmann::json& j, const std::string& crite
   t.mu1 = NumberOr(j.at("mu1"));
   t.crossing = NumberOr(j.at("o"));
   t.selector = j.value("selector", "");
+  t.transform = j.value("transform", "identity");
   t.num_values = j.value("num_values", 0);
   t.criterion_path = j.value("criterion_path", std::vector<double>{});
   for (const auto& c : j.at("components")) t.components.push_back({c.at("weight"), c.at("mean"), c.at("sd")});

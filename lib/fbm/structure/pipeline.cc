@@ -33,17 +33,23 @@ double MotionExtent(const Trajectories& t, int m) {
 }
 
 FbmThreshold MakeThreshold(const char* criterion, const MixtureFitOptions& gmm, const Eigen::MatrixXd& range, double s) {
+  // The log transform's offset keeps exact zeros (noise-free rigid pairs) finite.
+  constexpr double kLogOffset = 1e-6;
+  const bool log = gmm.transform == MixtureTransform::kLog;
   std::vector<double> values;
   for (int a = 0; a < range.rows(); ++a) {
     for (int b = a + 1; b < range.cols(); ++b) {
-      if (!std::isnan(range(a, b))) values.push_back(range(a, b));
+      if (!std::isnan(range(a, b))) values.push_back(log ? std::log(range(a, b) + kLogOffset) : range(a, b));
     }
   }
   const MixtureFit fit = FitMixture(gmm, values);
   const ThresholdResult t = ComputeThreshold(fit.mixture, s);
   FbmThreshold out;
   out.criterion = criterion;
-  out.value = t.value;
+  out.transform = gmm.TransformName();
+  // mu1, o and the components stay in the fitted (transformed) domain; the threshold is mapped
+  // back to mm.
+  out.value = log ? std::exp(t.value) - kLogOffset : t.value;
   out.s = s;
   out.mu1 = t.mu1;
   out.crossing = t.crossing;
@@ -81,7 +87,7 @@ nlohmann::json FbmOptions::ToJson() const {
       {"gmm", gmm.SelectorName()},
       {"gmm_kmax", gmm.kmax},
       {"gmm_min_values_per_component", gmm.min_values_per_component},
-      {"gmm_transform", "identity"},
+      {"gmm_transform", gmm.TransformName()},
       {"em", {{"starts", gmm.em.num_starts}, {"max_iterations", gmm.em.max_iterations},
               {"tolerance", gmm.em.tolerance}, {"min_sd_fraction", gmm.em.min_sd_fraction},
               {"min_sd_absolute", gmm.em.min_sd_absolute}, {"seed", gmm.em.seed}}},

@@ -1,0 +1,339 @@
+#include "fbm/gmm/figueiredo_jain.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <random>
+
+#include <Eigen/Cholesky>
+
+#include "fbm/core/error.h"
+
+namespace fbm {
+namespace {
+
+// The points the EM runs on: columns of `x` with counts, and (binned 1-D data) the variance of
+// the values each bin stands for.
+struct Support {
+  Eigen::MatrixXd x;        // d x s
+  Eigen::ArrayXd count;     // s
+  Eigen::ArrayXd within;    // s, within-bin variance (1-D bins only; else 0)
+  double n = 0;             // sum of counts
+};
+
+Support MakeSupport(const Eigen::MatrixXd& data, int max_support) {
+  Support s;
+  const auto n = data.cols();
+  s.n = static_cast<double>(n);
+  if (data.rows() != 1 || max_support <= 0 || n <= max_support) {
+    s.x = data;
+    s.count = Eigen::ArrayXd::Ones(n);
+    s.within = Eigen::ArrayXd::Zero(n);
+    return s;
+  }
+  std::vector<double> v(data.data(), data.data() + n);
+  std::sort(v.begin(), v.end());
+  s.x.resize(1, max_support);
+  s.count.resize(max_support);
+  s.within.resize(max_support);
+  Eigen::Index used = 0;
+  for (int b = 0; b < max_support; ++b) {
+    const auto lo = static_cast<std::size_t>(static_cast<double>(n) * b / max_support);
+    const auto hi = static_cast<std::size_t>(static_cast<double>(n) * (b + 1) / max_support);
+    if (hi <= lo) continue;
+    double sum = 0;
+    for (std::size_t i = lo; i < hi; ++i) sum += v[i];
+    const double mean = sum / static_cast<double>(hi - lo);
+    double ss = 0;
+    for (std::size_t i = lo; i < hi; ++i) ss += (v[i] - mean) * (v[i] - mean);
+    s.x(0, used) = mean;
+    s.count[used] = static_cast<double>(hi - lo);
+    s.within[used] = ss / static_cast<double>(hi - lo);
+    ++used;
+  }
+  s.x.conservativeResize(1, used);
+  s.count.conservativeResize(used);
+  s.within.conservativeResize(used);
+  return s;
+}
+
+// log N(x_i; mean, cov) for every support point; for a bin, the mean of log N over the values
+// it stands for (exact for one Gaussian: log N(bin mean) - within-bin variance / (2 var)).
+Eigen::ArrayXd LogDensity(const Support& sup, const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov) {
+  const Eigen::MatrixXd& x = sup.x;
+  const Eigen::Index d = x.rows();
+  if (d == 1) {  // the common case, vectorised directly
+    const double v = cov(0, 0);
+    return -0.5 * ((x.row(0).array().transpose() - mean[0]).square() + sup.within) / v - 0.5 * std::log(2 * std::numbers::pi * v);
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(cov);
+  const Eigen::MatrixXd z = llt.matrixL().solve(x.colwise() - mean);
+  const double log_det = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+  Eigen::ArrayXd out = -0.5 * z.colwise().squaredNorm().array() - 0.5 * log_det -
+                       0.5 * static_cast<double>(d) * std::log(2 * std::numbers::pi);
+  if (d == 1) out -= sup.within / (2.0 * cov(0, 0));
+  return out;
+}
+
+struct State {
+  std::vector<double> alpha;  // unnormalised weights; 0 = annihilated
+  std::vector<Eigen::VectorXd> mean;
+  std::vector<Eigen::MatrixXd> cov;
+  Eigen::ArrayXXd logp;  // s x k: log N(x_i; theta_m)
+};
+
+}  // namespace
+
+bool FigueiredoJainOptions::IsValid(std::string* error) const {
+  if (kmin < 1 || kmax < kmin || kmax > 100) {
+    *error = "Figueiredo-Jain needs 1 <= kmin <= kmax <= 100";
+    return false;
+  }
+  if (!(tolerance > 0) || max_sweeps_per_level < 1 || !(min_sd_fraction >= 0) || !(min_sd_absolute > 0) ||
+      max_support_points < 0) {
+    *error = "Figueiredo-Jain: invalid tolerance, sweeps, variance floor or support size";
+    return false;
+  }
+  return true;
+}
+
+FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eigen::MatrixXd& data) {
+  std::string error;
+  if (!o.IsValid(&error)) throw Error("gmm: " + error);
+  FBM_CHECK(data.cols() >= 1 && data.allFinite());
+  FigueiredoJainResult result;
+  const Eigen::Index d = data.rows();
+  const Support sup = MakeSupport(data, o.max_support_points);
+  const Eigen::Index s = sup.x.cols();
+  const double n = sup.n;
+  result.num_points = static_cast<int>(data.cols());
+  result.num_support_points = static_cast<int>(s);
+  const double N = o.covariance == CovarianceType::kFull ? d + 0.5 * d * (d + 1) : 2.0 * d;
+
+  // Data moments (weighted by counts) and the covariance floor.
+  const Eigen::VectorXd mu = (sup.x.array().rowwise() * sup.count.transpose()).rowwise().sum() / n;
+  Eigen::VectorXd var = ((sup.x.colwise() - mu).array().square().rowwise() * sup.count.transpose()).rowwise().sum() / n;
+  if (d == 1) var[0] += (sup.within * sup.count).sum() / n;
+  Eigen::VectorXd floor_var(d);
+  for (Eigen::Index k = 0; k < d; ++k) {
+    const double f = std::max(o.min_sd_absolute, o.min_sd_fraction * std::sqrt(var[k]));
+    floor_var[k] = f * f;
+  }
+
+  // Initial components at distinct data points.
+  std::vector<Eigen::Index> distinct;
+  {
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(data.cols()));
+    std::iota(order.begin(), order.end(), 0);
+    std::mt19937_64 rng(o.seed);
+    std::shuffle(order.begin(), order.end(), rng);
+    for (Eigen::Index i : order) {
+      bool seen = false;
+      for (Eigen::Index j : distinct) seen |= data.col(i) == data.col(j);
+      if (!seen) distinct.push_back(i);
+      if (static_cast<int>(distinct.size()) == o.kmax) break;
+    }
+  }
+  const int k = static_cast<int>(distinct.size());
+  if (k < o.kmax) result.message = "only " + std::to_string(k) + " distinct values: kmax reduced to " + std::to_string(k);
+  const int kmin = std::min(o.kmin, k);
+  const double sigma2 = std::max(var.mean() / 10.0, floor_var.maxCoeff());
+  State st;
+  st.logp.resize(s, k);
+  for (int m = 0; m < k; ++m) {
+    st.alpha.push_back(1.0 / k);
+    st.mean.push_back(data.col(distinct[m]));
+    st.cov.push_back(sigma2 * Eigen::MatrixXd::Identity(d, d));
+    st.logp.col(m) = LogDensity(sup, st.mean[m], st.cov[m]);
+  }
+
+  auto log_likelihood = [&](const State& x) {
+    const double z = std::accumulate(x.alpha.begin(), x.alpha.end(), 0.0);
+    Eigen::ArrayXd top = Eigen::ArrayXd::Constant(s, -INFINITY);
+    for (int m = 0; m < k; ++m) {
+      if (x.alpha[m] > 0) top = top.max(x.logp.col(m) + std::log(x.alpha[m] / z));
+    }
+    Eigen::ArrayXd sum = Eigen::ArrayXd::Zero(s);
+    for (int m = 0; m < k; ++m) {
+      if (x.alpha[m] > 0) sum += (x.logp.col(m) + std::log(x.alpha[m] / z) - top).exp();
+    }
+    return ((top + sum.log()) * sup.count).sum();
+  };
+  auto message_length = [&](const State& x, double ll) {
+    const double z = std::accumulate(x.alpha.begin(), x.alpha.end(), 0.0);
+    double sum_log = 0;
+    int knz = 0;
+    for (double a : x.alpha) {
+      if (a > 0) {
+        sum_log += std::log(n * (a / z) / 12.0);
+        ++knz;
+      }
+    }
+    return 0.5 * N * sum_log + 0.5 * knz * std::log(n / 12.0) + 0.5 * knz * (N + 1) - ll;
+  };
+  auto nonzero = [&](const State& x) { return static_cast<int>(std::count_if(x.alpha.begin(), x.alpha.end(), [](double a) { return a > 0; })); };
+
+  // The exact log-likelihood of the raw values (binned fits are selected on it too).
+  auto exact_log_likelihood = [&](const State& x) {
+    if (s == data.cols()) return log_likelihood(x);
+    const double z = std::accumulate(x.alpha.begin(), x.alpha.end(), 0.0);
+    if (d == 1) {  // one pass, no temporaries: binned fits of large inputs end up here
+      std::vector<double> mean, inv2v, offset;
+      for (int m = 0; m < k; ++m) {
+        if (x.alpha[m] <= 0) continue;
+        const double v = x.cov[m](0, 0);
+        mean.push_back(x.mean[m][0]);
+        inv2v.push_back(0.5 / v);
+        offset.push_back(std::log(x.alpha[m] / z) - 0.5 * std::log(2 * std::numbers::pi * v));
+      }
+      const std::size_t kk = mean.size();
+      double total_ll = 0;
+      double terms[128];
+      for (Eigen::Index i = 0; i < data.cols(); ++i) {
+        const double xi = data(0, i);
+        double top = -INFINITY;
+        for (std::size_t m = 0; m < kk; ++m) {
+          const double dx = xi - mean[m];
+          terms[m] = offset[m] - dx * dx * inv2v[m];
+          top = std::max(top, terms[m]);
+        }
+        double sum = 0;
+        for (std::size_t m = 0; m < kk; ++m) sum += std::exp(terms[m] - top);
+        total_ll += top + std::log(sum);
+      }
+      return total_ll;
+    }
+    Support raw;
+    raw.x = data;
+    raw.count = Eigen::ArrayXd::Ones(data.cols());
+    raw.within = Eigen::ArrayXd::Zero(data.cols());
+    Eigen::ArrayXd top = Eigen::ArrayXd::Constant(data.cols(), -INFINITY), sum = Eigen::ArrayXd::Zero(data.cols());
+    std::vector<Eigen::ArrayXd> lp(k);
+    for (int m = 0; m < k; ++m) {
+      if (x.alpha[m] <= 0) continue;
+      lp[m] = LogDensity(raw, x.mean[m], x.cov[m]) + std::log(x.alpha[m] / z);
+      top = top.max(lp[m]);
+    }
+    for (int m = 0; m < k; ++m) {
+      if (x.alpha[m] > 0) sum += (lp[m] - top).exp();
+    }
+    return (top + sum.log()).sum();
+  };
+
+  double best_length = INFINITY;
+  State best;
+  double best_ll = 0;
+  // Q(i, m) = exp(log N_m(x_i) + log alpha_m - scale_i) and total_i = sum_m Q(i, m), kept up to
+  // date component by component (alpha unnormalised: responsibilities are ratios); the scale is
+  // renewed every few sweeps against underflow.
+  Eigen::ArrayXd scale(s), total(s);
+  Eigen::ArrayXXd q(s, k);
+  auto rescale = [&] {
+    scale = Eigen::ArrayXd::Constant(s, -INFINITY);
+    for (int m = 0; m < k; ++m) {
+      if (st.alpha[m] > 0) scale = scale.max(st.logp.col(m) + std::log(st.alpha[m]));
+    }
+    total = Eigen::ArrayXd::Zero(s);
+    for (int m = 0; m < k; ++m) {
+      if (st.alpha[m] > 0) {
+        q.col(m) = (st.logp.col(m) + std::log(st.alpha[m]) - scale).exp();
+        total += q.col(m);
+      } else {
+        q.col(m).setZero();
+      }
+    }
+  };
+  while (nonzero(st) >= kmin) {
+    double previous = INFINITY;
+    int sweeps = 0;
+    double length = 0, ll = 0;
+    rescale();
+    while (true) {
+      ++sweeps;
+      if (sweeps % 16 == 0) rescale();
+      for (int m = 0; m < k; ++m) {
+        if (st.alpha[m] <= 0) continue;
+        // Responsibilities of m under the current mixture.
+        const Eigen::ArrayXd w = q.col(m) / total.max(1e-300);
+        const double support = (w * sup.count).sum();
+        // The MML weight update: fewer than N/2 points of support annihilate the component.
+        const double new_alpha = std::max(0.0, support - 0.5 * N) / n;
+        total -= q.col(m);
+        if (new_alpha <= 0) {
+          st.alpha[m] = 0;
+          q.col(m).setZero();
+          if (nonzero(st) == 0) break;
+          continue;
+        }
+        st.alpha[m] = new_alpha;
+        // M step of component m with weights w * count.
+        const Eigen::ArrayXd cw = w * sup.count;
+        Eigen::MatrixXd c(d, d);
+        if (d == 1) {
+          const auto x = sup.x.row(0).array().transpose();
+          const double mean = (cw * x).sum() / support;
+          st.mean[m] = Eigen::VectorXd::Constant(1, mean);
+          c(0, 0) = (cw * ((x - mean).square() + sup.within)).sum() / support;
+        } else {
+          st.mean[m] = (sup.x.array().rowwise() * cw.transpose()).rowwise().sum() / support;
+          const Eigen::MatrixXd centred = sup.x.colwise() - st.mean[m];
+          c = (centred.array().rowwise() * cw.transpose()).matrix() * centred.transpose() / support;
+        }
+        if (o.covariance == CovarianceType::kDiagonal) c = Eigen::MatrixXd(c.diagonal().asDiagonal());
+        for (Eigen::Index r = 0; r < d; ++r) c(r, r) = std::max(c(r, r), floor_var[r]);
+        st.cov[m] = c;
+        st.logp.col(m) = LogDensity(sup, st.mean[m], st.cov[m]);
+        q.col(m) = (st.logp.col(m) + std::log(st.alpha[m]) - scale).exp();
+        total += q.col(m);
+      }
+      if (nonzero(st) == 0) break;
+      const double z = std::accumulate(st.alpha.begin(), st.alpha.end(), 0.0);
+      ll = ((scale + total.max(1e-300).log()) * sup.count).sum() - n * std::log(z);
+      length = message_length(st, ll);
+      if (std::abs(previous - length) < o.tolerance * std::abs(previous) || sweeps >= o.max_sweeps_per_level) break;
+      previous = length;
+    }
+    if (nonzero(st) == 0) break;
+    if (s != data.cols()) {
+      ll = exact_log_likelihood(st);
+      length = message_length(st, ll);
+    }
+    result.path.push_back({nonzero(st), length, sweeps});
+    if (length < best_length) {
+      best_length = length;
+      best = st;  // a deep copy: State owns its vectors
+      best_ll = ll;
+    }
+    if (nonzero(st) <= kmin) break;
+    // Remove the weakest component and start again.
+    int weakest = -1;
+    for (int m = 0; m < k; ++m) {
+      if (st.alpha[m] > 0 && (weakest < 0 || st.alpha[m] < st.alpha[weakest])) weakest = m;
+    }
+    st.alpha[weakest] = 0;
+  }
+  FBM_CHECK(std::isfinite(best_length));
+  const double z = std::accumulate(best.alpha.begin(), best.alpha.end(), 0.0);
+  for (int m = 0; m < k; ++m) {
+    if (best.alpha[m] <= 0) continue;
+    result.mixture.weights.push_back(best.alpha[m] / z);
+    result.mixture.means.push_back(best.mean[m]);
+    result.mixture.covariances.push_back(best.cov[m]);
+  }
+  result.message_length = best_length;
+  result.log_likelihood = best_ll;
+  return result;
+}
+
+GaussianMixture ToGaussianMixture(const MultivariateMixture& m) {
+  GaussianMixture g;
+  for (int k = 0; k < m.NumComponents(); ++k) {
+    FBM_CHECK(m.means[k].size() == 1);
+    g.components.push_back({m.weights[k], m.means[k][0], std::sqrt(m.covariances[k](0, 0))});
+  }
+  g.SortByMean();
+  return g;
+}
+
+}  // namespace fbm
