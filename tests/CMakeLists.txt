@@ -14,7 +14,7 @@ if(FBM_BUILD_TESTS)
   fbm_add_test(stats_test
     SOURCES stats/quantile_test.cc stats/pairwise_ranges_test.cc stats/partition_metrics_test.cc
     DEPS fbm_stats fbm_synth)
-  fbm_add_test(gmm_test SOURCES gmm/em_test.cc gmm/threshold_test.cc DEPS fbm_gmm)
+  fbm_add_test(gmm_test SOURCES gmm/em_test.cc gmm/threshold_test.cc gmm/figueiredo_jain_test.cc DEPS fbm_gmm)
   fbm_add_test(structure_test
     SOURCES structure/tdcb_test.cc structure/sibling_clusters_test.cc structure/parent_votes_test.cc
             structure/pipeline_test.cc structure/score_test.cc
@@ -30,5 +30,6 @@ if(FBM_BUILD_TESTS)
 endif()
 if(FBM_BUILD_BENCHMARKS)
   fbm_add_benchmark(io_benchmark SOURCES benchmarks/io_benchmark.cc DEPS fbm_io)
+  fbm_add_benchmark(gmm_benchmark SOURCES benchmarks/gmm_benchmark.cc DEPS fbm_gmm)
   fbm_add_benchmark(infer_benchmark SOURCES benchmarks/infer_benchmark.cc DEPS fbm_structure fbm_synth)
 endif()

@@ -90,7 +90,7 @@ bool FigueiredoJainOptions::IsValid(std::string* error) const {
     *error = "Figueiredo-Jain needs 1 <= kmin <= kmax <= 100";
     return false;
   }
-  if (!(tolerance > 0) || max_sweeps_per_level < 1 || !(min_sd_fraction >= 0) || !(min_sd_absolute > 0) ||
+  if (!(min_support >= 0) || !(tolerance > 0) || max_sweeps_per_level < 1 || !(min_sd_fraction >= 0) || !(min_sd_absolute > 0) ||
       max_support_points < 0) {
     *error = "Figueiredo-Jain: invalid tolerance, sweeps, variance floor or support size";
     return false;
@@ -110,6 +110,8 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
   result.num_points = static_cast<int>(data.cols());
   result.num_support_points = static_cast<int>(s);
   const double N = o.covariance == CovarianceType::kFull ? d + 0.5 * d * (d + 1) : 2.0 * d;
+  // Never more than all the values: a lone component always keeps its support.
+  const double min_support = std::min(o.min_support, n);
 
   // Data moments (weighted by counts) and the covariance floor.
   const Eigen::VectorXd mu = (sup.x.array().rowwise() * sup.count.transpose()).rowwise().sum() / n;
@@ -258,7 +260,7 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
         const Eigen::ArrayXd w = q.col(m) / total.max(1e-300);
         const double support = (w * sup.count).sum();
         // The MML weight update: fewer than N/2 points of support annihilate the component.
-        const double new_alpha = std::max(0.0, support - 0.5 * N) / n;
+        const double new_alpha = support < min_support ? 0.0 : std::max(0.0, support - 0.5 * N) / n;
         total -= q.col(m);
         if (new_alpha <= 0) {
           st.alpha[m] = 0;
