@@ -266,6 +266,8 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
           st.alpha[m] = 0;
           q.col(m).setZero();
           if (nonzero(st) == 0) break;
+          // The points this component explained may underflow under the old scale: renew it.
+          rescale();
           continue;
         }
         st.alpha[m] = new_alpha;
@@ -315,7 +317,20 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
     }
     st.alpha[weakest] = 0;
   }
-  FBM_CHECK(std::isfinite(best_length));
+  if (!std::isfinite(best_length)) {
+    // Every component lost its support (values far apart with too few of them): one component
+    // with the data's mean and (floored) variance.
+    best = State{};
+    best.alpha.assign(k, 0.0);
+    best.mean.assign(k, mu);
+    best.cov.assign(k, Eigen::MatrixXd(var.cwiseMax(floor_var).asDiagonal()));
+    best.alpha[0] = 1.0;
+    best.logp.resize(s, k);
+    best.logp.col(0) = LogDensity(sup, best.mean[0], best.cov[0]);
+    best_ll = exact_log_likelihood(best);
+    best_length = message_length(best, best_ll);
+    result.message += (result.message.empty() ? "" : "; ") + std::string("every component lost its support: one component");
+  }
   const double z = std::accumulate(best.alpha.begin(), best.alpha.end(), 0.0);
   for (int m = 0; m < k; ++m) {
     if (best.alpha[m] <= 0) continue;

@@ -40,11 +40,13 @@ struct FigueiredoJainOptions {
   double tolerance = 1e-7;
   int max_sweeps_per_level = 2000;  // CEM^2 sweeps over all components per number of components
   CovarianceType covariance = CovarianceType::kFull;
-  // Departure: a component supported by fewer than this many values is annihilated too (the
-  // paper: N/2). Below 12 values the MML term N/2 log(n alpha / 12) turns from a cost into a
-  // reward, and 1-D fits of a few thousand values keep tiny components hugging a handful of
-  // close values. 0 restores the paper's rule. Capped at the number of values.
-  double min_support = 12.0;
+  // Optional departure: a component supported by fewer than this many values is annihilated
+  // too (the paper: only below N/2). Below 12 values the MML term N/2 log(n alpha / 12) turns
+  // from a cost into a reward, and 1-D fits of about 1 000 values keep tiny components hugging
+  // a handful of close values; 12 curbs that, but also dissolves genuinely small clusters (the
+  // rigid pairs of a small body). 0 (default) is the paper's rule. Capped at the number of
+  // values.
+  double min_support = 0.0;
   double min_sd_fraction = 1e-3;
   double min_sd_absolute = 1e-9;
   // 1-D only: bin larger inputs into this many equal-count bins; 0: never bin.
