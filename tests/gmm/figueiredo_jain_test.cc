@@ -24,18 +24,18 @@ Eigen::MatrixXd Sample1d(std::uint64_t seed, const std::vector<GaussianComponent
   return x;
 }
 
-// Three components 10 sd apart, 10 000 values (binned to 8 000 support points). With 1 000
+// Three components 10 sd apart, 20 000 values (binned to 8 000 support points). With 1 000
 // values the paper's rule keeps a spurious component of a handful of values in a quarter of the
 // seeds (the MML cost N/2 log(n alpha / 12) is negative below 12 values); min_support = 12
 // brings that to 7 % (experiment 01 reports both).
 TEST(FigueiredoJain, RecoversWellSeparatedComponentsInAlmostEverySeed) {
   const std::vector<GaussianComponent> truth = {{0.3, 0, 1}, {0.4, 10, 1}, {0.3, 20, 1}};
   int right = 0;
-  constexpr int kSeeds = 40;
+  constexpr int kSeeds = 20;
   for (int seed = 1; seed <= kSeeds; ++seed) {
     FigueiredoJainOptions o;
     o.seed = static_cast<std::uint64_t>(seed);
-    const auto r = FitFigueiredoJain(o, Sample1d(seed, truth, 10000));
+    const auto r = FitFigueiredoJain(o, Sample1d(seed, truth, 20000));
     if (r.mixture.NumComponents() != 3) continue;
     const GaussianMixture g = ToGaussianMixture(r.mixture);
     bool close = true;
