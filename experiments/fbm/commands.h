@@ -27,6 +27,7 @@ std::string ScoreReport(const StructureScore& score, const FbmModel& model, cons
 void AddInfoCommand(CLI::App& app);
 void AddSynthCommand(CLI::App& app);
 void AddScoreCommand(CLI::App& app);
+void AddGmmCommand(CLI::App& app);
 void AddConvertCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddInferCommand(CLI::App& app);

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   fbm::cli::AddInferCommand(app);
   fbm::cli::AddSynthCommand(app);
   fbm::cli::AddScoreCommand(app);
+  fbm::cli::AddGmmCommand(app);
   fbm::cli::AddDemoCommand(app);
   try {
     app.parse(argc, argv);
