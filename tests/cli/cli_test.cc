@@ -192,5 +192,30 @@ TEST(CliSynth, SameSeedSameBytesAndScoresAgainstItsTruth) {
   EXPECT_EQ(RunFbm("synth -o " + a + " --body octopus").exit_code, 2);
 }
 
+TEST(CliGmm, FitsOneColumn) {
+  std::string csv = "name,value\n";
+  for (int i = 0; i < 300; ++i) {
+    const double v = (i % 2 ? 3.0 : 40.0) + 0.01 * ((i * 37) % 101 - 50);
+    csv += "x," + std::to_string(v) + "\n";
+  }
+  csv += "y,\n";  // an empty cell is skipped
+  const std::string path = testing::TempPath("values.csv");
+  WriteFileAtomically(path, csv);
+  for (const char* gmm : {"fj", "bic"}) {
+    const RunResult r = RunFbm("gmm " + path + " --column 2 --json --gmm " + std::string(gmm));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["values"], 300) << gmm;
+    EXPECT_EQ(j["components"].size(), 2u) << gmm;
+    EXPECT_NEAR(j["mu1"].get<double>(), 3.0, 0.05) << gmm;
+    EXPECT_GT(j["o"].get<double>(), 3.2) << gmm;
+    EXPECT_LT(j["o"].get<double>(), 39.8) << gmm;
+  }
+  const RunResult text = RunFbm("gmm " + path + " --column 2 --gmm fj");
+  EXPECT_NE(text.out.find("message length path"), std::string::npos) << text.out;
+  EXPECT_EQ(RunFbm("gmm " + path + " --column 3").exit_code, 2);
+  EXPECT_EQ(RunFbm("gmm " + path + " --column 1").exit_code, 2);  // names, not numbers
+}
+
 }  // namespace
 }  // namespace fbm
