@@ -157,7 +157,7 @@ int main(int argc, char** argv) {
         em.seed = t.seed;
         double best_bic = INFINITY, best_aic = INFINITY;
         fbm::GaussianMixture bic, aic;
-        const int kmax = std::min(10, std::max(1, t.size / 10));
+        const int kmax = std::min(6, std::max(1, t.size / 10));
         for (int k = 1; k <= kmax; ++k) {
           const fbm::EmResult r = fbm::FitGaussianMixtureEm(em, v, k);
           const double p = 3.0 * k - 1.0;
@@ -211,7 +211,7 @@ int main(int argc, char** argv) {
                         {"em_max_size", em_max_size},
                         {"fj", {{"kmax", 10}, {"tolerance", fbm::FigueiredoJainOptions{}.tolerance},
                                 {"max_support_points", fbm::FigueiredoJainOptions{}.max_support_points}}},
-                        {"em", {{"starts", fbm::EmOptions{}.num_starts}, {"kmax", "min(10, n / 10)"}}},
+                        {"em", {{"starts", fbm::EmOptions{}.num_starts}, {"kmax", "min(6, n / 10)"}}},
                         {"data_seed", "seed * 1000003 + size * 17 + case index"},
                         {"git_revision", FBM_GIT_REVISION}};
   for (const auto& c : cases) {
