@@ -103,11 +103,14 @@ int main(int argc, char** argv) {
   int seeds = 200, large_seeds = 50, threads = 2;
   std::vector<int> sizes = {100, 1000, 10000, 100000, 500000};
   int em_max_size = 10000;
+  int max_2d_size = 10000;
   app.add_option("--out", out)->capture_default_str();
   app.add_option("--seeds", seeds, "seeds per condition up to 10 000 values")->capture_default_str();
   app.add_option("--large-seeds", large_seeds, "seeds per condition above 10 000 values")->capture_default_str();
   app.add_option("--sizes", sizes)->capture_default_str();
   app.add_option("--em-max-size", em_max_size, "largest size BIC/AIC (EM on raw values) are run at")->capture_default_str();
+  app.add_option("--max-2d-size", max_2d_size, "largest size of the 2-D cases (FJ is not binned in 2-D)")
+      ->capture_default_str();
   app.add_option("--threads", threads)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
@@ -119,6 +122,7 @@ int main(int argc, char** argv) {
   std::vector<Task> tasks;
   for (int c = 0; c < static_cast<int>(cases.size()); ++c) {
     for (int size : sizes) {
+      if (cases[c].dims > 1 && size > max_2d_size) continue;
       const int n_seeds = size > 10000 ? large_seeds : seeds;
       for (int s = 1; s <= n_seeds; ++s) tasks.push_back({c, size, static_cast<std::uint64_t>(s)});
     }
@@ -136,14 +140,18 @@ int main(int argc, char** argv) {
       // Each (case, size, seed) has its own data stream: seed x 1000003 + size + case.
       const Eigen::MatrixXd x = Sample(c, t.size, t.seed * 1000003ULL + t.size * 17ULL + t.c);
       std::vector<std::pair<std::string, Outcome>> got;
-      for (const auto& [name, ms, cov] : {std::tuple{"fj", 0.0, fbm::CovarianceType::kFull},
-                                          std::tuple{"fj_min_support_12", 12.0, fbm::CovarianceType::kFull},
-                                          std::tuple{"fj_diagonal", 0.0, fbm::CovarianceType::kDiagonal}}) {
+      using Crit = fbm::FigueiredoJainCriterion;
+      for (const auto& [name, ms, cov, crit] :
+           {std::tuple{"fj", 0.0, fbm::CovarianceType::kFull, Crit::kPaper},
+            std::tuple{"fj_reference_code", 0.0, fbm::CovarianceType::kFull, Crit::kReferenceCode},
+            std::tuple{"fj_min_support_12", 12.0, fbm::CovarianceType::kFull, Crit::kPaper},
+            std::tuple{"fj_diagonal", 0.0, fbm::CovarianceType::kDiagonal, Crit::kPaper}}) {
         if (c.dims == 1 && cov == fbm::CovarianceType::kDiagonal) continue;
         fbm::FigueiredoJainOptions o;
         o.seed = t.seed;
         o.min_support = ms;
         o.covariance = cov;
+        o.message_length = crit;
         const auto r = fbm::FitFigueiredoJain(o, x);
         Outcome oc;
         oc.k = r.mixture.NumComponents();
@@ -209,6 +217,7 @@ int main(int argc, char** argv) {
                         {"large_seeds", large_seeds},
                         {"sizes", sizes},
                         {"em_max_size", em_max_size},
+                        {"max_2d_size", max_2d_size},
                         {"fj", {{"kmax", 10}, {"tolerance", fbm::FigueiredoJainOptions{}.tolerance},
                                 {"max_support_points", fbm::FigueiredoJainOptions{}.max_support_points}}},
                         {"em", {{"starts", fbm::EmOptions{}.num_starts}, {"kmax", "min(6, n / 10)"}}},

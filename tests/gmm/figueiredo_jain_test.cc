@@ -131,5 +131,28 @@ TEST(FigueiredoJain, IsASelectorOfFitMixture) {
   EXPECT_FALSE(f.criterion.empty());
 }
 
+TEST(FigueiredoJain, MessageLengthOfOneComponentByHand) {
+  // With one component (alpha = 1) the paper's L is N/2 log(n/12) + 1/2 log(n/12) + (N+1)/2 - log p,
+  // the reference code's (N+1)/2 log n - log p; N = 2 in 1-D.
+  const auto x = Sample1d(8, {{1.0, 3, 2}}, 500);
+  for (auto crit : {FigueiredoJainCriterion::kPaper, FigueiredoJainCriterion::kReferenceCode}) {
+    FigueiredoJainOptions o;
+    o.kmax = 1;
+    o.message_length = crit;
+    const auto r = FitFigueiredoJain(o, x);
+    const double n = 500, N = 2;
+    const double expected = crit == FigueiredoJainCriterion::kPaper
+                                ? N / 2 * std::log(n / 12) + 0.5 * std::log(n / 12) + (N + 1) / 2 - r.log_likelihood
+                                : (N + 1) / 2 * std::log(n) - r.log_likelihood;
+    EXPECT_NEAR(r.message_length, expected, 1e-9 * std::abs(expected));
+    // And the single component is the sample's mean and (biased) variance.
+    double mean = 0, var = 0;
+    for (int i = 0; i < 500; ++i) mean += x(0, i) / n;
+    for (int i = 0; i < 500; ++i) var += (x(0, i) - mean) * (x(0, i) - mean) / n;
+    EXPECT_NEAR(r.mixture.means[0][0], mean, 1e-9);
+    EXPECT_NEAR(r.mixture.covariances[0](0, 0), var, 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace fbm

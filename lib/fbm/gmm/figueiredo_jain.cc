@@ -172,6 +172,10 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
         ++knz;
       }
     }
+    if (o.message_length == FigueiredoJainCriterion::kReferenceCode) {
+      // mixtures4.m: N/2 sum log alpha_m + (N + 1)/2 k log n - log p.
+      return 0.5 * N * (sum_log - knz * std::log(n / 12.0)) + 0.5 * (N + 1) * knz * std::log(n) - ll;
+    }
     return 0.5 * N * sum_log + 0.5 * knz * std::log(n / 12.0) + 0.5 * knz * (N + 1) - ll;
   };
   auto nonzero = [&](const State& x) { return static_cast<int>(std::count_if(x.alpha.begin(), x.alpha.end(), [](double a) { return a > 0; })); };

@@ -33,6 +33,12 @@ namespace fbm {
 
 enum class CovarianceType { kFull, kDiagonal };
 
+// Which message length the outer loop minimises.
+//  kPaper: eq. (17) of the paper, N/2 sum log(n alpha_m / 12) + k/2 log(n / 12) + k (N + 1)/2 - log p.
+//  kReferenceCode: the authors' MATLAB mixtures4.m, N/2 sum log alpha_m + (N + 1)/2 k log n - log p,
+//    which charges each component about (N + 1)/2 x 1.5 nats more.
+enum class FigueiredoJainCriterion { kPaper, kReferenceCode };
+
 struct FigueiredoJainOptions {
   int kmax = 10;  // >= kmin
   int kmin = 1;   // >= 1
@@ -40,6 +46,7 @@ struct FigueiredoJainOptions {
   double tolerance = 1e-7;
   int max_sweeps_per_level = 2000;  // CEM^2 sweeps over all components per number of components
   CovarianceType covariance = CovarianceType::kFull;
+  FigueiredoJainCriterion message_length = FigueiredoJainCriterion::kPaper;
   // Optional departure: a component supported by fewer than this many values is annihilated
   // too (the paper: only below N/2). Below 12 values the MML term N/2 log(n alpha / 12) turns
   // from a cost into a reward, and 1-D fits of about 1 000 values keep tiny components hugging
