@@ -114,10 +114,8 @@ TEST(Synthesize, SoftTissueArtefactFollowsTheJointAngle) {
   EXPECT_LT((InSegment(with, head, 500) - InSegment(without, head, 500)).norm(), 1e-3);
 }
 
-TEST(Synthesize, NoiseHasItsSigmaAndCorrelation) {
-  SynthOptions o = Quiet();
-  o.artefacts.noise_mm = 0.5;
-  const SynthResult clean = Synthesize(Quiet()), noisy = Synthesize(o);
+// The noise of `noisy` against `clean`: its sd per coordinate and its lag-1 autocorrelation.
+std::pair<double, double> NoiseStatistics(const SynthResult& clean, const SynthResult& noisy) {
   double ss = 0, lag = 0;
   long n = 0;
   for (int m = 0; m < clean.capture.NumMarkers(); ++m) {
@@ -129,20 +127,20 @@ TEST(Synthesize, NoiseHasItsSigmaAndCorrelation) {
       ++n;
     }
   }
-  EXPECT_NEAR(std::sqrt(ss / (3.0 * n)), 0.5, 0.01);
-  EXPECT_NEAR(lag / ss, 0.0, 0.01);  // white
+  return {std::sqrt(ss / (3.0 * n)), lag / ss};
+}
+
+TEST(Synthesize, NoiseHasItsSigmaAndCorrelation) {
+  SynthOptions o = Quiet();
+  o.artefacts.noise_mm = 0.5;
+  const SynthResult clean = Synthesize(Quiet());
+  const auto [sd, rho] = NoiseStatistics(clean, Synthesize(o));
+  EXPECT_NEAR(sd, 0.5, 0.01);
+  EXPECT_NEAR(rho, 0.0, 0.01);  // white
   o.artefacts.noise_correlation_s = 0.05;  // rho = exp(-0.01 / 0.05) = 0.819
-  const SynthResult ar = Synthesize(o);
-  ss = lag = 0;
-  for (int m = 0; m < clean.capture.NumMarkers(); ++m) {
-    for (int f = 1; f < clean.capture.NumFrames(); ++f) {
-      const Eigen::Vector3d e = ar.capture.points.Position(m, f) - clean.capture.points.Position(m, f);
-      const Eigen::Vector3d e0 = ar.capture.points.Position(m, f - 1) - clean.capture.points.Position(m, f - 1);
-      ss += e.squaredNorm();
-      lag += e.dot(e0);
-    }
-  }
-  EXPECT_NEAR(lag / ss, std::exp(-0.2), 0.02);
+  const auto [sd_ar, rho_ar] = NoiseStatistics(clean, Synthesize(o));
+  EXPECT_NEAR(sd_ar, 0.5, 0.05);
+  EXPECT_NEAR(rho_ar, std::exp(-0.2), 0.02);
 }
 
 TEST(Synthesize, OcclusionHasTheAskedFractionAndGapLength) {
