@@ -2,13 +2,9 @@ add_executable(fbm fbm/main.cc fbm/info_command.cc fbm/convert_command.cc fbm/de
 target_link_libraries(fbm PRIVATE fbm_io fbm_structure fbm_synth CLI11::CLI11)
 set_target_properties(fbm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# Experiments: one driver per figure or sweep, using only the public API.
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE FBM_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT FBM_GIT_REVISION)
-  set(FBM_GIT_REVISION "unknown")
-endif()
+# Experiments: one driver per figure or sweep, using only the public API. Each records the
+# source revision at run time (git describe --dirty) in its run.json.
 add_executable(fbm_exp01_gmm_selection 01_gmm_selection/main.cc)
 target_link_libraries(fbm_exp01_gmm_selection PRIVATE fbm_gmm fbm_io CLI11::CLI11)
-target_compile_definitions(fbm_exp01_gmm_selection PRIVATE FBM_GIT_REVISION="${FBM_GIT_REVISION}")
+target_compile_definitions(fbm_exp01_gmm_selection PRIVATE FBM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(fbm_exp01_gmm_selection PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -95,6 +95,18 @@ std::pair<double, double> Wilson(int k, int n) {
   return {centre - half, centre + half};
 }
 
+// The source tree's revision when the experiment runs ("-dirty" with uncommitted changes).
+std::string GitRevision() {
+  std::string out;
+  if (FILE* p = popen("git -C " FBM_SOURCE_DIR " describe --always --dirty 2>/dev/null", "r")) {
+    char buf[128];
+    while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+    pclose(p);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out.empty() ? "unknown" : out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -222,7 +234,7 @@ int main(int argc, char** argv) {
                                 {"max_support_points", fbm::FigueiredoJainOptions{}.max_support_points}}},
                         {"em", {{"starts", fbm::EmOptions{}.num_starts}, {"kmax", "min(6, n / 10)"}}},
                         {"data_seed", "seed * 1000003 + size * 17 + case index"},
-                        {"git_revision", FBM_GIT_REVISION}};
+                        {"git_revision", GitRevision()}};
   for (const auto& c : cases) {
     run["cases"].push_back({{"name", c.name}, {"dims", c.dims}, {"student_t3", c.student_t}, {"weights", c.weights},
                             {"means", c.means}, {"scale", 1.0}});
