@@ -95,6 +95,10 @@ std::pair<double, double> Wilson(int k, int n) {
   return {centre - half, centre + half};
 }
 
+#ifndef FBM_SOURCE_DIR
+#define FBM_SOURCE_DIR "."
+#endif
+
 // The source tree's revision when the experiment runs ("-dirty" with uncommitted changes).
 std::string GitRevision() {
   std::string out;
