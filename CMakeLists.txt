@@ -20,6 +20,7 @@ set(FBM_DEFAULT_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/real"
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
 if(FBM_BUILD_EXPERIMENTS)
   find_package(CLI11 2.1 REQUIRED)
 endif()

@@ -22,3 +22,7 @@ fbm_add_library(fbm_structure
   SOURCES fbm/structure/tdcb.cc fbm/structure/sibling_clusters.cc fbm/structure/parent_votes.cc
           fbm/structure/pipeline.cc fbm/structure/score.cc
   DEPS fbm_gmm fbm_stats)
+
+fbm_add_library(fbm_joints
+  SOURCES fbm/joints/rigid_fit.cc fbm/joints/segment_poses.cc fbm/joints/joint_centre.cc fbm/joints/model_joints.cc
+  DEPS fbm_structure Ceres::ceres)

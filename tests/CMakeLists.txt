@@ -22,6 +22,9 @@ if(FBM_BUILD_TESTS)
   fbm_add_test(synth_test
     SOURCES synth/rigid_chain_test.cc synth/body_test.cc synth/kinematics_test.cc synth/synthesize_test.cc
     DEPS fbm_synth fbm_stats)
+  fbm_add_test(joints_test
+    SOURCES joints/rigid_fit_test.cc joints/segment_poses_test.cc joints/joint_centre_test.cc joints/model_joints_test.cc
+    DEPS fbm_joints fbm_synth)
   if(FBM_BUILD_EXPERIMENTS)
     fbm_add_test(cli_test SOURCES cli/cli_test.cc DEPS fbm_io fbm_synth)
     target_compile_definitions(cli_test PRIVATE FBM_BINARY="$<TARGET_FILE:fbm>")

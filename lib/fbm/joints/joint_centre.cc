@@ -1,0 +1,370 @@
+#include "fbm/joints/joint_centre.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include <ceres/covariance.h>
+#include <ceres/loss_function.h>
+#include <ceres/problem.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+
+#include "fbm/core/error.h"
+#include "fbm/joints/cost_functions/joint_gap_cost.h"
+#include "fbm/joints/cost_functions/sphere_cost.h"
+
+namespace fbm {
+namespace {
+
+constexpr double kRadToDeg = 57.29577951308232;
+const Eigen::Vector3d kNaN3 = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+
+// The rotation nearest (Frobenius) to a matrix: the chordal mean of rotations.
+Eigen::Matrix3d ProjectToRotation(const Eigen::Matrix3d& m) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) d(2, 2) = -1.0;
+  return svd.matrixU() * d * svd.matrixV().transpose();
+}
+
+double AngleDeg(const Eigen::Matrix3d& r) {
+  return Eigen::AngleAxisd(r).angle() * kRadToDeg;
+}
+
+ceres::LossFunction* MakeLoss(double scale) { return scale > 0.0 ? new ceres::HuberLoss(scale) : nullptr; }
+
+// Fills has_covariance and the two blocks; on failure adds a note to the message.
+void ComputeCovariance(ceres::Problem* problem, double* block_a, double* block_b, double residual_variance,
+                       Eigen::Matrix3d* cov_a, Eigen::Matrix3d* cov_b, JointCentre* result) {
+  ceres::Covariance::Options copt;
+  copt.algorithm_type = ceres::DENSE_SVD;
+  copt.null_space_rank = -1;  // rank-deficient: report failure instead of a pseudo-inverse
+  ceres::Covariance covariance(copt);
+  std::vector<std::pair<const double*, const double*>> blocks = {{block_a, block_a}};
+  if (block_b != nullptr) blocks.push_back({block_b, block_b});
+  if (!covariance.Compute(blocks, problem)) {
+    result->message += result->message.empty() ? "" : "; ";
+    result->message += "covariance not computable (rank-deficient Jacobian)";
+    return;
+  }
+  double c[9];
+  covariance.GetCovarianceBlock(block_a, block_a, c);
+  *cov_a = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(c) * residual_variance;
+  if (block_b != nullptr) {
+    covariance.GetCovarianceBlock(block_b, block_b, c);
+    *cov_b = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(c) * residual_variance;
+  }
+  result->has_covariance = true;
+}
+
+}  // namespace
+
+JointCentreOptions::JointCentreOptions() {
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = 50;
+  solver.minimizer_progress_to_stdout = false;
+  solver.logging_type = ceres::SILENT;
+  solver.num_threads = 1;
+}
+
+bool JointCentreOptions::IsValid(std::string* error) const {
+  std::string solver_error;
+  if (!solver.IsValid(&solver_error)) {
+    *error = "joint centre: " + solver_error;
+    return false;
+  }
+  if (!(robust_loss_mm >= 0.0)) {
+    *error = "joint centre: robust_loss_mm must be >= 0";
+    return false;
+  }
+  if (min_frames < 2) {
+    *error = "joint centre: min_frames must be >= 2";
+    return false;
+  }
+  if (!(min_rom_deg >= 0.0) || !(min_conditioning >= 0.0 && min_conditioning < 1.0)) {
+    *error = "joint centre: min_rom_deg must be >= 0 and min_conditioning in [0, 1)";
+    return false;
+  }
+  return true;
+}
+
+const char* JointMethodName(JointMethod method) {
+  switch (method) {
+    case JointMethod::kScore: return "score";
+    case JointMethod::kSphereInParent: return "sphere_in_parent";
+    case JointMethod::kSphereInChild: return "sphere_in_child";
+  }
+  return "?";
+}
+
+const char* JointStatusName(JointStatus status) {
+  switch (status) {
+    case JointStatus::kOk: return "ok";
+    case JointStatus::kNoPose: return "no_pose";
+    case JointStatus::kTooFewFrames: return "too_few_frames";
+    case JointStatus::kNoMotion: return "no_motion";
+    case JointStatus::kDegenerate: return "degenerate";
+    case JointStatus::kSolverFailed: return "solver_failed";
+  }
+  return "?";
+}
+
+JointCentre FitJointCentreScore(const JointCentreOptions& options, const SegmentPoses& parent, const SegmentPoses& child) {
+  std::string error;
+  if (!options.IsValid(&error)) throw Error(error);
+  FBM_CHECK(parent.valid.size() == child.valid.size());
+  JointCentre result;
+  result.method = JointMethod::kScore;
+  const std::size_t num_frames = parent.valid.size();
+  result.world_mm.assign(num_frames, kNaN3);
+  result.world_valid.assign(num_frames, 0);
+  if (!parent.IsUsable() || !child.IsUsable()) {
+    result.status = JointStatus::kNoPose;
+    result.message = !parent.IsUsable() ? "parent has no pose: " + parent.message : "child has no pose: " + child.message;
+    return result;
+  }
+  std::vector<std::size_t> frames;
+  for (std::size_t f = 0; f < num_frames; ++f) {
+    if (parent.valid[f] && child.valid[f]) frames.push_back(f);
+  }
+  result.frames_used = static_cast<int>(frames.size());
+  if (result.frames_used < options.min_frames) {
+    result.status = JointStatus::kTooFewFrames;
+    result.message = std::to_string(frames.size()) + " frames with both poses; need " + std::to_string(options.min_frames);
+    return result;
+  }
+
+  // The child's pose in the parent frame, and the linear start.
+  const double n = static_cast<double>(frames.size());
+  std::vector<Eigen::Matrix3d> rot(frames.size());
+  std::vector<Eigen::Vector3d> pos(frames.size());
+  Eigen::Matrix3d r_mean = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d p_mean = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const Eigen::Isometry3d parent_from_child =
+        parent.world_from_segment[frames[i]].inverse() * child.world_from_segment[frames[i]];
+    rot[i] = parent_from_child.linear();
+    pos[i] = parent_from_child.translation();
+    r_mean += rot[i];
+    p_mean += pos[i];
+  }
+  r_mean /= n;
+  p_mean /= n;
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  const Eigen::Matrix3d r_centre = ProjectToRotation(r_mean);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const Eigen::Matrix3d dr = rot[i] - r_mean;
+    m += dr.transpose() * dr;
+    rhs -= dr.transpose() * (pos[i] - p_mean);
+    result.rom_deg = std::max(result.rom_deg, AngleDeg(r_centre.transpose() * rot[i]));
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+  const Eigen::Vector3d lambda = eig.eigenvalues().cwiseMax(0.0);
+  result.conditioning = lambda(2) > 0.0 ? lambda(0) / lambda(2) : 0.0;
+  result.weak_direction = eig.eigenvectors().col(0);
+  // Minimum-norm solution over the directions the motion constrains: on a hinge, the point of
+  // the axis nearest the child's marker centroid (the child frame's origin).
+  Eigen::Vector3d c_child = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    if (lambda(k) > 1e-12 * std::max(lambda(2), 1e-300)) {
+      c_child += eig.eigenvectors().col(k) * (eig.eigenvectors().col(k).dot(rhs) / lambda(k));
+    }
+  }
+  Eigen::Vector3d c_parent = r_mean * c_child + p_mean;
+
+  if (result.rom_deg < options.min_rom_deg) {
+    result.status = JointStatus::kNoMotion;
+    result.message = "the segments turned " + std::to_string(result.rom_deg) + " deg relative to each other; need " +
+                     std::to_string(options.min_rom_deg);
+  } else if (result.conditioning < options.min_conditioning) {
+    result.status = JointStatus::kDegenerate;
+    result.message = "hinge-like motion: the direction of weak_direction (child frame) is not constrained (conditioning " +
+                     std::to_string(result.conditioning) + ")";
+  }
+
+  if (result.IsUsable()) {
+    ceres::Problem problem;
+    for (std::size_t f : frames) {
+      problem.AddResidualBlock(internal::JointGapCost::Create(parent.world_from_segment[f], child.world_from_segment[f]),
+                               MakeLoss(options.robust_loss_mm), c_parent.data(), c_child.data());
+    }
+    ceres::Solve(options.solver, &problem, &result.summary);
+    if (!result.summary.IsSolutionUsable()) {
+      result.status = JointStatus::kSolverFailed;
+      result.message = "ceres: " + result.summary.message;
+    } else if (options.compute_covariance) {
+      const double dof = 3.0 * n - 6.0;
+      const double variance = dof > 0.0 ? 2.0 * result.summary.final_cost / dof : 0.0;
+      ComputeCovariance(&problem, c_parent.data(), c_child.data(), variance, &result.covariance_parent_mm2,
+                        &result.covariance_child_mm2, &result);
+    }
+  }
+
+  result.centre_in_parent = c_parent;
+  result.centre_in_child = c_child;
+  double sum_sq = 0.0;
+  for (std::size_t f = 0; f < num_frames; ++f) {
+    const bool p = parent.valid[f] != 0, c = child.valid[f] != 0;
+    if (!p && !c) continue;
+    const Eigen::Vector3d wp = parent.world_from_segment[f] * c_parent;
+    const Eigen::Vector3d wc = child.world_from_segment[f] * c_child;
+    result.world_mm[f] = p && c ? 0.5 * (wp + wc) : (p ? wp : wc);
+    result.world_valid[f] = 1;
+    if (p && c) sum_sq += (wp - wc).squaredNorm();
+  }
+  result.rms_gap_mm = std::sqrt(sum_sq / n);
+  return result;
+}
+
+JointCentre FitJointCentreSphere(const JointCentreOptions& options, const SegmentPoses& posed,
+                                 const Trajectories& trajectories, const std::vector<int>& markers,
+                                 bool child_is_posed) {
+  std::string error;
+  if (!options.IsValid(&error)) throw Error(error);
+  FBM_CHECK(static_cast<int>(posed.valid.size()) == trajectories.NumFrames());
+  JointCentre result;
+  result.method = child_is_posed ? JointMethod::kSphereInChild : JointMethod::kSphereInParent;
+  const std::size_t num_frames = posed.valid.size();
+  result.world_mm.assign(num_frames, kNaN3);
+  result.world_valid.assign(num_frames, 0);
+  if (!posed.IsUsable()) {
+    result.status = JointStatus::kNoPose;
+    result.message = "neither group has a pose: " + posed.message;
+    return result;
+  }
+  if (markers.empty()) {
+    result.status = JointStatus::kNoPose;
+    result.message = "the other group has no markers";
+    return result;
+  }
+  // Each marker's positions in the posed frame.
+  const int k = static_cast<int>(markers.size());
+  std::vector<std::vector<Eigen::Vector3d>> points(markers.size());
+  std::vector<char> frame_used(num_frames, 0);
+  for (std::size_t f = 0; f < num_frames; ++f) {
+    if (!posed.valid[f]) continue;
+    const Eigen::Isometry3d segment_from_world = posed.world_from_segment[f].inverse();
+    for (int j = 0; j < k; ++j) {
+      if (!trajectories.IsValid(markers[static_cast<std::size_t>(j)], static_cast<int>(f))) continue;
+      points[static_cast<std::size_t>(j)].push_back(segment_from_world *
+                                                    trajectories.Position(markers[static_cast<std::size_t>(j)], static_cast<int>(f)));
+      frame_used[f] = 1;
+    }
+  }
+  result.frames_used = static_cast<int>(std::count(frame_used.begin(), frame_used.end(), char{1}));
+  std::size_t total = 0;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& pj : points) {
+    total += pj.size();
+    if (pj.empty()) continue;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : pj) mean += p;
+    mean /= static_cast<double>(pj.size());
+    for (const auto& p : pj) scatter += (p - mean) * (p - mean).transpose();
+  }
+  if (result.frames_used < options.min_frames) {
+    result.status = JointStatus::kTooFewFrames;
+    result.message = std::to_string(result.frames_used) + " frames with a pose and a marker; need " +
+                     std::to_string(options.min_frames);
+    return result;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+  const Eigen::Vector3d lambda = eig.eigenvalues().cwiseMax(0.0);
+  result.conditioning = lambda(2) > 0.0 ? lambda(0) / lambda(2) : 0.0;
+  result.weak_direction = eig.eigenvectors().col(0);
+
+  // Algebraic start (Kasa): |p|^2 = 2 p.c + (r_j^2 - |c|^2), linear in c and one constant per marker.
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(total), 3 + k);
+  Eigen::VectorXd b(static_cast<Eigen::Index>(total));
+  Eigen::Index row = 0;
+  for (int j = 0; j < k; ++j) {
+    for (const auto& p : points[static_cast<std::size_t>(j)]) {
+      a.block<1, 3>(row, 0) = 2.0 * p.transpose();
+      a(row, 3 + j) = 1.0;
+      b(row) = p.squaredNorm();
+      ++row;
+    }
+  }
+  const Eigen::VectorXd x = a.colPivHouseholderQr().solve(b);
+  Eigen::Vector3d centre = x.head<3>();
+  result.radii_mm.assign(static_cast<std::size_t>(k), 0.0);
+  for (int j = 0; j < k; ++j) {
+    result.radii_mm[static_cast<std::size_t>(j)] = std::sqrt(std::max(0.0, x(3 + j) + centre.squaredNorm()));
+  }
+  auto rom = [&](const Eigen::Vector3d& c) {
+    double deg = 0.0;
+    for (const auto& pj : points) {
+      if (pj.empty()) continue;
+      Eigen::Vector3d mean_dir = Eigen::Vector3d::Zero();
+      for (const auto& p : pj) mean_dir += (p - c).normalized();
+      mean_dir.normalize();
+      for (const auto& p : pj) {
+        deg = std::max(deg, std::acos(std::clamp((p - c).normalized().dot(mean_dir), -1.0, 1.0)) * kRadToDeg);
+      }
+    }
+    return deg;
+  };
+  result.rom_deg = rom(centre);
+  if (result.rom_deg < options.min_rom_deg) {
+    result.status = JointStatus::kNoMotion;
+    result.message = "the markers swept " + std::to_string(result.rom_deg) + " deg about the centre; need " +
+                     std::to_string(options.min_rom_deg);
+  } else if (result.conditioning < options.min_conditioning) {
+    result.status = JointStatus::kDegenerate;
+    result.message = "planar arcs: the direction of weak_direction is not constrained (conditioning " +
+                     std::to_string(result.conditioning) + ")";
+  }
+  if (result.IsUsable()) {
+    ceres::Problem problem;
+    for (int j = 0; j < k; ++j) {
+      for (const auto& p : points[static_cast<std::size_t>(j)]) {
+        problem.AddResidualBlock(internal::SphereCost::Create(p), MakeLoss(options.robust_loss_mm), centre.data(),
+                                 &result.radii_mm[static_cast<std::size_t>(j)]);
+      }
+    }
+    ceres::Solve(options.solver, &problem, &result.summary);
+    if (!result.summary.IsSolutionUsable()) {
+      result.status = JointStatus::kSolverFailed;
+      result.message = "ceres: " + result.summary.message;
+    } else if (options.compute_covariance) {
+      const double dof = static_cast<double>(total) - 3.0 - k;
+      const double variance = dof > 0.0 ? 2.0 * result.summary.final_cost / dof : 0.0;
+      Eigen::Matrix3d cov;
+      ComputeCovariance(&problem, centre.data(), nullptr, variance, &cov, nullptr, &result);
+      (child_is_posed ? result.covariance_child_mm2 : result.covariance_parent_mm2) = cov;
+    }
+    result.rom_deg = rom(centre);
+  }
+  (child_is_posed ? result.centre_in_child : result.centre_in_parent) = centre;
+  double sum_sq = 0.0;
+  for (int j = 0; j < k; ++j) {
+    for (const auto& p : points[static_cast<std::size_t>(j)]) {
+      const double r = (p - centre).norm() - result.radii_mm[static_cast<std::size_t>(j)];
+      sum_sq += r * r;
+    }
+  }
+  result.rms_gap_mm = std::sqrt(sum_sq / static_cast<double>(total));
+  for (std::size_t f = 0; f < num_frames; ++f) {
+    if (!posed.valid[f]) continue;
+    result.world_mm[f] = posed.world_from_segment[f] * centre;
+    result.world_valid[f] = 1;
+  }
+  return result;
+}
+
+JointCentre FitJointCentre(const JointCentreOptions& options, const SegmentPoses& parent, const SegmentPoses& child,
+                           const Trajectories& trajectories) {
+  if (parent.IsUsable() && child.IsUsable()) return FitJointCentreScore(options, parent, child);
+  if (parent.IsUsable()) return FitJointCentreSphere(options, parent, trajectories, child.markers, false);
+  if (child.IsUsable()) return FitJointCentreSphere(options, child, trajectories, parent.markers, true);
+  JointCentre result;
+  result.status = JointStatus::kNoPose;
+  result.message = "neither group has a pose (parent: " + parent.message + "; child: " + child.message + ")";
+  result.world_mm.assign(parent.valid.size(), kNaN3);
+  result.world_valid.assign(parent.valid.size(), 0);
+  return result;
+}
+
+}  // namespace fbm

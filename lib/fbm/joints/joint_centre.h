@@ -1,0 +1,113 @@
+#pragma once
+// The centre of the joint between two body parts (issue 6, part 2).
+//
+// A joint centre is a point fixed in both segments. Two estimators:
+//
+// FitJointCentreScore (SCoRE, Ehrig et al. 2006): both groups have poses (segment_poses.h).
+//   Unknowns c_parent (parent frame) and c_child (child frame), minimising
+//     sum_t |world_from_parent(t) c_parent - world_from_child(t) c_child|^2
+//   over the frames where both poses exist. Linear start: with R_t, p_t the child's pose in the
+//   parent frame, c_parent = mean_t(R_t c_child + p_t) and c_child solves
+//     M c_child = -sum_t (R_t - R_mean)^T (p_t - p_mean),   M = sum_t (R_t - R_mean)^T (R_t - R_mean).
+//   Then Ceres (cost_functions/joint_gap_cost.h) with an optional robust loss, and the
+//   covariance of (c_parent, c_child) from ceres::Covariance, scaled by the residual variance.
+//   The eigenvalues of M tell how well the motion constrains each direction: a hinge leaves its
+//   axis free (lambda_min ~ 0). `conditioning` = lambda_min / lambda_max of M.
+//
+// FitJointCentreSphere: one group has no pose (one or two markers). The centre is the point in
+//   the frame of the group that has a pose at constant distance from each marker of the other
+//   (one radius per marker): an algebraic (Kasa) start, then the geometric fit in Ceres
+//   (cost_functions/sphere_cost.h). Bias: with noise sigma the geometric fit overestimates the
+//   radius by about sigma^2 / r when the points cover the sphere well; on short arcs the centre
+//   moves along the arc's mean direction and the error grows quickly as the arc shrinks
+//   (experiment 02 measures it against SCoRE). The algebraic start is biased toward small spheres; it is only
+//   a start. `conditioning` = smallest / largest eigenvalue of the pooled scatter of the points:
+//   a planar arc leaves the direction normal to its plane free.
+//
+// Degenerate motion is an outcome, not an error: too few common frames, too little rotation,
+// a hinge-like motion or a planar arc set a status with a message; the numbers computed up to
+// that point stay in the result for inspection, but IsUsable() is false.
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <ceres/solver.h>
+#include <Eigen/Core>
+
+#include "fbm/core/trajectories.h"
+#include "fbm/joints/segment_poses.h"
+
+namespace fbm {
+
+struct JointCentreOptions {
+  ceres::Solver::Options solver;  // defaults set in the constructor: dense QR, 50 iterations, silent
+  // Scale of a Huber loss on each frame's joint gap (mm); 0 = plain least squares (SCoRE as
+  // published). A few mm keeps frames with a bad pose (swapped or ghost marker) from dominating.
+  double robust_loss_mm = 0.0;
+  // Frames both estimates need; fewer gives kTooFewFrames. 20: a few tenths of a second.
+  int min_frames = 20;
+  // Below this range of motion (deg, rom_deg below) the centre is not determined: kNoMotion.
+  // 2 deg: at 1 mm noise and 100 mm lever arms the error then exceeds the segment sizes.
+  double min_rom_deg = 2.0;
+  // Below this conditioning the least-constrained direction is unidentified (kDegenerate).
+  // 1e-3: hinges with noise give < 1e-4 here, ball joints moved through 5 deg in two planes > 0.1.
+  double min_conditioning = 1e-3;
+  bool compute_covariance = true;
+
+  JointCentreOptions();
+  bool IsValid(std::string* error) const;
+};
+
+enum class JointMethod { kScore, kSphereInParent, kSphereInChild };
+const char* JointMethodName(JointMethod method);
+
+enum class JointStatus { kOk, kNoPose, kTooFewFrames, kNoMotion, kDegenerate, kSolverFailed };
+const char* JointStatusName(JointStatus status);
+
+struct JointCentre {
+  JointMethod method = JointMethod::kScore;
+  JointStatus status = JointStatus::kOk;
+  std::string message;  // the reason when not usable; notes (e.g. no covariance) otherwise
+
+  // The centre in each segment frame, mm; NaN where the method does not define it (the frame of
+  // a group without a pose).
+  Eigen::Vector3d centre_in_parent = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Vector3d centre_in_child = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  // Per frame: the centre in the world (mm; the midpoint of both frames' images where both exist),
+  // and whether it exists.
+  std::vector<Eigen::Vector3d> world_mm;
+  std::vector<char> world_valid;
+
+  double rms_gap_mm = std::numeric_limits<double>::quiet_NaN();  // SCoRE: RMS distance between the two images;
+                                                                 // sphere: RMS radial residual
+  double rom_deg = 0.0;       // largest angle of the relative orientation (SCoRE) or of a marker's
+                              // direction from the centre (sphere) from its mean, deg
+  double conditioning = 0.0;  // see above, in [0, 1]
+  Eigen::Vector3d weak_direction = Eigen::Vector3d::Zero();  // least-constrained direction, solving frame
+  int frames_used = 0;
+  std::vector<double> radii_mm;  // sphere fits: one per marker
+
+  bool has_covariance = false;
+  Eigen::Matrix3d covariance_parent_mm2 = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d covariance_child_mm2 = Eigen::Matrix3d::Zero();
+
+  ceres::Solver::Summary summary;
+
+  bool IsUsable() const { return status == JointStatus::kOk; }
+};
+
+JointCentre FitJointCentreScore(const JointCentreOptions& options, const SegmentPoses& parent, const SegmentPoses& child);
+
+// `posed` has a pose; `markers` (indices into trajectories) belong to the other group.
+// child_is_posed selects kSphereInChild (the centre is then fixed in the child frame).
+JointCentre FitJointCentreSphere(const JointCentreOptions& options, const SegmentPoses& posed,
+                                 const Trajectories& trajectories, const std::vector<int>& markers,
+                                 bool child_is_posed);
+
+// The right estimator for two groups: SCoRE when both have poses, a sphere fit when one has,
+// kNoPose when neither has.
+JointCentre FitJointCentre(const JointCentreOptions& options, const SegmentPoses& parent, const SegmentPoses& child,
+                           const Trajectories& trajectories);
+
+}  // namespace fbm

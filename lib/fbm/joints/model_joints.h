@@ -1,0 +1,75 @@
+#pragma once
+// Joint centres of an inferred FBM model, and the check of its parent links (issue 6, part 3).
+//
+// For every group: its segment poses (segment_poses.h). For every unordered pair of groups: a
+// joint-centre fit (joint_centre.h; SCoRE when both have poses, a sphere fit when one has). A
+// group's candidates are all groups outside its own subtree of the voted tree; its voted link is
+// flagged when a usable candidate has a smaller joint residual (rms_gap_mm) than the voted parent,
+// or when the voted link's fit is not usable while another candidate's is.
+//
+// The residual compares like with like only within one method: SCoRE's is the RMS distance
+// between the centre's two images, a sphere fit's the RMS radial residual. Pairs that hardly move
+// relative to each other (kNoMotion) or move about one axis only (kDegenerate) are not usable
+// candidates: a near-rigid pair fits any point.
+//
+// relink = true (a documented variant; the paper's voting is the default) chooses parents by
+// joint residual instead: the minimum spanning tree of the usable pairs weighted by rms_gap_mm
+// (Prim, from the voted root), rooted at the voted root; a group that no usable pair reaches
+// keeps its voted parent.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fbm/core/fbm_model.h"
+#include "fbm/core/trajectories.h"
+#include "fbm/joints/joint_centre.h"
+#include "fbm/joints/segment_poses.h"
+
+namespace fbm {
+
+struct ModelJointsOptions {
+  SegmentPosesOptions poses;
+  JointCentreOptions joint;
+  bool relink = false;
+  int num_threads = 0;  // pair fits in parallel; 0 = hardware concurrency
+
+  bool IsValid(std::string* error) const;
+  nlohmann::json ToJson() const;
+};
+
+struct JointCandidate {
+  int group = 0;
+  double rms_gap_mm = 0.0;
+  JointStatus status = JointStatus::kOk;
+};
+
+struct GroupLink {
+  int group = 0;
+  int voted_parent = -1;  // from the model
+  int parent = -1;        // the one used: voted, or relinked
+  JointCentre joint;      // to `parent` (parent in the parent role); empty for the root
+  std::vector<JointCandidate> candidates;  // groups outside this group's voted subtree, by residual
+  int best_candidate = -1;                 // smallest usable residual, -1 if none is usable
+  bool flagged = false;                    // the voted link is not the best usable candidate
+  std::string flag_reason;
+};
+
+struct ModelJoints {
+  std::vector<SegmentPoses> poses;  // per group (model.groups order)
+  std::vector<GroupLink> links;     // per group
+  int root_group = 0;
+  bool relinked = false;
+  std::vector<int> flagged_groups;
+
+  std::vector<int> Parents() const;  // per group, the parent used (-1 for the root)
+};
+
+// trajectories: the capture the model was inferred from (same markers in the same order).
+ModelJoints FitModelJoints(const ModelJointsOptions& options, const Trajectories& trajectories, const FbmModel& model);
+
+// joints.json (schema in README.md). Marker labels come from the model.
+nlohmann::json ModelJointsToJson(const ModelJoints& joints, const FbmModel& model, const ModelJointsOptions& options);
+
+}  // namespace fbm

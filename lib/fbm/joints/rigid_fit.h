@@ -1,0 +1,26 @@
+#pragma once
+// The least-squares rigid transform between two point sets (Kabsch / Arun, SVD), the building
+// block of segment poses.
+//
+// Given points a_i (#points by 3, as columns of a 3 x n matrix) and their images b_i, finds the
+// rotation R (det +1, never a reflection) and translation t minimising sum_i |R a_i + t - b_i|^2.
+// The problem is well posed when the points a_i are not collinear: the second singular value of
+// the centred a_i measures that, and below `min_spread_mm` the fit is refused.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace fbm {
+
+struct RigidFit {
+  Eigen::Isometry3d b_from_a = Eigen::Isometry3d::Identity();
+  double rms_mm = 0.0;     // sqrt(mean_i |R a_i + t - b_i|^2)
+  double spread_mm = 0.0;  // second singular value of the centred a_i over sqrt(n): the spread off a line
+  bool ok = false;         // false: fewer than 3 points, or spread_mm < min_spread_mm
+};
+
+// a, b: 3 x n, n >= 0, same n. min_spread_mm >= 0.
+RigidFit FitRigidTransform(const Eigen::Ref<const Eigen::Matrix3Xd>& a, const Eigen::Ref<const Eigen::Matrix3Xd>& b,
+                           double min_spread_mm = 1.0);
+
+}  // namespace fbm

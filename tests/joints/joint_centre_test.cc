@@ -1,0 +1,298 @@
+#include "fbm/joints/joint_centre.h"
+
+#include <cmath>
+#include <random>
+
+#include <ceres/gradient_checker.h>
+#include <gtest/gtest.h>
+
+#include "fbm/joints/cost_functions/joint_gap_cost.h"
+#include "fbm/joints/cost_functions/sphere_cost.h"
+#include "fbm/synth/rigid_chain.h"
+
+namespace fbm {
+namespace {
+
+constexpr double kExactMm = 1e-6;    // noise-free double poses: the bound
+constexpr double kFloatMm = 2e-3;    // poses from float trajectories (0.1 um steps at 2 m)
+constexpr double kGradientPrecision = 1e-8;  // numeric vs automatic derivatives, relative
+
+Eigen::Isometry3d RandomIsometry(std::mt19937_64& rng, double angle_rad, double shift_mm) {
+  std::normal_distribution<double> g;
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(angle_rad, Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized()).toRotationMatrix();
+  t.translation() = shift_mm * Eigen::Vector3d(g(rng), g(rng), g(rng));
+  return t;
+}
+
+// Exact poses of a joint between two moving segments. `axis` set: a hinge about it (parent frame).
+struct JointPoses {
+  SegmentPoses parent, child;
+  Eigen::Vector3d c_parent{40.0, -20.0, -150.0}, c_child{-10.0, 30.0, 200.0};
+};
+
+JointPoses MakeJoint(int frames, double amplitude_deg, std::uint64_t seed, const Eigen::Vector3d* axis = nullptr,
+                     double translation_noise_mm = 0.0) {
+  JointPoses j;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (SegmentPoses* p : {&j.parent, &j.child}) {
+    p->world_from_segment.resize(static_cast<std::size_t>(frames));
+    p->valid.assign(static_cast<std::size_t>(frames), 1);
+    p->rms_mm.assign(static_cast<std::size_t>(frames), 0.0);
+  }
+  const double a = amplitude_deg * M_PI / 180.0;
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Isometry3d world_from_parent = RandomIsometry(rng, 0.5 * u(rng), 300.0);
+    Eigen::Matrix3d r;
+    if (axis != nullptr) {
+      r = Eigen::AngleAxisd(a * u(rng), *axis).toRotationMatrix();
+    } else {
+      r = (Eigen::AngleAxisd(a * u(rng), Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(a * u(rng), Eigen::Vector3d::UnitY()) *
+           Eigen::AngleAxisd(a * u(rng), Eigen::Vector3d::UnitZ())).toRotationMatrix();
+    }
+    Eigen::Isometry3d parent_from_child = Eigen::Isometry3d::Identity();
+    parent_from_child.linear() = r;
+    parent_from_child.translation() = j.c_parent - r * j.c_child;
+    j.parent.world_from_segment[static_cast<std::size_t>(f)] = world_from_parent;
+    j.child.world_from_segment[static_cast<std::size_t>(f)] = world_from_parent * parent_from_child;
+    j.child.world_from_segment[static_cast<std::size_t>(f)].translation() +=
+        translation_noise_mm * Eigen::Vector3d(g(rng), g(rng), g(rng));
+  }
+  return j;
+}
+
+TEST(JointGapCost, GradientChecker) {
+  std::mt19937_64 rng(1);
+  const ceres::NumericDiffOptions numeric;
+  for (int trial = 0; trial < 10; ++trial) {
+    std::unique_ptr<ceres::CostFunction> cost(
+        internal::JointGapCost::Create(RandomIsometry(rng, 2.0, 300.0), RandomIsometry(rng, 2.0, 300.0)));
+    const ceres::GradientChecker checker(cost.get(), static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+                                         numeric);
+    double cp[3] = {10.0 * trial, -20.0, 35.0}, cc[3] = {-5.0, 7.0 * trial, 120.0};
+    const double* params[] = {cp, cc};
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(params, kGradientPrecision, &results)) << results.error_log;
+  }
+}
+
+TEST(SphereCost, GradientChecker) {
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> g;
+  const ceres::NumericDiffOptions numeric;
+  for (int trial = 0; trial < 10; ++trial) {
+    std::unique_ptr<ceres::CostFunction> cost(
+        internal::SphereCost::Create(Eigen::Vector3d(100.0 * g(rng), 100.0 * g(rng), 100.0 * g(rng))));
+    const ceres::GradientChecker checker(cost.get(), static_cast<const std::vector<const ceres::Manifold*>*>(nullptr),
+                                         numeric);
+    double centre[3] = {g(rng), 5.0 * g(rng), -3.0}, radius[1] = {80.0};
+    const double* params[] = {centre, radius};
+    ceres::GradientChecker::ProbeResults results;
+    EXPECT_TRUE(checker.Probe(params, kGradientPrecision, &results)) << results.error_log;
+  }
+}
+
+TEST(JointCentreScore, NoiseFreeRecoversTheCentre) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const JointPoses j = MakeJoint(200, 30.0, seed);
+    const JointCentre r = FitJointCentreScore(JointCentreOptions{}, j.parent, j.child);
+    ASSERT_TRUE(r.IsUsable()) << r.message;
+    EXPECT_LT((r.centre_in_parent - j.c_parent).norm(), kExactMm);
+    EXPECT_LT((r.centre_in_child - j.c_child).norm(), kExactMm);
+    EXPECT_LT(r.rms_gap_mm, kExactMm);
+    EXPECT_GT(r.conditioning, 0.1);
+    EXPECT_GT(r.rom_deg, 25.0);
+    EXPECT_EQ(r.frames_used, 200);
+    for (int f = 0; f < 200; f += 50) {
+      EXPECT_TRUE(r.world_valid[static_cast<std::size_t>(f)]);
+      EXPECT_LT((r.world_mm[static_cast<std::size_t>(f)] - j.parent.world_from_segment[static_cast<std::size_t>(f)] * j.c_parent).norm(),
+                kExactMm);
+    }
+  }
+}
+
+TEST(JointCentreScore, RecoversTheJointsOfAGeneratedChain) {
+  synth::RigidChainOptions o;
+  o.num_segments = 4;
+  o.markers_per_segment = 3;
+  o.seconds = 10.0;
+  synth::RigidChainTruth truth;
+  const Capture c = synth::GenerateRigidChain(o, &truth);
+  std::vector<SegmentPoses> poses;
+  for (int s = 0; s < 4; ++s) {
+    std::vector<int> m;
+    for (std::size_t i = 0; i < truth.marker_segment.size(); ++i) {
+      if (truth.marker_segment[i] == s) m.push_back(static_cast<int>(i));
+    }
+    poses.push_back(ComputeSegmentPoses(SegmentPosesOptions{}, c.points, m, 0));
+  }
+  for (int s = 1; s < 4; ++s) {
+    const JointCentre r = FitJointCentreScore(JointCentreOptions{}, poses[static_cast<std::size_t>(s - 1)], poses[static_cast<std::size_t>(s)]);
+    ASSERT_TRUE(r.IsUsable()) << r.message;
+    double worst = 0.0;
+    for (int f = 0; f < c.points.NumFrames(); ++f) {
+      worst = std::max(worst, (r.world_mm[static_cast<std::size_t>(f)] - truth.joint_centres_mm[static_cast<std::size_t>(s)][static_cast<std::size_t>(f)]).norm());
+    }
+    EXPECT_LT(worst, kFloatMm) << "joint " << s;
+  }
+}
+
+TEST(JointCentreScore, HingeIsReportedAsDegenerate) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(1.0, 1.0, 0.0).normalized();
+  const JointPoses j = MakeJoint(200, 40.0, 3, &axis);
+  const JointCentre r = FitJointCentreScore(JointCentreOptions{}, j.parent, j.child);
+  EXPECT_EQ(r.status, JointStatus::kDegenerate);
+  EXPECT_FALSE(r.IsUsable());
+  EXPECT_FALSE(r.message.empty());
+  EXPECT_LT(r.conditioning, 1e-8);
+  // The free direction is the hinge axis, in the child frame (the axis is fixed by the rotation).
+  EXPECT_GT(std::abs(r.weak_direction.dot(axis)), 1.0 - 1e-9);
+  // The number kept for inspection lies on the axis: it is a joint point, just not a unique one.
+  EXPECT_LT(r.rms_gap_mm, kExactMm);
+}
+
+TEST(JointCentreScore, IllPosedCasesAreUnusable) {
+  const JointPoses still = MakeJoint(200, 0.5, 4);
+  const JointCentre a = FitJointCentreScore(JointCentreOptions{}, still.parent, still.child);
+  EXPECT_EQ(a.status, JointStatus::kNoMotion);
+  EXPECT_NE(a.message.find("deg"), std::string::npos);
+
+  const JointPoses few = MakeJoint(10, 30.0, 5);
+  EXPECT_EQ(FitJointCentreScore(JointCentreOptions{}, few.parent, few.child).status, JointStatus::kTooFewFrames);
+
+  JointPoses nopose = MakeJoint(100, 30.0, 6);
+  nopose.child.status = PoseStatus::kTooFewMarkers;
+  nopose.child.message = "2 marker(s)";
+  EXPECT_EQ(FitJointCentreScore(JointCentreOptions{}, nopose.parent, nopose.child).status, JointStatus::kNoPose);
+
+  // Frames where one pose is missing do not count.
+  JointPoses gappy = MakeJoint(100, 30.0, 7);
+  for (int f = 0; f < 90; ++f) gappy.child.valid[static_cast<std::size_t>(f)] = 0;
+  const JointCentre g = FitJointCentreScore(JointCentreOptions{}, gappy.parent, gappy.child);
+  EXPECT_EQ(g.status, JointStatus::kTooFewFrames);
+  EXPECT_EQ(g.frames_used, 10);
+}
+
+TEST(JointCentreScore, CovarianceMatchesTheSpreadOverTrials) {
+  // Independent check of ceres::Covariance and its scaling: isotropic noise on the child's
+  // position gives i.i.d. residuals, so the predicted covariance must match the empirical one.
+  constexpr int kTrials = 300;
+  constexpr double kNoiseMm = 1.0;
+  constexpr double kRelativeTolerance = 0.25;  // the sd of a variance estimate from 300 draws is ~8 %
+  std::vector<Eigen::Vector3d> estimates;
+  Eigen::Matrix3d predicted = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d truth;
+  for (int t = 0; t < kTrials; ++t) {
+    const JointPoses j = MakeJoint(100, 20.0, 1000 + static_cast<std::uint64_t>(t), nullptr, kNoiseMm);
+    const JointCentre r = FitJointCentreScore(JointCentreOptions{}, j.parent, j.child);
+    ASSERT_TRUE(r.IsUsable());
+    ASSERT_TRUE(r.has_covariance) << r.message;
+    estimates.push_back(r.centre_in_child);
+    predicted += r.covariance_child_mm2 / kTrials;
+    truth = j.c_child;
+  }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& e : estimates) mean += e / kTrials;
+  Eigen::Matrix3d empirical = Eigen::Matrix3d::Zero();
+  for (const auto& e : estimates) empirical += (e - mean) * (e - mean).transpose() / (kTrials - 1);
+  EXPECT_LT((mean - truth).norm(), 3.0 * std::sqrt(empirical.trace() / kTrials));  // unbiased
+  EXPECT_NEAR(empirical.trace(), predicted.trace(), kRelativeTolerance * predicted.trace());
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(empirical(k, k), predicted(k, k), kRelativeTolerance * predicted(k, k) + 0.05);
+}
+
+TEST(JointCentreScore, RobustLossResistsGrossOutliers) {
+  JointPoses j = MakeJoint(300, 30.0, 8, nullptr, 0.5);
+  std::mt19937_64 rng(9);
+  for (int f = 0; f < 300; f += 20) {  // 5 % of frames with a 60 mm error (a swapped marker)
+    j.child.world_from_segment[static_cast<std::size_t>(f)].translation() += Eigen::Vector3d(60.0, -40.0, 20.0);
+  }
+  JointCentreOptions plain, robust;
+  robust.robust_loss_mm = 2.0;
+  const double e_plain = (FitJointCentreScore(plain, j.parent, j.child).centre_in_child - j.c_child).norm();
+  const double e_robust = (FitJointCentreScore(robust, j.parent, j.child).centre_in_child - j.c_child).norm();
+  EXPECT_LT(e_robust, 1.0);
+  EXPECT_LT(e_robust, 0.5 * e_plain);
+}
+
+// Points on a known sphere seen from a moving frame: the sphere fit recovers centre and radii.
+TEST(JointCentreSphere, RecoversAKnownSphere) {
+  const int frames = 200;
+  const Eigen::Vector3d centre(20.0, -35.0, 60.0);
+  const std::vector<double> radius = {150.0, 220.0};
+  std::mt19937_64 rng(10);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  SegmentPoses posed;
+  posed.valid.assign(frames, 1);
+  posed.rms_mm.assign(frames, 0.0);
+  Trajectories t(2, frames);
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Isometry3d w = RandomIsometry(rng, 0.3 * u(rng), 200.0);
+    posed.world_from_segment.push_back(w);
+    for (int m = 0; m < 2; ++m) {
+      const Eigen::Vector3d dir = (Eigen::AngleAxisd(0.7 * u(rng), Eigen::Vector3d::UnitX()) *
+                                   Eigen::AngleAxisd(0.7 * u(rng), Eigen::Vector3d::UnitY()) * Eigen::Vector3d(0, m ? 0.3 : 0.0, -1.0).normalized());
+      t.SetPosition(m, f, w * (centre + radius[static_cast<std::size_t>(m)] * dir));
+    }
+  }
+  // Trajectories hold float: compare with the float bound; the double path is the sphere fit itself.
+  const JointCentre r = FitJointCentreSphere(JointCentreOptions{}, posed, t, {0, 1}, false);
+  ASSERT_TRUE(r.IsUsable()) << r.message;
+  EXPECT_EQ(r.method, JointMethod::kSphereInParent);
+  EXPECT_LT((r.centre_in_parent - centre).norm(), kFloatMm);
+  EXPECT_TRUE(r.centre_in_child.hasNaN());
+  ASSERT_EQ(r.radii_mm.size(), 2u);
+  EXPECT_NEAR(r.radii_mm[0], radius[0], kFloatMm);
+  EXPECT_NEAR(r.radii_mm[1], radius[1], kFloatMm);
+  EXPECT_TRUE(r.has_covariance);
+}
+
+TEST(JointCentreSphere, PlanarArcAndStillMarkerAreUnusable) {
+  const int frames = 100;
+  SegmentPoses posed;
+  posed.valid.assign(frames, 1);
+  posed.rms_mm.assign(frames, 0.0);
+  posed.world_from_segment.assign(frames, Eigen::Isometry3d::Identity());
+  Trajectories arc(1, frames), still(1, frames);
+  for (int f = 0; f < frames; ++f) {
+    const double a = 0.8 * std::sin(0.1 * f);
+    arc.SetPosition(0, f, Eigen::Vector3d(100.0 * std::sin(a), 0.0, -100.0 * std::cos(a)));
+    still.SetPosition(0, f, Eigen::Vector3d(0.0, 0.0, -100.0));
+  }
+  const JointCentre p = FitJointCentreSphere(JointCentreOptions{}, posed, arc, {0}, false);
+  EXPECT_EQ(p.status, JointStatus::kDegenerate);
+  EXPECT_GT(std::abs(p.weak_direction.y()), 0.999);
+  const JointCentre s = FitJointCentreSphere(JointCentreOptions{}, posed, still, {0}, false);
+  EXPECT_FALSE(s.IsUsable());
+  EXPECT_FALSE(s.message.empty());
+}
+
+TEST(JointCentre, ChoosesTheEstimatorByPoses) {
+  synth::RigidChainOptions o;
+  o.num_segments = 2;
+  o.markers_per_segment = 3;
+  o.seconds = 10.0;
+  synth::RigidChainTruth truth;
+  const Capture c = synth::GenerateRigidChain(o, &truth);
+  const SegmentPoses parent = ComputeSegmentPoses(SegmentPosesOptions{}, c.points, {0, 1, 2}, 0);
+  const SegmentPoses child = ComputeSegmentPoses(SegmentPosesOptions{}, c.points, {3, 4, 5}, 0);
+  const SegmentPoses child_one = ComputeSegmentPoses(SegmentPosesOptions{}, c.points, {4}, 0);
+  const SegmentPoses parent_two = ComputeSegmentPoses(SegmentPosesOptions{}, c.points, {0, 1}, 0);
+  EXPECT_EQ(FitJointCentre(JointCentreOptions{}, parent, child, c.points).method, JointMethod::kScore);
+  const JointCentre in_parent = FitJointCentre(JointCentreOptions{}, parent, child_one, c.points);
+  EXPECT_EQ(in_parent.method, JointMethod::kSphereInParent);
+  ASSERT_TRUE(in_parent.IsUsable()) << in_parent.message;
+  const JointCentre in_child = FitJointCentre(JointCentreOptions{}, parent_two, child, c.points);
+  EXPECT_EQ(in_child.method, JointMethod::kSphereInChild);
+  ASSERT_TRUE(in_child.IsUsable()) << in_child.message;
+  for (int f = 0; f < c.points.NumFrames(); f += 101) {
+    const Eigen::Vector3d& truth_mm = truth.joint_centres_mm[1][static_cast<std::size_t>(f)];
+    EXPECT_LT((in_parent.world_mm[static_cast<std::size_t>(f)] - truth_mm).norm(), kFloatMm * 10);
+    EXPECT_LT((in_child.world_mm[static_cast<std::size_t>(f)] - truth_mm).norm(), kFloatMm * 10);
+  }
+  EXPECT_EQ(FitJointCentre(JointCentreOptions{}, parent_two, child_one, c.points).status, JointStatus::kNoPose);
+}
+
+}  // namespace
+}  // namespace fbm

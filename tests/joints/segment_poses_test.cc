@@ -1,0 +1,125 @@
+#include "fbm/joints/segment_poses.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "fbm/core/error.h"
+#include "fbm/joints/rigid_fit.h"
+#include "fbm/synth/rigid_chain.h"
+
+namespace fbm {
+namespace {
+
+constexpr double kFloatMm = 1e-3;  // trajectories store float: 0.06 um at 2 m, summed over a fit
+
+std::vector<int> SegmentMarkers(const synth::RigidChainTruth& truth, int segment) {
+  std::vector<int> m;
+  for (std::size_t i = 0; i < truth.marker_segment.size(); ++i) {
+    if (truth.marker_segment[i] == segment) m.push_back(static_cast<int>(i));
+  }
+  return m;
+}
+
+TEST(SegmentPoses, NoiseFreePosesReproduceTheMarkers) {
+  synth::RigidChainOptions o;
+  o.num_segments = 3;
+  o.markers_per_segment = 4;
+  o.seconds = 5.0;
+  synth::RigidChainTruth truth;
+  const Capture c = synth::GenerateRigidChain(o, &truth);
+  for (int s = 0; s < 3; ++s) {
+    const std::vector<int> markers = SegmentMarkers(truth, s);
+    for (ReferenceShape ref : {ReferenceShape::kMostStaticFrame, ReferenceShape::kMeanShape}) {
+      SegmentPosesOptions po;
+      po.reference = ref;
+      const SegmentPoses p = ComputeSegmentPoses(po, c.points, markers, 0);
+      ASSERT_TRUE(p.IsUsable()) << p.message;
+      EXPECT_EQ(p.NumValidFrames(), c.points.NumFrames());
+      EXPECT_LT(p.MedianRmsMm(), kFloatMm);
+      for (int f = 0; f < c.points.NumFrames(); f += 97) {
+        for (std::size_t i = 0; i < markers.size(); ++i) {
+          const Eigen::Vector3d predicted = p.world_from_segment[static_cast<std::size_t>(f)] * p.marker_in_segment.col(static_cast<Eigen::Index>(i));
+          EXPECT_LT((predicted - c.points.Position(markers[i], f)).norm(), kFloatMm);
+        }
+      }
+    }
+  }
+}
+
+TEST(SegmentPoses, FramesWithTooFewMarkersAreMissing) {
+  synth::RigidChainOptions o;
+  o.num_segments = 1;
+  o.markers_per_segment = 4;
+  o.seconds = 2.0;
+  synth::RigidChainTruth truth;
+  Capture c = synth::GenerateRigidChain(o, &truth);
+  // Frame 10: two markers missing (2 left); frame 20: one missing (3 left, still a pose).
+  c.points.SetMissing(0, 10);
+  c.points.SetMissing(1, 10);
+  c.points.SetMissing(2, 20);
+  c.points.SetMissing(3, 0);  // the preferred frame is incomplete: the nearest complete one is used
+  const SegmentPoses p = ComputeSegmentPoses(SegmentPosesOptions{}, c.points, {0, 1, 2, 3}, 0);
+  ASSERT_TRUE(p.IsUsable());
+  EXPECT_EQ(p.reference_frame, 1);
+  EXPECT_FALSE(p.valid[10]);
+  EXPECT_TRUE(std::isnan(p.rms_mm[10]));
+  EXPECT_TRUE(p.valid[20]);
+  EXPECT_TRUE(p.valid[0]);  // three markers
+  EXPECT_EQ(p.NumValidFrames(), c.points.NumFrames() - 1);
+}
+
+TEST(SegmentPoses, StatusesOfUnposableGroups) {
+  synth::RigidChainOptions o;
+  o.num_segments = 1;
+  o.markers_per_segment = 4;
+  o.seconds = 1.0;
+  Capture c = synth::GenerateRigidChain(o);
+  EXPECT_EQ(ComputeSegmentPoses(SegmentPosesOptions{}, c.points, {0, 1}, 0).status, PoseStatus::kTooFewMarkers);
+  // Three collinear markers.
+  Trajectories line(3, 30);
+  for (int f = 0; f < 30; ++f) {
+    for (int m = 0; m < 3; ++m) line.SetPosition(m, f, Eigen::Vector3d(10.0 * m, f, 0.0));
+  }
+  EXPECT_EQ(ComputeSegmentPoses(SegmentPosesOptions{}, line, {0, 1, 2}, 0).status, PoseStatus::kCollinear);
+  // A marker never complete with the others.
+  Trajectories gappy = c.points.SelectMarkers({0, 1, 2});
+  for (int f = 0; f < gappy.NumFrames(); ++f) gappy.SetMissing(f % 3, f);
+  EXPECT_EQ(ComputeSegmentPoses(SegmentPosesOptions{}, gappy, {0, 1, 2}, 0).status, PoseStatus::kNoCompleteFrame);
+  std::string error;
+  SegmentPosesOptions bad;
+  bad.min_markers = 2;
+  EXPECT_FALSE(bad.IsValid(&error));
+  EXPECT_THROW(ComputeSegmentPoses(bad, c.points, {0, 1, 2}, 0), Error);
+}
+
+TEST(SegmentPoses, MeanShapeIsCloserToTheTrueShapeUnderNoise) {
+  // With noise, one frame's shape carries that frame's noise; the Procrustes mean averages it out.
+  synth::RigidChainOptions o;
+  o.num_segments = 1;
+  o.markers_per_segment = 5;
+  o.seconds = 10.0;
+  o.seed = 11;
+  const Capture clean = synth::GenerateRigidChain(o);
+  o.noise_mm = 1.0;
+  const Capture noisy = synth::GenerateRigidChain(o);
+  const std::vector<int> m = {0, 1, 2, 3, 4};
+  const SegmentPoses truth = ComputeSegmentPoses(SegmentPosesOptions{}, clean.points, m, 0);
+  auto shape_error = [&](ReferenceShape ref) {
+    SegmentPosesOptions po;
+    po.reference = ref;
+    const SegmentPoses p = ComputeSegmentPoses(po, noisy.points, m, 0);
+    // Shapes are compared up to a rigid motion.
+    Eigen::Matrix3Xd a = p.marker_in_segment;
+    Eigen::Matrix3Xd b = truth.marker_in_segment;
+    return FitRigidTransform(a, b).rms_mm;
+  };
+  const double single = shape_error(ReferenceShape::kMostStaticFrame);
+  const double mean = shape_error(ReferenceShape::kMeanShape);
+  EXPECT_GT(single, 0.3);  // about the noise: 1 mm per coordinate
+  EXPECT_LT(mean, 0.1);    // 1000 frames: about 1 / sqrt(1000) of it
+}
+
+}  // namespace
+}  // namespace fbm
