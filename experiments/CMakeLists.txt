@@ -1,10 +1,18 @@
-add_executable(fbm fbm/main.cc fbm/info_command.cc fbm/convert_command.cc fbm/demo_command.cc fbm/infer_command.cc fbm/synth_command.cc fbm/score_command.cc fbm/gmm_command.cc)
-target_link_libraries(fbm PRIVATE fbm_io fbm_structure fbm_synth CLI11::CLI11)
+add_executable(fbm fbm/main.cc fbm/info_command.cc fbm/convert_command.cc fbm/demo_command.cc fbm/infer_command.cc fbm/synth_command.cc fbm/score_command.cc fbm/gmm_command.cc fbm/joints_command.cc)
+target_link_libraries(fbm PRIVATE fbm_io fbm_structure fbm_joints fbm_synth CLI11::CLI11)
 set_target_properties(fbm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # Experiments: one driver per figure or sweep, using only the public API. Each records the
 # source revision at run time (git describe --dirty) in its run.json.
+add_library(fbm_experiment_support STATIC common/experiment_support.cc)
+target_include_directories(fbm_experiment_support PUBLIC ${PROJECT_SOURCE_DIR})
+
 add_executable(fbm_exp01_gmm_selection 01_gmm_selection/main.cc)
-target_link_libraries(fbm_exp01_gmm_selection PRIVATE fbm_gmm fbm_io CLI11::CLI11)
+target_link_libraries(fbm_exp01_gmm_selection PRIVATE fbm_gmm fbm_io fbm_experiment_support CLI11::CLI11)
 target_compile_definitions(fbm_exp01_gmm_selection PRIVATE FBM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(fbm_exp01_gmm_selection PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(fbm_exp02_joint_centres 02_joint_centres/main.cc)
+target_link_libraries(fbm_exp02_joint_centres PRIVATE fbm_joints fbm_structure fbm_synth fbm_io fbm_experiment_support CLI11::CLI11)
+target_compile_definitions(fbm_exp02_joint_centres PRIVATE FBM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(fbm_exp02_joint_centres PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

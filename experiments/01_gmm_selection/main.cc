@@ -23,9 +23,17 @@
 #include "fbm/gmm/figueiredo_jain.h"
 #include "fbm/gmm/mixture_fit.h"
 #include "fbm/gmm/threshold.h"
+#include "experiments/common/experiment_support.h"
 #include "fbm/io/file.h"
 
+#ifndef FBM_SOURCE_DIR
+#define FBM_SOURCE_DIR "."
+#endif
+
 namespace {
+
+using fbm::experiments::Quantile;
+using fbm::experiments::Wilson;
 
 struct Case {
   std::string name;
@@ -76,39 +84,6 @@ struct Outcome {
 Outcome FromMixture(const fbm::GaussianMixture& g) {
   const fbm::ThresholdResult t = fbm::ComputeThreshold(g, 1.0);
   return {g.NumComponents(), t.mu1, t.crossing};
-}
-
-double Quantile(std::vector<double> v, double p) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double h = (v.size() - 1) * p;
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  return v[lo] + (h - lo) * (v[std::min(lo + 1, v.size() - 1)] - v[lo]);
-}
-
-// Wilson score interval for a proportion, 95 %.
-std::pair<double, double> Wilson(int k, int n) {
-  const double z = 1.959963984540054, p = static_cast<double>(k) / n;
-  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
-  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / (1 + z * z / n);
-  return {centre - half, centre + half};
-}
-
-#ifndef FBM_SOURCE_DIR
-#define FBM_SOURCE_DIR "."
-#endif
-
-// The source tree's revision when the experiment runs ("-dirty" with uncommitted changes).
-std::string GitRevision() {
-  std::string out;
-  if (FILE* p = popen("git -C " FBM_SOURCE_DIR " describe --always --dirty 2>/dev/null", "r")) {
-    char buf[128];
-    while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
-    pclose(p);
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out.empty() ? "unknown" : out;
 }
 
 }  // namespace
@@ -238,7 +213,7 @@ int main(int argc, char** argv) {
                                 {"max_support_points", fbm::FigueiredoJainOptions{}.max_support_points}}},
                         {"em", {{"starts", fbm::EmOptions{}.num_starts}, {"kmax", "min(6, n / 10)"}}},
                         {"data_seed", "seed * 1000003 + size * 17 + case index"},
-                        {"git_revision", GitRevision()}};
+                        {"git_revision", fbm::experiments::GitRevision(FBM_SOURCE_DIR)}};
   for (const auto& c : cases) {
     run["cases"].push_back({{"name", c.name}, {"dims", c.dims}, {"student_t3", c.student_t}, {"weights", c.weights},
                             {"means", c.means}, {"scale", 1.0}});

@@ -31,5 +31,6 @@ void AddGmmCommand(CLI::App& app);
 void AddConvertCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddInferCommand(CLI::App& app);
+void AddJointsCommand(CLI::App& app);
 
 }  // namespace fbm::cli

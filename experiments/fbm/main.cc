@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   fbm::cli::AddInfoCommand(app);
   fbm::cli::AddConvertCommand(app);
   fbm::cli::AddInferCommand(app);
+  fbm::cli::AddJointsCommand(app);
   fbm::cli::AddSynthCommand(app);
   fbm::cli::AddScoreCommand(app);
   fbm::cli::AddGmmCommand(app);

@@ -296,3 +296,55 @@ TEST(JointCentre, ChoosesTheEstimatorByPoses) {
 
 }  // namespace
 }  // namespace fbm
+
+namespace fbm {
+namespace {
+
+// Two segments carrying four markers each (50 mm tetrahedra 150 mm either side of the joint),
+// marker noise `noise_mm`, the child turning about one axis (hinge) or two (ball).
+Trajectories JointMarkers(bool hinge, double amplitude_deg, double noise_mm, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  Eigen::Matrix3Xd tetra(3, 4);
+  tetra << 1, 1, -1, -1, 1, -1, 1, -1, 1, -1, -1, 1;
+  tetra *= 50.0 / std::sqrt(3.0);
+  const int frames = 1000;
+  Trajectories t(8, frames);
+  const double a = amplitude_deg * M_PI / 180.0;
+  for (int f = 0; f < frames; ++f) {
+    Eigen::Isometry3d parent = Eigen::Isometry3d::Identity();
+    parent.linear() = Eigen::AngleAxisd(0.3 * std::sin(0.013 * f), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    parent.translation() = Eigen::Vector3d(200.0 * std::sin(0.01 * f), 0.0, 1000.0);
+    Eigen::Matrix3d rel = Eigen::AngleAxisd(a * std::sin(0.05 * f), Eigen::Vector3d::UnitX()).toRotationMatrix();
+    if (!hinge) rel = rel * Eigen::AngleAxisd(a * std::sin(0.031 * f), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    Eigen::Isometry3d child = parent;
+    child.linear() = parent.linear() * rel;
+    for (int m = 0; m < 4; ++m) {
+      t.SetPosition(m, f, parent * (Eigen::Vector3d(tetra.col(m)) + Eigen::Vector3d(0, 0, 150)) + noise_mm * Eigen::Vector3d(g(rng), g(rng), g(rng)));
+      t.SetPosition(4 + m, f, child * (Eigen::Vector3d(tetra.col(m)) + Eigen::Vector3d(0, 0, -150)) + noise_mm * Eigen::Vector3d(g(rng), g(rng), g(rng)));
+    }
+  }
+  return t;
+}
+
+TEST(JointCentreScore, NoisyHingeIsDegenerateAndNoisyBallIsNot) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const Trajectories hinge = JointMarkers(true, 40.0, 0.5, seed);
+    const SegmentPoses hp = ComputeSegmentPoses(SegmentPosesOptions{}, hinge, {0, 1, 2, 3}, 0);
+    const SegmentPoses hc = ComputeSegmentPoses(SegmentPosesOptions{}, hinge, {4, 5, 6, 7}, 0);
+    const JointCentre h = FitJointCentreScore(JointCentreOptions{}, hp, hc);
+    EXPECT_EQ(h.status, JointStatus::kDegenerate) << "conditioning " << h.conditioning << " ratio " << h.weak_spread_ratio;
+    EXPECT_GT(h.conditioning, 0.0);  // noise makes it look constrained: the ratio catches it
+    EXPECT_LT(h.weak_spread_ratio, 1.5);
+
+    const Trajectories ball = JointMarkers(false, 10.0, 0.5, seed);
+    const SegmentPoses bp = ComputeSegmentPoses(SegmentPosesOptions{}, ball, {0, 1, 2, 3}, 0);
+    const SegmentPoses bc = ComputeSegmentPoses(SegmentPosesOptions{}, ball, {4, 5, 6, 7}, 0);
+    const JointCentre b = FitJointCentreScore(JointCentreOptions{}, bp, bc);
+    EXPECT_TRUE(b.IsUsable()) << b.message;
+    EXPECT_GT(b.weak_spread_ratio, 3.0);
+  }
+}
+
+}  // namespace
+}  // namespace fbm

@@ -123,3 +123,62 @@ TEST(SegmentPoses, MeanShapeIsCloserToTheTrueShapeUnderNoise) {
 
 }  // namespace
 }  // namespace fbm
+
+namespace fbm {
+namespace {
+
+// Markers of a tetrahedron (50 mm from its centre) carried by known poses, with noise.
+struct KnownPoses {
+  Trajectories points;
+  std::vector<Eigen::Isometry3d> truth;
+};
+
+// An elongated, nearly flat cluster, so that the rotation noise differs between axes.
+KnownPoses MakeKnownPoses(int frames, double noise_mm, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  Eigen::Matrix3Xd shape(3, 4);
+  shape << 60, -60, 0, 0, 0, 0, 20, -10, 0, 0, 0, 15;
+  KnownPoses k{Trajectories(4, frames), {}};
+  for (int f = 0; f < frames; ++f) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = Eigen::AngleAxisd(0.5 * std::sin(0.01 * f), Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+    t.translation() = Eigen::Vector3d(100.0 * std::cos(0.02 * f), 0.0, 1000.0);
+    k.truth.push_back(t);
+    for (int m = 0; m < 4; ++m) {
+      k.points.SetPosition(m, f, t * Eigen::Vector3d(shape.col(m)) + noise_mm * Eigen::Vector3d(g(rng), g(rng), g(rng)));
+    }
+  }
+  return k;
+}
+
+TEST(SegmentPoses, RotationNoiseMatchesTheActualPoseErrors) {
+  // Independent check of rotation_noise_rad: the spread of the estimated rotations about the true ones.
+  constexpr double kRelativeTolerance = 0.15;  // first-order formula and a 2000-frame sample
+  const KnownPoses k = MakeKnownPoses(2000, 1.0, 21);
+  const SegmentPoses p = ComputeSegmentPoses(SegmentPosesOptions{}, k.points, {0, 1, 2, 3}, 0);
+  ASSERT_TRUE(p.IsUsable());
+  // The true pose at frame 0 has no rotation, so the segment frame's axes are the body's (up to
+  // the reference shape's error) and rotation errors compare axis by axis.
+  std::vector<Eigen::Vector3d> err;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t f = 0; f < k.truth.size(); ++f) {
+    // The reference shape has its own (constant) error; the spread about the mean is the noise.
+    const Eigen::AngleAxisd e(k.truth[f].linear().transpose() * p.world_from_segment[f].linear());
+    err.push_back(e.angle() * e.axis());
+    mean += err.back() / static_cast<double>(k.truth.size());
+  }
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& e : err) cov += (e - mean) * (e - mean).transpose() / static_cast<double>(err.size() - 1);
+  EXPECT_LT((cov - p.rotation_covariance_rad2).norm(), kRelativeTolerance * p.rotation_covariance_rad2.norm())
+      << "empirical\n" << cov << "\npredicted\n" << p.rotation_covariance_rad2;
+  EXPECT_NEAR(p.marker_noise_mm, 1.0, 0.05);
+  // The axes differ: about the long (x) axis the cluster is 4 times narrower than about z.
+  EXPECT_GT(p.rotation_covariance_rad2(0, 0), 4.0 * p.rotation_covariance_rad2(2, 2));
+  // Noise-free poses: no rotation noise.
+  const KnownPoses clean = MakeKnownPoses(50, 0.0, 22);
+  EXPECT_LT(ComputeSegmentPoses(SegmentPosesOptions{}, clean.points, {0, 1, 2, 3}, 0).RotationNoiseRad(), 1e-5);
+}
+
+}  // namespace
+}  // namespace fbm

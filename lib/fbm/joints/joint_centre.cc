@@ -32,6 +32,18 @@ double AngleDeg(const Eigen::Matrix3d& r) {
   return Eigen::AngleAxisd(r).angle() * kRadToDeg;
 }
 
+// The direction of least signal over noise: the generalised eigenvector v of (signal, noise)
+// with the smallest eigenvalue; returns sqrt of it (the spread along v in units of its noise)
+// and v, normalised. Without a usable noise matrix: infinity, and *direction is left alone.
+double LeastSignalToNoise(const Eigen::Matrix3d& signal, const Eigen::Matrix3d& noise, Eigen::Vector3d* direction) {
+  if (!noise.allFinite() || Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(noise).eigenvalues()(0) <= 0.0) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix3d> g(signal, noise);
+  *direction = g.eigenvectors().col(0).normalized();
+  return std::sqrt(std::max(0.0, g.eigenvalues()(0)));
+}
+
 ceres::LossFunction* MakeLoss(double scale) { return scale > 0.0 ? new ceres::HuberLoss(scale) : nullptr; }
 
 // Fills has_covariance and the two blocks; on failure adds a note to the message.
@@ -82,8 +94,8 @@ bool JointCentreOptions::IsValid(std::string* error) const {
     *error = "joint centre: min_frames must be >= 2";
     return false;
   }
-  if (!(min_rom_deg >= 0.0) || !(min_conditioning >= 0.0 && min_conditioning < 1.0)) {
-    *error = "joint centre: min_rom_deg must be >= 0 and min_conditioning in [0, 1)";
+  if (!(min_rom_deg >= 0.0) || !(min_conditioning >= 0.0 && min_conditioning < 1.0) || !(min_weak_spread_ratio >= 0.0)) {
+    *error = "joint centre: min_rom_deg and min_weak_spread_ratio must be >= 0, min_conditioning in [0, 1)";
     return false;
   }
   return true;
@@ -178,10 +190,17 @@ JointCentre FitJointCentreScore(const JointCentreOptions& options, const Segment
     result.status = JointStatus::kNoMotion;
     result.message = "the segments turned " + std::to_string(result.rom_deg) + " deg relative to each other; need " +
                      std::to_string(options.min_rom_deg);
-  } else if (result.conditioning < options.min_conditioning) {
-    result.status = JointStatus::kDegenerate;
-    result.message = "hinge-like motion: the direction of weak_direction (child frame) is not constrained (conditioning " +
-                     std::to_string(result.conditioning) + ")";
+  } else {
+    // Rotation noise d (covariance C, child frame) adds E[[d]x^T [d]x] = tr(C) I - C to M / N:
+    // the direction of least signal over noise is the generalised eigenvector of (M / N, noise).
+    const Eigen::Matrix3d c = child.rotation_covariance_rad2 + r_centre.transpose() * parent.rotation_covariance_rad2 * r_centre;
+    result.weak_spread_ratio = LeastSignalToNoise(m / n, c.trace() * Eigen::Matrix3d::Identity() - c, &result.weak_direction);
+    if (result.conditioning < options.min_conditioning || result.weak_spread_ratio < options.min_weak_spread_ratio) {
+      result.status = JointStatus::kDegenerate;
+      result.message = "hinge-like motion: weak_direction (child frame) is not constrained (conditioning " +
+                       std::to_string(result.conditioning) + ", spread " + std::to_string(result.weak_spread_ratio) +
+                       " x its noise)";
+    }
   }
 
   if (result.IsUsable()) {
@@ -307,14 +326,20 @@ JointCentre FitJointCentreSphere(const JointCentreOptions& options, const Segmen
     return deg;
   };
   result.rom_deg = rom(centre);
+  auto rms_residual = [&](const Eigen::Vector3d& c) {
+    double sum_sq = 0.0;
+    for (int j = 0; j < k; ++j) {
+      for (const auto& p : points[static_cast<std::size_t>(j)]) {
+        const double r = (p - c).norm() - result.radii_mm[static_cast<std::size_t>(j)];
+        sum_sq += r * r;
+      }
+    }
+    return std::sqrt(sum_sq / static_cast<double>(total));
+  };
   if (result.rom_deg < options.min_rom_deg) {
     result.status = JointStatus::kNoMotion;
     result.message = "the markers swept " + std::to_string(result.rom_deg) + " deg about the centre; need " +
                      std::to_string(options.min_rom_deg);
-  } else if (result.conditioning < options.min_conditioning) {
-    result.status = JointStatus::kDegenerate;
-    result.message = "planar arcs: the direction of weak_direction is not constrained (conditioning " +
-                     std::to_string(result.conditioning) + ")";
   }
   if (result.IsUsable()) {
     ceres::Problem problem;
@@ -338,14 +363,37 @@ JointCentre FitJointCentreSphere(const JointCentreOptions& options, const Segmen
     result.rom_deg = rom(centre);
   }
   (child_is_posed ? result.centre_in_child : result.centre_in_parent) = centre;
-  double sum_sq = 0.0;
-  for (int j = 0; j < k; ++j) {
-    for (const auto& p : points[static_cast<std::size_t>(j)]) {
-      const double r = (p - centre).norm() - result.radii_mm[static_cast<std::size_t>(j)];
-      sum_sq += r * r;
+  result.rms_gap_mm = rms_residual(centre);
+  // The residual is floored at 0.1 mm, below the resolution of any marker system, so that a
+  // noise-free arc is caught too.
+  // The noise along the weak direction w: the other group's marker noise and the posed group's
+  // translation noise, plus its rotation noise acting at each point's lever arm (|w x p|). Without
+  // a noise estimate (poses not from markers), the fit's residual stands in for it.
+  // The noise covariance of a point: marker noise, the posed group's translation noise, and its
+  // rotation noise d acting at the lever p (d x p = -[p]x d). Without an estimate (poses not from
+  // markers) the fit's residual stands in, isotropic. Floored at 0.1 mm.
+  Eigen::Matrix3d noise = Eigen::Matrix3d::Identity() * std::pow(std::max(result.rms_gap_mm, 0.1), 2);
+  if (std::isfinite(posed.marker_noise_mm) && posed.rotation_covariance_rad2.allFinite()) {
+    const double sigma2 = std::max(posed.marker_noise_mm * posed.marker_noise_mm, 0.01);
+    noise = sigma2 * (1.0 + 1.0 / static_cast<double>(posed.markers.size())) * Eigen::Matrix3d::Identity();
+    for (const auto& pj : points) {
+      for (const auto& p : pj) {
+        Eigen::Matrix3d px;
+        px << 0, -p.z(), p.y(), p.z(), 0, -p.x(), -p.y(), p.x(), 0;
+        noise += px * posed.rotation_covariance_rad2 * px.transpose() / static_cast<double>(total);
+      }
     }
   }
-  result.rms_gap_mm = std::sqrt(sum_sq / static_cast<double>(total));
+  result.weak_spread_ratio = LeastSignalToNoise(scatter / static_cast<double>(total), noise, &result.weak_direction);
+  const double weak_spread_mm = std::sqrt(std::max(0.0, result.weak_direction.dot(scatter * result.weak_direction)) /
+                                          static_cast<double>(total));
+  const double noise_mm = std::sqrt(result.weak_direction.dot(noise * result.weak_direction));
+  if (result.IsUsable() && !(result.weak_spread_ratio >= options.min_weak_spread_ratio)) {
+    result.status = JointStatus::kDegenerate;
+    result.message = "the points spread " + std::to_string(weak_spread_mm) + " mm along weak_direction, " +
+                     std::to_string(result.weak_spread_ratio) + " x their noise " + std::to_string(noise_mm) +
+                     " mm (a planar arc or a short cap)";
+  }
   for (std::size_t f = 0; f < num_frames; ++f) {
     if (!posed.valid[f]) continue;
     result.world_mm[f] = posed.world_from_segment[f] * centre;

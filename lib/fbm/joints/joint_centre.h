@@ -12,7 +12,9 @@
 //   Then Ceres (cost_functions/joint_gap_cost.h) with an optional robust loss, and the
 //   covariance of (c_parent, c_child) from ceres::Covariance, scaled by the residual variance.
 //   The eigenvalues of M tell how well the motion constrains each direction: a hinge leaves its
-//   axis free (lambda_min ~ 0). `conditioning` = lambda_min / lambda_max of M.
+//   axis free (lambda_min ~ 0), but pose noise adds to every eigenvalue, so a noisy hinge looks
+//   constrained: lambda_min is compared with what the poses' rotation noise alone gives
+//   (min_weak_spread_ratio). `conditioning` = lambda_min / lambda_max of M.
 //
 // FitJointCentreSphere: one group has no pose (one or two markers). The centre is the point in
 //   the frame of the group that has a pose at constant distance from each marker of the other
@@ -21,8 +23,10 @@
 //   radius by about sigma^2 / r when the points cover the sphere well; on short arcs the centre
 //   moves along the arc's mean direction and the error grows quickly as the arc shrinks
 //   (experiment 02 measures it against SCoRE). The algebraic start is biased toward small spheres; it is only
-//   a start. `conditioning` = smallest / largest eigenvalue of the pooled scatter of the points:
-//   a planar arc leaves the direction normal to its plane free.
+//   a start. `conditioning` = smallest / largest eigenvalue of the pooled scatter of the points
+//   (each marker's points about their mean). A planar arc leaves the direction normal to its
+//   plane free, and a short cap leaves the radial direction weak; both are caught by comparing
+//   the points' spread along the weakest direction with the noise (min_weak_spread_ratio).
 //
 // Degenerate motion is an outcome, not an error: too few common frames, too little rotation,
 // a hinge-like motion or a planar arc set a status with a message; the numbers computed up to
@@ -50,9 +54,21 @@ struct JointCentreOptions {
   // Below this range of motion (deg, rom_deg below) the centre is not determined: kNoMotion.
   // 2 deg: at 1 mm noise and 100 mm lever arms the error then exceeds the segment sizes.
   double min_rom_deg = 2.0;
-  // Below this conditioning the least-constrained direction is unidentified (kDegenerate).
-  // 1e-3: hinges with noise give < 1e-4 here, ball joints moved through 5 deg in two planes > 0.1.
+  // Below this conditioning the least-constrained direction is unidentified (kDegenerate): the
+  // hard limit for noise-free hinges, which give 1e-8 and less.
   double min_conditioning = 1e-3;
+  // The spread of the motion along the weakest direction over the spread that noise alone gives
+  // there must exceed this, else kDegenerate (noise makes a hinge look like a ball joint).
+  // Both are the least signal-to-noise ratio over directions w: sqrt of the smallest generalised
+  // eigenvalue of (signal, noise). SCoRE: signal M / N, noise tr(C) I - C, C the summed rotation
+  // covariances of the two poses (segment_poses.h) in the child frame (rotation noise d adds
+  // E[[d]x^T [d]x] to M / N). Sphere fits: signal the pooled scatter of the points per point,
+  // noise the points' mean noise covariance (marker noise sigma^2 (1 + 1/n) I plus
+  // [p]x C [p]x^T from the posed group's rotation noise; the fit's RMS residual, isotropic, when
+  // the poses carry no estimate; floored at 0.1 mm). Pure noise gives about 1. 1.5: experiment 02
+  // keeps ball joints moved through 5 deg (1 mm noise) and rejects the hinges of the synthetic
+  // bodies. weak_direction is then the direction that attains the minimum.
+  double min_weak_spread_ratio = 1.5;
   bool compute_covariance = true;
 
   JointCentreOptions();
@@ -84,6 +100,7 @@ struct JointCentre {
   double rom_deg = 0.0;       // largest angle of the relative orientation (SCoRE) or of a marker's
                               // direction from the centre (sphere) from its mean, deg
   double conditioning = 0.0;  // see above, in [0, 1]
+  double weak_spread_ratio = 0.0;  // see min_weak_spread_ratio; infinite for SCoRE when the poses carry no noise estimate
   Eigen::Vector3d weak_direction = Eigen::Vector3d::Zero();  // least-constrained direction, solving frame
   int frames_used = 0;
   std::vector<double> radii_mm;  // sphere fits: one per marker

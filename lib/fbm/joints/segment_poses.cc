@@ -129,12 +129,19 @@ SegmentPoses ComputeSegmentPoses(const SegmentPosesOptions& options, const Traje
   poses.marker_in_segment = shape;
 
   Eigen::Matrix3Xd from(3, n), to(3, n);
+  std::vector<int> which(static_cast<std::size_t>(n));
+  // Residuals in the segment frame, per marker: their mean is the reference shape's own error,
+  // their spread about it the per-frame noise (for rotation_noise_rad).
+  Eigen::Matrix3Xd residual_sum = Eigen::Matrix3Xd::Zero(3, n);
+  std::vector<double> residual_count(static_cast<std::size_t>(n), 0.0);
+  double residual_sq = 0.0;
   for (int f = 0; f < num_frames; ++f) {
     int k = 0;
     for (int i = 0; i < n; ++i) {
       if (!trajectories.IsValid(markers[static_cast<std::size_t>(i)], f)) continue;
       from.col(k) = shape.col(i);
       to.col(k) = trajectories.Position(markers[static_cast<std::size_t>(i)], f);
+      which[static_cast<std::size_t>(k)] = i;
       ++k;
     }
     if (k < options.min_markers) continue;
@@ -143,10 +150,36 @@ SegmentPoses ComputeSegmentPoses(const SegmentPosesOptions& options, const Traje
     poses.world_from_segment[static_cast<std::size_t>(f)] = fit.b_from_a;
     poses.valid[static_cast<std::size_t>(f)] = 1;
     poses.rms_mm[static_cast<std::size_t>(f)] = fit.rms_mm;
+    if (k == n) {
+      const Eigen::Isometry3d segment_from_world = fit.b_from_a.inverse();
+      for (int j = 0; j < k; ++j) {
+        const Eigen::Vector3d r = segment_from_world * Eigen::Vector3d(to.col(j)) - from.col(j);
+        residual_sum.col(which[static_cast<std::size_t>(j)]) += r;
+        residual_count[static_cast<std::size_t>(which[static_cast<std::size_t>(j)])] += 1.0;
+        residual_sq += r.squaredNorm();
+      }
+    }
   }
   if (poses.NumValidFrames() == 0) {
     poses.status = PoseStatus::kNoValidFrame;
     poses.message = "no frame has " + std::to_string(options.min_markers) + " valid non-collinear markers";
+    return poses;
+  }
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d x = shape.col(i);
+    inertia += x.squaredNorm() * Eigen::Matrix3d::Identity() - x * x.transpose();
+  }
+  double total = 0.0, constant_sq = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double c = residual_count[static_cast<std::size_t>(i)];
+    total += c;
+    if (c > 0.0) constant_sq += residual_sum.col(i).squaredNorm() / c;
+  }
+  if (total > 0.0) {
+    const double sigma2 = std::max(0.0, residual_sq - constant_sq) / total * n / (3.0 * n - 6.0);
+    poses.rotation_covariance_rad2 = sigma2 * inertia.inverse();
+    poses.marker_noise_mm = std::sqrt(sigma2);
   }
   return poses;
 }

@@ -16,6 +16,8 @@
 // A group with fewer than `min_markers` markers has no pose (status kTooFewMarkers); joint
 // centres of such groups are found by the sphere fit of joint_centre.h.
 
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -51,6 +53,15 @@ struct SegmentPoses {
   std::vector<Eigen::Isometry3d> world_from_segment;  // per frame; identity where missing
   std::vector<char> valid;               // per frame
   std::vector<double> rms_mm;            // per frame; NaN where missing
+  // Noise of the per-frame pose, from the fits' residuals: sigma^2, the marker noise per
+  // coordinate, is the spread of the residuals (segment frame, complete frames) about their
+  // per-marker means (the reference shape's own error, left out) times n / (3n - 6); the
+  // first-order covariance of the Kabsch rotation (as a rotation vector, segment frame, rad^2) is
+  // sigma^2 S^-1 with S = sum_i (|x_i|^2 I - x_i x_i^T) of the reference shape. NaN without
+  // complete frames. Joint fits use them to tell motion from noise.
+  double marker_noise_mm = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Matrix3d rotation_covariance_rad2 = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double RotationNoiseRad() const { return std::sqrt(rotation_covariance_rad2.trace() / 3.0); }  // RMS over axes
   PoseStatus status = PoseStatus::kOk;
   std::string message;                   // why not usable, "" when kOk
 

@@ -1,0 +1,29 @@
+#pragma once
+// Small statistics and bookkeeping shared by the experiment drivers: quantiles of a sample,
+// distribution-free confidence intervals, and the source revision recorded in every run.json.
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace fbm::experiments {
+
+// The p-quantile (numpy's linear definition) of the finite values of v; NaN if none.
+double Quantile(std::vector<double> v, double p);
+
+// Wilson score interval (95 %) for a proportion k / n.
+std::pair<double, double> Wilson(int k, int n);
+
+// Distribution-free 95 % confidence interval for the p-quantile of the finite values of v: the
+// order statistics at ranks n p -+ 1.96 sqrt(n p (1 - p)) (normal approximation to the binomial).
+std::pair<double, double> QuantileInterval(std::vector<double> v, double p);
+
+// `git describe --always --dirty` of the source tree when the experiment runs, or "unknown".
+std::string GitRevision(const std::string& source_dir);
+
+// A seed for (base seed, condition, trial): SplitMix64 of their combination, so that trials are
+// independent of each other and of the order they run in.
+std::uint64_t TrialSeed(std::uint64_t seed, std::uint64_t condition, std::uint64_t trial);
+
+}  // namespace fbm::experiments
