@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 namespace fbm::experiments {
 namespace {
@@ -42,6 +43,31 @@ std::pair<double, double> QuantileInterval(std::vector<double> v, double p) {
     return v[static_cast<std::size_t>(std::clamp(std::round(r) - 1.0, 0.0, n - 1.0))];
   };
   return {rank(n * p - half), rank(n * p + half + 1.0)};
+}
+
+double Mean(const std::vector<double>& v) {
+  double sum = 0.0;
+  int n = 0;
+  for (double x : v) {
+    if (!std::isfinite(x)) continue;
+    sum += x;
+    ++n;
+  }
+  return n > 0 ? sum / n : NAN;
+}
+
+std::pair<double, double> BootstrapMeanInterval(const std::vector<double>& v, std::uint64_t seed, int resamples) {
+  const std::vector<double> x = SortedFinite(v);
+  if (x.empty()) return {NAN, NAN};
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pick(0, x.size() - 1);
+  std::vector<double> means(static_cast<std::size_t>(resamples));
+  for (double& m : means) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) sum += x[pick(rng)];
+    m = sum / static_cast<double>(x.size());
+  }
+  return {Quantile(means, 0.025), Quantile(means, 0.975)};
 }
 
 std::string GitRevision(const std::string& source_dir) {

@@ -19,6 +19,13 @@ std::pair<double, double> Wilson(int k, int n);
 // order statistics at ranks n p -+ 1.96 sqrt(n p (1 - p)) (normal approximation to the binomial).
 std::pair<double, double> QuantileInterval(std::vector<double> v, double p);
 
+// Percentile bootstrap 95 % confidence interval for the mean of the finite values of v
+// (`resamples` resamples drawn with `seed`).
+std::pair<double, double> BootstrapMeanInterval(const std::vector<double>& v, std::uint64_t seed, int resamples = 2000);
+
+// Mean of the finite values of v; NaN if none.
+double Mean(const std::vector<double>& v);
+
 // `git describe --always --dirty` of the source tree when the experiment runs, or "unknown".
 std::string GitRevision(const std::string& source_dir);
 

@@ -219,3 +219,47 @@ TEST(CliGmm, FitsOneColumn) {
 
 }  // namespace
 }  // namespace fbm
+
+namespace fbm {
+namespace {
+
+TEST(CliJoints, FitsTheJointsOfAnInferredChain) {
+  const std::string in = testing::TempPath("jchain.c3d");
+  WriteCapture(synth::GenerateRigidChain({.num_segments = 3, .amplitude_deg = 30, .noise_mm = 0.3, .seconds = 10}), in);
+  const std::string model = testing::TempPath("jmodel.json"), out = testing::TempPath("joints.json");
+  const std::string centres = testing::TempPath("jcentres.csv");
+  ASSERT_EQ(RunFbm("infer " + in + " -o " + model).exit_code, 0);
+  const RunResult table = RunFbm("joints " + in + " " + model);
+  EXPECT_EQ(table.exit_code, 0) << table.out;
+  EXPECT_NE(table.out.find("score"), std::string::npos) << table.out;
+  const RunResult r = RunFbm("joints " + in + " " + model + " -o " + out + " --centres " + centres + " --relink");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto bytes = ReadFileBytes(out);
+  const auto j = nlohmann::json::parse(std::string(bytes.begin(), bytes.end()));
+  EXPECT_EQ(j["schema"], "fbm-joints");
+  EXPECT_EQ(j["relinked"], true);
+  ASSERT_EQ(j["joints"].size(), 2u);
+  for (const auto& joint : j["joints"]) {
+    EXPECT_EQ(joint["status"], "ok") << joint.dump();
+    EXPECT_LT(joint["rms_gap_mm"].get<double>(), 2.0);
+  }
+  const auto csv = ReadFileBytes(centres);
+  EXPECT_EQ(std::string(csv.begin(), csv.begin() + 16), "frame,time,G1_X,");
+}
+
+TEST(CliJoints, MismatchedOrBadInputExitsWith2AndWritesNothing) {
+  const std::string in = testing::TempPath("jchain2.c3d"), other = testing::TempPath("jother.c3d");
+  WriteCapture(synth::GenerateRigidChain({.num_segments = 3, .amplitude_deg = 30, .noise_mm = 0.3, .seconds = 10}), in);
+  WriteCapture(testing::MakeRandomCapture({.num_markers = 4, .num_frames = 50, .seed = 41}), other);
+  const std::string model = testing::TempPath("jmodel2.json"), out = testing::TempPath("never_joints.json");
+  ASSERT_EQ(RunFbm("infer " + in + " -o " + model).exit_code, 0);
+  const RunResult r = RunFbm("joints " + other + " " + model + " -o " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, "fbm: error: " + other + ": no marker 'S0M0' of " + model + "\n");
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(RunFbm("joints " + in + " " + model + " --reference median").exit_code, 2);
+  EXPECT_EQ(RunFbm("joints " + in + " " + in).exit_code, 2);  // not a model
+}
+
+}  // namespace
+}  // namespace fbm

@@ -27,7 +27,7 @@ bool MixtureFitOptions::IsValid(std::string* error) const {
 
 std::string MixtureFitOptions::SelectorName() const {
   switch (selector) {
-    case MixtureSelector::kFigueiredoJain: return "fj";
+    case MixtureSelector::kFigueiredoJain: return fj_criterion == FigueiredoJainCriterion::kPaper ? "fj" : "fj-code";
     case MixtureSelector::kBic: return "bic";
     case MixtureSelector::kAic: return "aic";
     case MixtureSelector::kFixed: return "fixed:" + std::to_string(fixed_k);
@@ -36,11 +36,17 @@ std::string MixtureFitOptions::SelectorName() const {
 }
 
 bool ParseMixtureSelector(std::string_view text, MixtureFitOptions* options) {
+  if (text == "fj-code") {
+    options->selector = MixtureSelector::kFigueiredoJain;
+    options->fj_criterion = FigueiredoJainCriterion::kReferenceCode;
+    return true;
+  }
   for (auto s : {MixtureSelector::kFigueiredoJain, MixtureSelector::kBic, MixtureSelector::kAic}) {
     MixtureFitOptions probe;
     probe.selector = s;
     if (text == probe.SelectorName()) {
       options->selector = s;
+      options->fj_criterion = FigueiredoJainCriterion::kPaper;
       return true;
     }
   }
@@ -75,6 +81,7 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
     // like BIC, start from at most n / min_values_per_component components.
     fj.kmax = std::max(1, std::min(options.kmax, fit.num_values / options.min_values_per_component));
     fj.seed = options.em.seed;
+    fj.message_length = options.fj_criterion;
     fj.min_sd_fraction = options.em.min_sd_fraction;
     fj.min_sd_absolute = options.em.min_sd_absolute;
     const Eigen::MatrixXd x = Eigen::Map<const Eigen::MatrixXd>(values.data(), 1, static_cast<Eigen::Index>(values.size()));

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "fbm/gmm/em.h"
+#include "fbm/gmm/figueiredo_jain.h"
 #include "fbm/gmm/gaussian_mixture.h"
 
 namespace fbm {
@@ -33,15 +34,19 @@ struct MixtureFitOptions {
   // that hug one or two values win on likelihood faster than BIC's penalty grows (36 pairs of
   // 9 markers otherwise select 6 components). 10 values per component; >= 1.
   int min_values_per_component = 10;
+  // FJ's message length: eq. (17) of the paper ("fj"), or that of the authors' MATLAB code
+  // mixtures4.m ("fj-code"), which charges each component about 1.5 (N + 1) / 2 nats more.
+  FigueiredoJainCriterion fj_criterion = FigueiredoJainCriterion::kPaper;
   EmOptions em;
 
   bool IsValid(std::string* error) const;
-  // "fj", "bic", "aic" or "fixed:K".
+  // "fj", "fj-code", "bic", "aic" or "fixed:K".
   std::string SelectorName() const;
   std::string TransformName() const { return transform == MixtureTransform::kLog ? "log" : "identity"; }
 };
 
-// Parses "fj", "bic", "aic" or "fixed:K" into options->selector / fixed_k; false otherwise.
+// Parses "fj", "fj-code", "bic", "aic" or "fixed:K" into options->selector / fj_criterion /
+// fixed_k; false otherwise.
 bool ParseMixtureSelector(std::string_view text, MixtureFitOptions* options);
 
 struct MixtureFit {

@@ -38,6 +38,11 @@ nlohmann::json Mat(const Eigen::Matrix3d& m) {
   return rows;
 }
 
+// A fit whose residual can be compared: a usable one, or a degenerate (hinge-like) one, whose
+// least-squares minimum is attained along a line but is well defined. Pairs that hardly move
+// relative to each other fit any point, and pairs without poses have no fit.
+bool HasResidual(JointStatus s) { return s == JointStatus::kOk || s == JointStatus::kDegenerate; }
+
 nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 }  // namespace
@@ -100,7 +105,7 @@ ModelJoints FitModelJoints(const ModelJointsOptions& options, const Trajectories
       const auto [pa, pb] = pairs[i];
       const JointCentre j = FitJointCentre(screen, out.poses[static_cast<std::size_t>(pa)], out.poses[static_cast<std::size_t>(pb)], trajectories);
       status[i] = j.status;
-      gap[i] = j.IsUsable() ? j.rms_gap_mm : kInf;
+      gap[i] = HasResidual(j.status) ? j.rms_gap_mm : kInf;
     }
   }, 1, static_cast<unsigned>(options.num_threads));
   auto pair_index = [n](int a, int b) {
@@ -129,14 +134,20 @@ ModelJoints FitModelJoints(const ModelJointsOptions& options, const Trajectories
     std::stable_sort(link.candidates.begin(), link.candidates.end(),
                      [](const JointCandidate& x, const JointCandidate& y) { return x.rms_gap_mm < y.rms_gap_mm; });
     const std::size_t vi = pair_index(g, link.voted_parent);
-    if (link.best_candidate >= 0 && link.best_candidate != link.voted_parent) {
+    if (status[vi] == JointStatus::kNoMotion) {
+      // The voted parent moves rigidly with the group: no joint between them at all.
+      if (link.best_candidate >= 0) {
+        link.flagged = true;
+        link.flag_reason = "no relative motion to the voted parent; group " + std::to_string(link.best_candidate) + " fits a joint";
+      }
+    } else if (!std::isfinite(gap[vi])) {
+      link.flag_reason = std::string("not checked: the voted link has no joint fit (") + JointStatusName(status[vi]) + ")";
+      if (link.best_candidate >= 0) link.flag_reason += "; group " + std::to_string(link.best_candidate) + " fits one";
+    } else if (link.best_candidate >= 0 && link.best_candidate != link.voted_parent) {
       link.flagged = true;
-      link.flag_reason = std::isfinite(gap[vi])
-                             ? "group " + std::to_string(link.best_candidate) + " fits a joint better"
-                             : std::string("the voted link's fit is ") + JointStatusName(status[vi]) + "; group " +
-                                   std::to_string(link.best_candidate) + " fits a joint";
-      out.flagged_groups.push_back(g);
+      link.flag_reason = "group " + std::to_string(link.best_candidate) + " fits a joint better";
     }
+    if (link.flagged) out.flagged_groups.push_back(g);
   }
 
   if (options.relink && n > 1) {
@@ -145,6 +156,16 @@ ModelJoints FitModelJoints(const ModelJointsOptions& options, const Trajectories
     std::vector<double> key(static_cast<std::size_t>(n), kInf);
     std::vector<int> from(static_cast<std::size_t>(n), -1);
     key[static_cast<std::size_t>(out.root_group)] = 0.0;
+    // Voted links that cannot be fitted (a group without pose, too few frames) are kept: weight 0.
+    std::vector<double> weight = gap;
+    for (int g = 0; g < n; ++g) {
+      const int p = voted[static_cast<std::size_t>(g)];
+      if (p < 0) continue;
+      const std::size_t i = pair_index(g, p);
+      if (status[i] == JointStatus::kNoPose || status[i] == JointStatus::kTooFewFrames || status[i] == JointStatus::kSolverFailed) {
+        weight[i] = 0.0;
+      }
+    }
     for (int it = 0; it < n; ++it) {
       int u = -1;
       for (int v = 0; v < n; ++v) {
@@ -157,7 +178,7 @@ ModelJoints FitModelJoints(const ModelJointsOptions& options, const Trajectories
       in_tree[static_cast<std::size_t>(u)] = 1;
       for (int v = 0; v < n; ++v) {
         if (in_tree[static_cast<std::size_t>(v)] || v == u) continue;
-        const double w = gap[pair_index(u, v)];
+        const double w = weight[pair_index(u, v)];
         if (w < key[static_cast<std::size_t>(v)]) {
           key[static_cast<std::size_t>(v)] = w;
           from[static_cast<std::size_t>(v)] = u;

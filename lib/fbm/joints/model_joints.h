@@ -2,20 +2,22 @@
 // Joint centres of an inferred FBM model, and the check of its parent links (issue 6, part 3).
 //
 // For every group: its segment poses (segment_poses.h). For every unordered pair of groups: a
-// joint-centre fit (joint_centre.h; SCoRE when both have poses, a sphere fit when one has). A
-// group's candidates are all groups outside its own subtree of the voted tree; its voted link is
-// flagged when a usable candidate has a smaller joint residual (rms_gap_mm) than the voted parent,
-// or when the voted link's fit is not usable while another candidate's is.
+// joint-centre fit (joint_centre.h; SCoRE when both have poses, a sphere fit when one has). The
+// residual of a pair (rms_gap_mm) counts when the fit is usable or degenerate (a hinge: the
+// least-squares minimum is attained along its axis but is well defined); pairs that hardly move
+// relative to each other (kNoMotion) fit any point and pairs without poses have no fit, so
+// neither competes. A group's candidates are all groups outside its own subtree of the voted
+// tree. The voted link is flagged when a candidate has a smaller residual than the voted parent,
+// or when the group does not move relative to its voted parent at all; a voted link without a
+// fit (kNoPose, kTooFewFrames) is not checked, and says so in flag_reason.
 //
 // The residual compares like with like only within one method: SCoRE's is the RMS distance
-// between the centre's two images, a sphere fit's the RMS radial residual. Pairs that hardly move
-// relative to each other (kNoMotion) or move about one axis only (kDegenerate) are not usable
-// candidates: a near-rigid pair fits any point.
+// between the centre's two images, a sphere fit's the RMS radial residual.
 //
 // relink = true (a documented variant; the paper's voting is the default) chooses parents by
-// joint residual instead: the minimum spanning tree of the usable pairs weighted by rms_gap_mm
-// (Prim, from the voted root), rooted at the voted root; a group that no usable pair reaches
-// keeps its voted parent.
+// joint residual instead: the minimum spanning tree of the pairs with a residual, weighted by it
+// (Prim, from the voted root), rooted at the voted root. Voted links that cannot be fitted are
+// kept (weight 0); a group that no fitted pair reaches keeps its voted parent.
 
 #include <string>
 #include <vector>
@@ -51,9 +53,9 @@ struct GroupLink {
   int parent = -1;        // the one used: voted, or relinked
   JointCentre joint;      // to `parent` (parent in the parent role); empty for the root
   std::vector<JointCandidate> candidates;  // groups outside this group's voted subtree, by residual
-  int best_candidate = -1;                 // smallest usable residual, -1 if none is usable
-  bool flagged = false;                    // the voted link is not the best usable candidate
-  std::string flag_reason;
+  int best_candidate = -1;                 // smallest residual, -1 if no candidate has one
+  bool flagged = false;                    // the voted link is not the best candidate
+  std::string flag_reason;                 // why flagged, or why not checked; "" otherwise
 };
 
 struct ModelJoints {
