@@ -103,6 +103,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-2d-size", max_2d_size, "largest size of the 2-D cases (FJ is not binned in 2-D)")
       ->capture_default_str();
   app.add_option("--threads", threads)->capture_default_str();
+  std::vector<std::string> only_cases;
+  app.add_option("--cases", only_cases, "run only these cases (default: all)");
   CLI11_PARSE(app, argc, argv);
 
   struct Task {
@@ -114,6 +116,7 @@ int main(int argc, char** argv) {
   for (int c = 0; c < static_cast<int>(cases.size()); ++c) {
     for (int size : sizes) {
       if (cases[c].dims > 1 && size > max_2d_size) continue;
+      if (!only_cases.empty() && std::find(only_cases.begin(), only_cases.end(), cases[c].name) == only_cases.end()) continue;
       const int n_seeds = size > 10000 ? large_seeds : seeds;
       for (int s = 1; s <= n_seeds; ++s) tasks.push_back({c, size, static_cast<std::uint64_t>(s)});
     }
@@ -209,6 +212,7 @@ int main(int argc, char** argv) {
                         {"sizes", sizes},
                         {"em_max_size", em_max_size},
                         {"max_2d_size", max_2d_size},
+                        {"cases", only_cases},
                         {"fj", {{"kmax", 10}, {"tolerance", fbm::FigueiredoJainOptions{}.tolerance},
                                 {"max_support_points", fbm::FigueiredoJainOptions{}.max_support_points}}},
                         {"em", {{"starts", fbm::EmOptions{}.num_starts}, {"kmax", "min(6, n / 10)"}}},
