@@ -212,7 +212,7 @@ int main(int argc, char** argv) {
                         {"sizes", sizes},
                         {"em_max_size", em_max_size},
                         {"max_2d_size", max_2d_size},
-                        {"cases", only_cases},
+                        {"only_cases", only_cases},
                         {"fj", {{"kmax", 10}, {"tolerance", fbm::FigueiredoJainOptions{}.tolerance},
                                 {"max_support_points", fbm::FigueiredoJainOptions{}.max_support_points}}},
                         {"em", {{"starts", fbm::EmOptions{}.num_starts}, {"kmax", "min(6, n / 10)"}}},
