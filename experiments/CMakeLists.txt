@@ -3,7 +3,7 @@ target_link_libraries(fbm PRIVATE fbm_io fbm_structure fbm_joints fbm_synth CLI1
 set_target_properties(fbm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # Experiments: one driver per figure or sweep, using only the public API. Each records the
-# source revision at run time (git describe --dirty) in its run.json.
+# source revision at the start of the run (git describe --dirty) in its run.json.
 add_library(fbm_experiment_support STATIC common/experiment_support.cc)
 target_include_directories(fbm_experiment_support PUBLIC ${PROJECT_SOURCE_DIR})
 

@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> only_cases;
   app.add_option("--cases", only_cases, "run only these cases (default: all)");
   CLI11_PARSE(app, argc, argv);
+  const std::string revision = fbm::experiments::GitRevision(FBM_SOURCE_DIR);  // of the code that runs
 
   struct Task {
     int c, size;
@@ -217,7 +218,7 @@ int main(int argc, char** argv) {
                                 {"max_support_points", fbm::FigueiredoJainOptions{}.max_support_points}}},
                         {"em", {{"starts", fbm::EmOptions{}.num_starts}, {"kmax", "min(6, n / 10)"}}},
                         {"data_seed", "seed * 1000003 + size * 17 + case index"},
-                        {"git_revision", fbm::experiments::GitRevision(FBM_SOURCE_DIR)}};
+                        {"git_revision", revision}};
   for (const auto& c : cases) {
     run["cases"].push_back({{"name", c.name}, {"dims", c.dims}, {"student_t3", c.student_t}, {"weights", c.weights},
                             {"means", c.means}, {"scale", 1.0}});

@@ -279,6 +279,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed)->capture_default_str();
   app.add_option("--threads", threads)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  const std::string revision = fbm::experiments::GitRevision(FBM_SOURCE_DIR);  // of the code that runs
   std::filesystem::create_directories(out);
 
   // Table A.
@@ -397,7 +398,7 @@ int main(int argc, char** argv) {
                         {"noise_mm", noise_mm},
                         {"seed", seed},
                         {"threads", threads},
-                        {"git_revision", fbm::experiments::GitRevision(FBM_SOURCE_DIR)},
+                        {"git_revision", revision},
                         {"body_conditions", "<body>_noise0.5: motion rom, 60 s at 100 Hz, noise 0.5 mm; <body>_noise0.5_sta10: "
                                             "the same with sta_mm_per_rad 10 and sta_wobble_mm 2; bodies human and human-dense"}};
   fbm::WriteFileAtomically(out + "/run.json", run.dump(2) + "\n");

@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed)->capture_default_str();
   app.add_option("--threads", threads)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  const std::string revision = fbm::experiments::GitRevision(FBM_SOURCE_DIR);  // of the code that runs
   std::filesystem::create_directories(out);
 
   std::string csv =
@@ -162,7 +163,7 @@ int main(int argc, char** argv) {
                               {"conditions", conditions},
                               {"selectors", kSelectors},
                               {"threads", threads},
-                              {"git_revision", fbm::experiments::GitRevision(FBM_SOURCE_DIR)}};
+                              {"git_revision", revision}};
   fbm::WriteFileAtomically(out + "/run.json", run.dump(2) + "\n");
   std::printf("wrote %s/table.csv and run.json\n", out.c_str());
   return 0;
