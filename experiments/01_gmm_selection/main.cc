@@ -100,7 +100,9 @@ int main(int argc, char** argv) {
   app.add_option("--large-seeds", large_seeds, "seeds per condition above 10 000 values")->capture_default_str();
   app.add_option("--sizes", sizes)->capture_default_str();
   app.add_option("--em-max-size", em_max_size, "largest size BIC/AIC (EM on raw values) are run at")->capture_default_str();
-  app.add_option("--max-2d-size", max_2d_size, "largest size of the 2-D cases (FJ is not binned in 2-D)")
+  app.add_option("--max-2d-size", max_2d_size, "largest size of the 2-D cases")->capture_default_str();
+  int support_2d = 8000;
+  app.add_option("--support-2d", support_2d, "FJ's support points (k-d cells) for 2-D cases larger than this")
       ->capture_default_str();
   app.add_option("--threads", threads)->capture_default_str();
   std::vector<std::string> only_cases;
@@ -144,6 +146,7 @@ int main(int argc, char** argv) {
         if (c.dims == 1 && cov == fbm::CovarianceType::kDiagonal) continue;
         fbm::FigueiredoJainOptions o;
         o.seed = t.seed;
+        if (c.dims > 1) o.max_support_points = support_2d;
         o.min_support = ms;
         o.covariance = cov;
         o.message_length = crit;
@@ -213,6 +216,7 @@ int main(int argc, char** argv) {
                         {"sizes", sizes},
                         {"em_max_size", em_max_size},
                         {"max_2d_size", max_2d_size},
+                        {"support_2d", support_2d},
                         {"only_cases", only_cases},
                         {"fj", {{"kmax", 10}, {"tolerance", fbm::FigueiredoJainOptions{}.tolerance},
                                 {"max_support_points", fbm::FigueiredoJainOptions{}.max_support_points}}},

@@ -156,3 +156,89 @@ TEST(FigueiredoJain, MessageLengthOfOneComponentByHand) {
 
 }  // namespace
 }  // namespace fbm
+
+namespace fbm {
+namespace {
+
+// Three well-separated 2-D components (unit covariance, 8 sd apart).
+Eigen::MatrixXd Sample2d(std::uint64_t seed, int n) {
+  std::mt19937_64 rng(seed);
+  std::discrete_distribution<int> pick({0.3, 0.4, 0.3});
+  std::normal_distribution<double> z;
+  const Eigen::Vector2d means[] = {{0, 0}, {8, 0}, {0, 8}};
+  Eigen::MatrixXd x(2, n);
+  for (int i = 0; i < n; ++i) x.col(i) = means[pick(rng)] + Eigen::Vector2d(z(rng), z(rng));
+  return x;
+}
+
+TEST(FigueiredoJain, BinnedTwoDimensionalFitsRecoverWellSeparatedComponents) {
+  // k-d tree cells of equal count stand for the points; the well-separated case is recovered
+  // in at least 95 % of seeds, with the means within 0.1 of the truth.
+  constexpr int kSeeds = 20;
+  int right = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    FigueiredoJainOptions o;
+    o.seed = static_cast<std::uint64_t>(seed);
+    o.max_support_points = 1024;
+    const auto r = FitFigueiredoJain(o, Sample2d(static_cast<std::uint64_t>(seed), 20000));
+    ASSERT_EQ(r.num_support_points, 1024);
+    if (r.mixture.NumComponents() != 3) continue;
+    int close = 0;
+    for (const Eigen::Vector2d& truth : {Eigen::Vector2d(0, 0), Eigen::Vector2d(8, 0), Eigen::Vector2d(0, 8)}) {
+      for (const auto& m : r.mixture.means) close += (m - truth).norm() < 0.1;
+    }
+    right += close == 3;
+  }
+  EXPECT_GE(right, 0.95 * kSeeds);
+}
+
+TEST(FigueiredoJain, BinnedAndExactTwoDimensionalFitsAgree) {
+  // The reference code's criterion: eq. (17) keeps thin spurious components on the raw points
+  // here (at 6 000 points k = 8, 1.3 nats better than k = 3), which is the criterion's doing, not the binning's.
+  const Eigen::MatrixXd x = Sample2d(7, 6000);
+  FigueiredoJainOptions exact, binned;
+  exact.max_support_points = 0;
+  binned.max_support_points = 512;
+  exact.message_length = binned.message_length = FigueiredoJainCriterion::kReferenceCode;
+  const auto a = FitFigueiredoJain(exact, x), b = FitFigueiredoJain(binned, x);
+  ASSERT_EQ(a.mixture.NumComponents(), 3);
+  ASSERT_EQ(b.mixture.NumComponents(), 3);
+  // The binned fit's log-likelihood is re-evaluated on the raw points: comparable, and close.
+  EXPECT_NEAR(a.log_likelihood, b.log_likelihood, 1e-3 * std::abs(a.log_likelihood));
+  for (const auto& ma : a.mixture.means) {
+    double nearest = INFINITY;
+    for (const auto& mb : b.mixture.means) nearest = std::min(nearest, (ma - mb).norm());
+    EXPECT_LT(nearest, 0.1);
+  }
+  for (int k = 0; k < 3; ++k) {
+    // Within-cell covariances are added back: the component covariances stay near the identity
+    // (without them they shrink by the cells' spread, about 0.3 here).
+    EXPECT_NEAR(b.mixture.covariances[k](0, 0), 1.0, 0.2);
+    EXPECT_NEAR(b.mixture.covariances[k](1, 1), 1.0, 0.2);
+  }
+}
+
+TEST(FigueiredoJain, ReferenceCodeCriterionIsASelector) {
+  MixtureFitOptions o;
+  ASSERT_TRUE(ParseMixtureSelector("fj-code", &o));
+  EXPECT_EQ(o.selector, MixtureSelector::kFigueiredoJain);
+  EXPECT_EQ(o.fj_criterion, FigueiredoJainCriterion::kReferenceCode);
+  EXPECT_EQ(o.SelectorName(), "fj-code");
+  ASSERT_TRUE(ParseMixtureSelector("fj", &o));
+  EXPECT_EQ(o.fj_criterion, FigueiredoJainCriterion::kPaper);
+  EXPECT_EQ(o.SelectorName(), "fj");
+  // The two criteria differ by a known amount on one component: (N + 1)/2 log n - the paper's
+  // N/2 log(n/12) + 1/2 log(n/12) + (N + 1)/2 with N = 2, here through FitMixture's criterion.
+  const auto x = Sample1d(11, {{1.0, 0, 1}}, 300);
+  const std::vector<double> v(x.data(), x.data() + x.size());
+  MixtureFitOptions paper, code;
+  ASSERT_TRUE(ParseMixtureSelector("fj", &paper));
+  ASSERT_TRUE(ParseMixtureSelector("fj-code", &code));
+  paper.kmax = code.kmax = 1;
+  const double n = 300;
+  const double expected = 1.5 * std::log(n) - (1.5 * std::log(n / 12.0) + 1.5);
+  EXPECT_NEAR(FitMixture(code, v).criterion.back() - FitMixture(paper, v).criterion.back(), expected, 1e-6);
+}
+
+}  // namespace
+}  // namespace fbm

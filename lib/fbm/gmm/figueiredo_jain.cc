@@ -13,66 +13,121 @@
 namespace fbm {
 namespace {
 
-// The points the EM runs on: columns of `x` with counts, and (binned 1-D data) the variance of
-// the values each bin stands for.
+// The points the EM runs on: columns of `x` with counts, and (binned data) the covariance of
+// the values each bin stands for about the bin's mean.
 struct Support {
   Eigen::MatrixXd x;        // d x s
   Eigen::ArrayXd count;     // s
-  Eigen::ArrayXd within;    // s, within-bin variance (1-D bins only; else 0)
+  Eigen::MatrixXd within;   // d*d x s, within-bin covariance, column-major (binned data; else 0)
+  bool binned = false;
   double n = 0;             // sum of counts
 };
+
+// Splits the columns idx[lo, hi) of data into `leaves` equal-count cells by recursive median
+// cuts along the widest dimension (a k-d tree); each leaf becomes one support point.
+void SplitCells(const Eigen::MatrixXd& data, std::vector<Eigen::Index>& idx, std::size_t lo, std::size_t hi, int leaves,
+                Support* s, Eigen::Index* used) {
+  const Eigen::Index d = data.rows();
+  if (leaves <= 1 || hi - lo < 2) {
+    const double c = static_cast<double>(hi - lo);
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(d);
+    for (std::size_t i = lo; i < hi; ++i) mean += data.col(idx[i]);
+    mean /= c;
+    Eigen::MatrixXd w = Eigen::MatrixXd::Zero(d, d);
+    for (std::size_t i = lo; i < hi; ++i) {
+      const Eigen::VectorXd e = data.col(idx[i]) - mean;
+      w += e * e.transpose();
+    }
+    s->x.col(*used) = mean;
+    s->count[*used] = c;
+    w /= c;
+    s->within.col(*used) = Eigen::Map<const Eigen::VectorXd>(w.data(), d * d);
+    ++*used;
+    return;
+  }
+  Eigen::Index axis = 0;
+  double widest = -1.0;
+  for (Eigen::Index k = 0; k < d; ++k) {
+    double mn = INFINITY, mx = -INFINITY;
+    for (std::size_t i = lo; i < hi; ++i) {
+      mn = std::min(mn, data(k, idx[i]));
+      mx = std::max(mx, data(k, idx[i]));
+    }
+    if (mx - mn > widest) widest = mx - mn, axis = k;
+  }
+  const int left_leaves = leaves / 2;
+  const std::size_t mid = lo + (hi - lo) * static_cast<std::size_t>(left_leaves) / static_cast<std::size_t>(leaves);
+  std::nth_element(idx.begin() + static_cast<std::ptrdiff_t>(lo), idx.begin() + static_cast<std::ptrdiff_t>(mid),
+                   idx.begin() + static_cast<std::ptrdiff_t>(hi),
+                   [&](Eigen::Index a, Eigen::Index b) { return data(axis, a) < data(axis, b); });
+  SplitCells(data, idx, lo, mid, left_leaves, s, used);
+  SplitCells(data, idx, mid, hi, leaves - left_leaves, s, used);
+}
 
 Support MakeSupport(const Eigen::MatrixXd& data, int max_support) {
   Support s;
   const auto n = data.cols();
+  const Eigen::Index d = data.rows();
   s.n = static_cast<double>(n);
-  if (data.rows() != 1 || max_support <= 0 || n <= max_support) {
+  if (max_support <= 0 || n <= max_support) {
     s.x = data;
     s.count = Eigen::ArrayXd::Ones(n);
-    s.within = Eigen::ArrayXd::Zero(n);
+    s.within = Eigen::MatrixXd::Zero(d * d, n);
     return s;
   }
-  std::vector<double> v(data.data(), data.data() + n);
-  std::sort(v.begin(), v.end());
-  s.x.resize(1, max_support);
+  s.binned = true;
+  s.x.resize(d, max_support);
   s.count.resize(max_support);
-  s.within.resize(max_support);
+  s.within.resize(d * d, max_support);
   Eigen::Index used = 0;
-  for (int b = 0; b < max_support; ++b) {
-    const auto lo = static_cast<std::size_t>(static_cast<double>(n) * b / max_support);
-    const auto hi = static_cast<std::size_t>(static_cast<double>(n) * (b + 1) / max_support);
-    if (hi <= lo) continue;
-    double sum = 0;
-    for (std::size_t i = lo; i < hi; ++i) sum += v[i];
-    const double mean = sum / static_cast<double>(hi - lo);
-    double ss = 0;
-    for (std::size_t i = lo; i < hi; ++i) ss += (v[i] - mean) * (v[i] - mean);
-    s.x(0, used) = mean;
-    s.count[used] = static_cast<double>(hi - lo);
-    s.within[used] = ss / static_cast<double>(hi - lo);
-    ++used;
+  if (d == 1) {  // equal-count bins of the sorted values
+    std::vector<double> v(data.data(), data.data() + n);
+    std::sort(v.begin(), v.end());
+    for (int b = 0; b < max_support; ++b) {
+      const auto lo = static_cast<std::size_t>(static_cast<double>(n) * b / max_support);
+      const auto hi = static_cast<std::size_t>(static_cast<double>(n) * (b + 1) / max_support);
+      if (hi <= lo) continue;
+      double sum = 0;
+      for (std::size_t i = lo; i < hi; ++i) sum += v[i];
+      const double mean = sum / static_cast<double>(hi - lo);
+      double ss = 0;
+      for (std::size_t i = lo; i < hi; ++i) ss += (v[i] - mean) * (v[i] - mean);
+      s.x(0, used) = mean;
+      s.count[used] = static_cast<double>(hi - lo);
+      s.within(0, used) = ss / static_cast<double>(hi - lo);
+      ++used;
+    }
+  } else {
+    std::vector<Eigen::Index> idx(static_cast<std::size_t>(n));
+    std::iota(idx.begin(), idx.end(), 0);
+    SplitCells(data, idx, 0, idx.size(), max_support, &s, &used);
   }
-  s.x.conservativeResize(1, used);
+  s.x.conservativeResize(d, used);
   s.count.conservativeResize(used);
-  s.within.conservativeResize(used);
+  s.within.conservativeResize(d * d, used);
   return s;
 }
 
 // log N(x_i; mean, cov) for every support point; for a bin, the mean of log N over the values
-// it stands for (exact for one Gaussian: log N(bin mean) - within-bin variance / (2 var)).
+// it stands for (exact for one Gaussian: log N(bin mean) - tr(cov^-1 W) / 2, W the within-bin
+// covariance).
 Eigen::ArrayXd LogDensity(const Support& sup, const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov) {
   const Eigen::MatrixXd& x = sup.x;
   const Eigen::Index d = x.rows();
   if (d == 1) {  // the common case, vectorised directly
     const double v = cov(0, 0);
-    return -0.5 * ((x.row(0).array().transpose() - mean[0]).square() + sup.within) / v - 0.5 * std::log(2 * std::numbers::pi * v);
+    return -0.5 * ((x.row(0).array().transpose() - mean[0]).square() + sup.within.row(0).array().transpose()) / v -
+           0.5 * std::log(2 * std::numbers::pi * v);
   }
   const Eigen::LLT<Eigen::MatrixXd> llt(cov);
   const Eigen::MatrixXd z = llt.matrixL().solve(x.colwise() - mean);
   const double log_det = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
   Eigen::ArrayXd out = -0.5 * z.colwise().squaredNorm().array() - 0.5 * log_det -
                        0.5 * static_cast<double>(d) * std::log(2 * std::numbers::pi);
-  if (d == 1) out -= sup.within / (2.0 * cov(0, 0));
+  if (sup.binned) {
+    const Eigen::MatrixXd inv = llt.solve(Eigen::MatrixXd::Identity(d, d));
+    out -= 0.5 * (Eigen::Map<const Eigen::RowVectorXd>(inv.data(), d * d) * sup.within).array().transpose();
+  }
   return out;
 }
 
@@ -116,7 +171,10 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
   // Data moments (weighted by counts) and the covariance floor.
   const Eigen::VectorXd mu = (sup.x.array().rowwise() * sup.count.transpose()).rowwise().sum() / n;
   Eigen::VectorXd var = ((sup.x.colwise() - mu).array().square().rowwise() * sup.count.transpose()).rowwise().sum() / n;
-  if (d == 1) var[0] += (sup.within * sup.count).sum() / n;
+  if (sup.binned) {
+    const Eigen::VectorXd w = sup.within * sup.count.matrix() / n;
+    for (Eigen::Index k = 0; k < d; ++k) var[k] += w[k * d + k];
+  }
   Eigen::VectorXd floor_var(d);
   for (Eigen::Index k = 0; k < d; ++k) {
     const double f = std::max(o.min_sd_absolute, o.min_sd_fraction * std::sqrt(var[k]));
@@ -213,7 +271,7 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
     Support raw;
     raw.x = data;
     raw.count = Eigen::ArrayXd::Ones(data.cols());
-    raw.within = Eigen::ArrayXd::Zero(data.cols());
+    raw.within = Eigen::MatrixXd::Zero(d * d, data.cols());
     Eigen::ArrayXd top = Eigen::ArrayXd::Constant(data.cols(), -INFINITY), sum = Eigen::ArrayXd::Zero(data.cols());
     std::vector<Eigen::ArrayXd> lp(k);
     for (int m = 0; m < k; ++m) {
@@ -282,11 +340,12 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
           const auto x = sup.x.row(0).array().transpose();
           const double mean = (cw * x).sum() / support;
           st.mean[m] = Eigen::VectorXd::Constant(1, mean);
-          c(0, 0) = (cw * ((x - mean).square() + sup.within)).sum() / support;
+          c(0, 0) = (cw * ((x - mean).square() + sup.within.row(0).array().transpose())).sum() / support;
         } else {
           st.mean[m] = (sup.x.array().rowwise() * cw.transpose()).rowwise().sum() / support;
           const Eigen::MatrixXd centred = sup.x.colwise() - st.mean[m];
           c = (centred.array().rowwise() * cw.transpose()).matrix() * centred.transpose() / support;
+          if (sup.binned) c += Eigen::Map<const Eigen::MatrixXd>(Eigen::VectorXd(sup.within * cw.matrix()).data(), d, d) / support;
         }
         if (o.covariance == CovarianceType::kDiagonal) c = Eigen::MatrixXd(c.diagonal().asDiagonal());
         for (Eigen::Index r = 0; r < d; ++r) c(r, r) = std::max(c(r, r), floor_var[r]);

@@ -17,9 +17,11 @@
 // Departures, each an option: a covariance floor (a component never gets a variance below
 // floor^2 per dimension, floor = max(min_sd_absolute, min_sd_fraction x the data's sd in that
 // dimension); without it a component collapses onto duplicated or quantised values), and, for
-// 1-D data larger than `max_support_points`, equal-count bins (each with its count, mean and
-// within-bin variance, which the M step adds back) instead of the raw points; 0 keeps every
-// point.
+// data larger than `max_support_points`, equal-count bins instead of the raw points (1-D: of the
+// sorted values; d-D: the leaves of a k-d tree cut at medians along the widest dimension), each
+// with its count, mean and within-bin covariance, which the E step (tr(cov^-1 W) / 2) and the M
+// step add back; each level's message length is then re-evaluated on the raw values. 0 keeps
+// every point.
 
 #include <cstdint>
 #include <string>
@@ -56,7 +58,7 @@ struct FigueiredoJainOptions {
   double min_support = 0.0;
   double min_sd_fraction = 1e-3;
   double min_sd_absolute = 1e-9;
-  // 1-D only: bin larger inputs into this many equal-count bins; 0: never bin.
+  // Bin larger inputs into this many equal-count bins (any dimension); 0: never bin.
   int max_support_points = 8000;
   std::uint64_t seed = 1;
 
