@@ -1,10 +1,11 @@
 #pragma once
 // Choosing and fitting the mixture behind a threshold: the one interface the thresholds of
 // eq. (5) consume. Selectors: BIC over 1..kmax components of EM (the default), AIC, the
-// Figueiredo-Jain minimum message length, or a fixed number of components. BIC stays the
-// default for now: on rigid chains of 12 markers (66 pairs) FJ recovered the structure in
-// 3-8 of 10 seeds where BIC did in 8-10 (see the note of the FJ issue). Values may be fitted raw
-// (the paper) or as log(value + 1e-6).
+// Figueiredo-Jain minimum message length (eq. 17 of their paper, "fj", or their code's, "fj-code"),
+// or a fixed number of components. BIC is the default on the evidence of experiment 03 (the
+// whole inference, paired over 50 captures per condition): on rigid chains of 12 and 24 markers
+// it gives better structures than FJ (mean ARI 0.987 vs 0.916 on 12 markers), on full bodies
+// the selectors do not differ. Values may be fitted raw (the paper) or as log(value + 1e-6).
 
 #include <optional>
 #include <span>
