@@ -24,6 +24,7 @@ if(FBM_BUILD_TESTS)
     DEPS fbm_synth fbm_stats)
   fbm_add_test(joints_test
     SOURCES joints/rigid_fit_test.cc joints/segment_poses_test.cc joints/joint_centre_test.cc joints/model_joints_test.cc
+            joints/real_hip_test.cc
     DEPS fbm_joints fbm_synth)
   if(FBM_BUILD_EXPERIMENTS)
     fbm_add_test(cli_test SOURCES cli/cli_test.cc DEPS fbm_io fbm_synth)

@@ -348,3 +348,38 @@ TEST(JointCentreScore, NoisyHingeIsDegenerateAndNoisyBallIsNot) {
 
 }  // namespace
 }  // namespace fbm
+
+namespace fbm {
+namespace {
+
+TEST(JointCentreSphere, NoiseFreeRecoversTheCentreExactly) {
+  // Integer points on a sphere of radius 50 mm (x^2 + y^2 + z^2 = 2500) are exact in float, so
+  // the fit's own accuracy is seen: a cap of the sphere below its centre, static frame.
+  const Eigen::Vector3d centre(20.0, -35.0, 60.0);
+  std::vector<Eigen::Vector3d> cap;
+  for (int x = -50; x <= 50; ++x) {
+    for (int y = -50; y <= 50; ++y) {
+      const int z2 = 2500 - x * x - y * y;
+      const int z = static_cast<int>(std::lround(std::sqrt(std::max(z2, 0))));
+      if (z2 >= 0 && z * z == z2 && z >= 25) cap.push_back(centre + Eigen::Vector3d(x, y, -z));
+    }
+  }
+  ASSERT_GE(cap.size(), 20u);
+  const int frames = static_cast<int>(cap.size());
+  SegmentPoses posed;
+  posed.valid.assign(static_cast<std::size_t>(frames), 1);
+  posed.rms_mm.assign(static_cast<std::size_t>(frames), 0.0);
+  posed.world_from_segment.assign(static_cast<std::size_t>(frames), Eigen::Isometry3d::Identity());
+  Trajectories t(1, frames);
+  for (int f = 0; f < frames; ++f) t.SetPosition(0, f, cap[static_cast<std::size_t>(f)]);
+  JointCentreOptions o;
+  o.min_frames = 10;
+  const JointCentre r = FitJointCentreSphere(o, posed, t, {0}, false);
+  ASSERT_TRUE(r.IsUsable()) << r.message;
+  EXPECT_LT((r.centre_in_parent - centre).norm(), kExactMm);
+  EXPECT_NEAR(r.radii_mm[0], 50.0, kExactMm);
+  EXPECT_LT(r.rms_gap_mm, kExactMm);
+}
+
+}  // namespace
+}  // namespace fbm
