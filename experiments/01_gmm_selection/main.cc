@@ -26,10 +26,6 @@
 #include "experiments/common/experiment_support.h"
 #include "fbm/io/file.h"
 
-#ifndef FBM_SOURCE_DIR
-#define FBM_SOURCE_DIR "."
-#endif
-
 namespace {
 
 using fbm::experiments::Quantile;

@@ -48,10 +48,6 @@
 #include "fbm/structure/score.h"
 #include "fbm/synth/synthesize.h"
 
-#ifndef FBM_SOURCE_DIR
-#define FBM_SOURCE_DIR "."
-#endif
-
 namespace {
 
 using fbm::experiments::Quantile;

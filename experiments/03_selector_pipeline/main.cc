@@ -31,10 +31,6 @@
 #include "fbm/synth/rigid_chain.h"
 #include "fbm/synth/synthesize.h"
 
-#ifndef FBM_SOURCE_DIR
-#define FBM_SOURCE_DIR "."
-#endif
-
 namespace {
 
 using fbm::experiments::BootstrapMeanInterval;

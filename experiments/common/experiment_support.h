@@ -7,6 +7,11 @@
 #include <utility>
 #include <vector>
 
+// The source tree, for GitRevision(FBM_SOURCE_DIR); the build sets it per experiment target.
+#ifndef FBM_SOURCE_DIR
+#define FBM_SOURCE_DIR "."
+#endif
+
 namespace fbm::experiments {
 
 // The p-quantile (numpy's linear definition) of the finite values of v; NaN if none.

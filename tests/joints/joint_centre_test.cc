@@ -9,6 +9,7 @@
 #include "fbm/joints/cost_functions/joint_gap_cost.h"
 #include "fbm/joints/cost_functions/sphere_cost.h"
 #include "fbm/synth/rigid_chain.h"
+#include "tests/support/test_data.h"
 
 namespace fbm {
 namespace {
@@ -114,19 +115,11 @@ TEST(JointCentreScore, NoiseFreeRecoversTheCentre) {
 }
 
 TEST(JointCentreScore, RecoversTheJointsOfAGeneratedChain) {
-  synth::RigidChainOptions o;
-  o.num_segments = 4;
-  o.markers_per_segment = 3;
-  o.seconds = 10.0;
   synth::RigidChainTruth truth;
-  const Capture c = synth::GenerateRigidChain(o, &truth);
+  const Capture c = synth::GenerateRigidChain({.num_segments = 4, .markers_per_segment = 3, .seconds = 10.0}, &truth);
   std::vector<SegmentPoses> poses;
   for (int s = 0; s < 4; ++s) {
-    std::vector<int> m;
-    for (std::size_t i = 0; i < truth.marker_segment.size(); ++i) {
-      if (truth.marker_segment[i] == s) m.push_back(static_cast<int>(i));
-    }
-    poses.push_back(ComputeSegmentPoses(SegmentPosesOptions{}, c.points, m, 0));
+    poses.push_back(ComputeSegmentPoses(SegmentPosesOptions{}, c.points, testing::IndicesOf(truth.marker_segment, s), 0));
   }
   for (int s = 1; s < 4; ++s) {
     const JointCentre r = FitJointCentreScore(JointCentreOptions{}, poses[static_cast<std::size_t>(s - 1)], poses[static_cast<std::size_t>(s)]);
@@ -269,12 +262,8 @@ TEST(JointCentreSphere, PlanarArcAndStillMarkerAreUnusable) {
 }
 
 TEST(JointCentre, ChoosesTheEstimatorByPoses) {
-  synth::RigidChainOptions o;
-  o.num_segments = 2;
-  o.markers_per_segment = 3;
-  o.seconds = 10.0;
   synth::RigidChainTruth truth;
-  const Capture c = synth::GenerateRigidChain(o, &truth);
+  const Capture c = synth::GenerateRigidChain({.num_segments = 2, .markers_per_segment = 3, .seconds = 10.0}, &truth);
   const SegmentPoses parent = ComputeSegmentPoses(SegmentPosesOptions{}, c.points, {0, 1, 2}, 0);
   const SegmentPoses child = ComputeSegmentPoses(SegmentPosesOptions{}, c.points, {3, 4, 5}, 0);
   const SegmentPoses child_one = ComputeSegmentPoses(SegmentPosesOptions{}, c.points, {4}, 0);

@@ -4,6 +4,7 @@
 
 #include "fbm/core/error.h"
 #include "fbm/synth/rigid_chain.h"
+#include "tests/support/test_data.h"
 
 namespace fbm {
 namespace {
@@ -19,9 +20,7 @@ FbmModel TruthModel(const Capture& c, const synth::RigidChainTruth& truth) {
     FbmGroup g;
     g.id = s;
     g.parent = truth.segment_parent[static_cast<std::size_t>(s)];
-    for (std::size_t i = 0; i < truth.marker_segment.size(); ++i) {
-      if (truth.marker_segment[i] == s) g.markers.push_back(static_cast<int>(i));
-    }
+    g.markers = testing::IndicesOf(truth.marker_segment, s);
     g.initial = g.markers.front();
     m.groups.push_back(g);
   }
@@ -35,15 +34,9 @@ struct Chain {
 };
 
 Chain MakeChain(int segments, double noise_mm, std::uint64_t seed) {
-  synth::RigidChainOptions o;
-  o.num_segments = segments;
-  o.markers_per_segment = 3;
-  o.seconds = 10.0;
-  o.amplitude_deg = 30.0;
-  o.noise_mm = noise_mm;
-  o.seed = seed;
   Chain c;
-  c.capture = synth::GenerateRigidChain(o, &c.truth);
+  c.capture = synth::GenerateRigidChain(
+      {.num_segments = segments, .amplitude_deg = 30.0, .noise_mm = noise_mm, .seconds = 10.0, .seed = seed}, &c.truth);
   return c;
 }
 

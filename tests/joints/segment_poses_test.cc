@@ -8,29 +8,18 @@
 #include "fbm/core/error.h"
 #include "fbm/joints/rigid_fit.h"
 #include "fbm/synth/rigid_chain.h"
+#include "tests/support/test_data.h"
 
 namespace fbm {
 namespace {
 
 constexpr double kFloatMm = 1e-3;  // trajectories store float: 0.06 um at 2 m, summed over a fit
 
-std::vector<int> SegmentMarkers(const synth::RigidChainTruth& truth, int segment) {
-  std::vector<int> m;
-  for (std::size_t i = 0; i < truth.marker_segment.size(); ++i) {
-    if (truth.marker_segment[i] == segment) m.push_back(static_cast<int>(i));
-  }
-  return m;
-}
-
 TEST(SegmentPoses, NoiseFreePosesReproduceTheMarkers) {
-  synth::RigidChainOptions o;
-  o.num_segments = 3;
-  o.markers_per_segment = 4;
-  o.seconds = 5.0;
   synth::RigidChainTruth truth;
-  const Capture c = synth::GenerateRigidChain(o, &truth);
+  const Capture c = synth::GenerateRigidChain({.num_segments = 3, .markers_per_segment = 4, .seconds = 5.0}, &truth);
   for (int s = 0; s < 3; ++s) {
-    const std::vector<int> markers = SegmentMarkers(truth, s);
+    const std::vector<int> markers = testing::IndicesOf(truth.marker_segment, s);
     for (ReferenceShape ref : {ReferenceShape::kMostStaticFrame, ReferenceShape::kMeanShape}) {
       SegmentPosesOptions po;
       po.reference = ref;
@@ -49,12 +38,7 @@ TEST(SegmentPoses, NoiseFreePosesReproduceTheMarkers) {
 }
 
 TEST(SegmentPoses, FramesWithTooFewMarkersAreMissing) {
-  synth::RigidChainOptions o;
-  o.num_segments = 1;
-  o.markers_per_segment = 4;
-  o.seconds = 2.0;
-  synth::RigidChainTruth truth;
-  Capture c = synth::GenerateRigidChain(o, &truth);
+  Capture c = synth::GenerateRigidChain({.num_segments = 1, .markers_per_segment = 4, .seconds = 2.0});
   // Frame 10: two markers missing (2 left); frame 20: one missing (3 left, still a pose).
   c.points.SetMissing(0, 10);
   c.points.SetMissing(1, 10);
@@ -71,11 +55,7 @@ TEST(SegmentPoses, FramesWithTooFewMarkersAreMissing) {
 }
 
 TEST(SegmentPoses, StatusesOfUnposableGroups) {
-  synth::RigidChainOptions o;
-  o.num_segments = 1;
-  o.markers_per_segment = 4;
-  o.seconds = 1.0;
-  Capture c = synth::GenerateRigidChain(o);
+  Capture c = synth::GenerateRigidChain({.num_segments = 1, .markers_per_segment = 4, .seconds = 1.0});
   EXPECT_EQ(ComputeSegmentPoses(SegmentPosesOptions{}, c.points, {0, 1}, 0).status, PoseStatus::kTooFewMarkers);
   // Three collinear markers.
   Trajectories line(3, 30);
@@ -96,14 +76,9 @@ TEST(SegmentPoses, StatusesOfUnposableGroups) {
 
 TEST(SegmentPoses, MeanShapeIsCloserToTheTrueShapeUnderNoise) {
   // With noise, one frame's shape carries that frame's noise; the Procrustes mean averages it out.
-  synth::RigidChainOptions o;
-  o.num_segments = 1;
-  o.markers_per_segment = 5;
-  o.seconds = 10.0;
-  o.seed = 11;
-  const Capture clean = synth::GenerateRigidChain(o);
-  o.noise_mm = 1.0;
-  const Capture noisy = synth::GenerateRigidChain(o);
+  const Capture clean = synth::GenerateRigidChain({.num_segments = 1, .markers_per_segment = 5, .seconds = 10.0, .seed = 11});
+  const Capture noisy =
+      synth::GenerateRigidChain({.num_segments = 1, .markers_per_segment = 5, .noise_mm = 1.0, .seconds = 10.0, .seed = 11});
   const std::vector<int> m = {0, 1, 2, 3, 4};
   const SegmentPoses truth = ComputeSegmentPoses(SegmentPosesOptions{}, clean.points, m, 0);
   auto shape_error = [&](ReferenceShape ref) {

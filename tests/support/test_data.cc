@@ -58,4 +58,12 @@ std::string TempPath(const std::string& name) {
   return ::testing::TempDir() + "fbm_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" + name;
 }
 
+std::vector<int> IndicesOf(const std::vector<int>& values, int value) {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (values[i] == value) out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
 }  // namespace fbm::testing

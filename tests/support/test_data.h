@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -36,6 +37,9 @@ struct RandomCaptureOptions {
 // Smooth random walks, coordinates multiples of 1/256 mm and so representable as float (so float C3D round trips are exact),
 // gaps in runs of 1-20 frames, labels M000, M001, ...
 Capture MakeRandomCapture(const RandomCaptureOptions& options);
+
+// The indices i with values[i] == value (the markers of one segment of a generated body).
+std::vector<int> IndicesOf(const std::vector<int>& values, int value);
 
 // A fresh path under the test temporary directory.
 std::string TempPath(const std::string& name);
