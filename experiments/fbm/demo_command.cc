@@ -1,6 +1,7 @@
 // fbm demo: the README's first command. Synthesizes a human range-of-motion capture with
 // realistic artefacts, infers its FBM with the paper's method, scores it against the truth and
-// writes the capture, the model, the DOT tree and a short report into one folder.
+// fits the joint centres of the inferred groups (fbm joints) and writes the capture, the model,
+// the joints, the DOT tree and a short report into one folder.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include "fbm/io/capture_io.h"
 #include "fbm/io/file.h"
 #include "fbm/io/model_io.h"
+#include "fbm/joints/model_joints.h"
 #include "fbm/structure/pipeline.h"
 #include "fbm/structure/score.h"
 #include "fbm/synth/synthesize.h"
@@ -46,6 +48,19 @@ void AddDemoCommand(CLI::App& app) {
     const std::string model = a->out_dir + "/model.json", dot = a->out_dir + "/tree.dot";
     WriteModelJson(r.model, model);
     WriteFileAtomically(dot, ModelToDot(r.model));
+    const ModelJointsOptions jo;
+    const ModelJoints joints = FitModelJoints(jo, cap.points, r.model);
+    const std::string joints_file = a->out_dir + "/joints.json";
+    WriteFileAtomically(joints_file, ModelJointsToJson(joints, r.model, jo).dump(2) + "\n");
+    int usable = 0, links = 0;
+    for (const GroupLink& l : joints.links) {
+      if (l.parent < 0) continue;
+      ++links;
+      usable += l.joint.IsUsable();
+    }
+    const std::string joints_text = "joint centres     " + std::to_string(usable) + " of " + std::to_string(links) +
+                                    " links usable; " + std::to_string(joints.flagged_groups.size()) +
+                                    " voted links flagged by joint residual (" + joints_file + ")\n";
     const ReferenceStructure truth = sr.truth.structure;
     const StructureScore score = ScoreStructure(r.model, truth);
     const std::string report_text = ScoreReport(score, r.model, truth);
@@ -55,11 +70,11 @@ void AddDemoCommand(CLI::App& app) {
               " markers, " + std::to_string(cap.NumFrames()) + " frames at " + std::to_string(static_cast<int>(cap.rate_hz)) +
               " Hz), synthesized with `" + sr.truth.parameters.dump() + "`.\n\n";
     report += "FBM inferred with the paper's method (default options); model `" + model + "`, tree `" + dot + "`.\n\n";
-    report += "```\n" + report_text + "```\n";
+    report += "```\n" + report_text + joints_text + "```\n";
     WriteFileAtomically(a->out_dir + "/report.md", report);
     PrintModelSummary(r.model);
-    std::printf("\nscore against the truth (%s/truth.json):\n%s\nwrote %s, model.json, tree.dot, report.md in %s (%.1f s)\n",
-                a->out_dir.c_str(), report_text.c_str(), files[0].c_str(), a->out_dir.c_str(), seconds);
+    std::printf("\nscore against the truth (%s/truth.json):\n%s%s\nwrote %s, model.json, joints.json, tree.dot, report.md in %s (%.1f s)\n",
+                a->out_dir.c_str(), report_text.c_str(), joints_text.c_str(), files[0].c_str(), a->out_dir.c_str(), seconds);
   });
 }
 

@@ -165,11 +165,12 @@ TEST(CliDemo, RunsAndWritesItsFiles) {
   const std::string dir = testing::TempPath("demo");
   const RunResult r = RunFbm("demo -o " + dir + " --seconds 30");
   EXPECT_EQ(r.exit_code, 0) << r.out;
-  for (const char* f : {"human_rom.c3d", "human_rom.trc", "truth.json", "model.json", "tree.dot", "report.md"}) {
+  for (const char* f : {"human_rom.c3d", "human_rom.trc", "truth.json", "model.json", "joints.json", "tree.dot", "report.md"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
   }
   EXPECT_NE(r.out.find("partition        ARI"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("rooted accuracy"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("links usable"), std::string::npos) << r.out;
 }
 
 TEST(CliSynth, SameSeedSameBytesAndScoresAgainstItsTruth) {
