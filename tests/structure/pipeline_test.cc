@@ -97,3 +97,29 @@ TEST(Pipeline, RefusesInputItCannotUse) {
 
 }  // namespace
 }  // namespace fbm
+
+namespace fbm {
+namespace {
+
+TEST(Pipeline, UnknownPairsAreLeftOutOfEveryMixtureFit) {
+  // Markers 0 and 1 are never seen together: their pair has no statistic and must not enter the
+  // mixtures of either criterion, whichever selector fits them.
+  Capture c = synth::GenerateRigidChain(
+      {.num_segments = 4, .markers_per_segment = 3, .amplitude_deg = 30, .noise_mm = 0.3, .seconds = 20, .seed = 3});
+  const int half = c.NumFrames() / 2;
+  for (int f = 0; f < c.NumFrames(); ++f) c.points.SetMissing(f < half ? 0 : 1, f);
+  for (const char* selector : {"bic", "fj", "fj-code", "fixed:2"}) {
+    FbmOptions o;
+    ASSERT_TRUE(ParseMixtureSelector(selector, &o.gmm));
+    const FbmResult r = InferFbm(o, c);
+    SCOPED_TRACE(selector);
+    ASSERT_EQ(r.model.unknown_pairs, (std::vector<std::pair<int, int>>{{0, 1}}));
+    EXPECT_EQ(r.model.distance_threshold.num_values, 65);  // 66 pairs of 12 markers, less one
+    EXPECT_EQ(r.model.coherence_threshold.num_values, 65);
+    EXPECT_EQ(r.model.distance_threshold.selector, selector);
+    EXPECT_TRUE(std::isfinite(r.model.distance_threshold.value));
+  }
+}
+
+}  // namespace
+}  // namespace fbm
