@@ -180,6 +180,7 @@ struct BodyOutcome {
   std::vector<BodyJointError> joints;
   int links = 0, voted_correct = 0, relinked_correct = 0;
   int flagged = 0, flagged_wrong = 0, wrong = 0;
+  int flagged_no_motion = 0;  // flags that say "no relative motion to the voted parent"
 };
 
 // Is group g's link to p right? (score.h's rule: the parent's segment is the true parent of g's
@@ -254,6 +255,7 @@ BodyOutcome BodyTrial(const std::string& body, bool sta, std::uint64_t seed) {
     out.wrong += !voted_ok;
     out.flagged += l.flagged;
     out.flagged_wrong += l.flagged && !voted_ok;
+    out.flagged_no_motion += l.flagged && l.flag_reason.rfind("no relative motion", 0) == 0;
   }
   return out;
 }
@@ -321,7 +323,7 @@ int main(int argc, char** argv) {
 
   // Tables B and C.
   std::string b_csv = "condition,joint,method,statuses,bodies,usable_fraction,median_error_mm,median_ci_low,median_ci_high,p95_error_mm,median_error_usable_mm,median_axis_error_mm\n";
-  std::string c_csv = "condition,bodies,links,voted_accuracy,voted_ci_low,voted_ci_high,relinked_accuracy,relinked_ci_low,relinked_ci_high,wrong_links,flagged,flagged_and_wrong,wrong_flagged_fraction,flag_precision\n";
+  std::string c_csv = "condition,bodies,links,voted_accuracy,voted_ci_low,voted_ci_high,relinked_accuracy,relinked_ci_low,relinked_ci_high,wrong_links,flagged,flagged_no_motion,flagged_and_wrong,wrong_flagged_fraction,flag_precision\n";
   for (int ci = 0; ci < 4; ++ci) {
     const std::string body = ci < 2 ? "human" : "human-dense";
     const int sta = ci % 2;
@@ -371,13 +373,15 @@ int main(int argc, char** argv) {
       sum.wrong += o.wrong;
       sum.flagged += o.flagged;
       sum.flagged_wrong += o.flagged_wrong;
+      sum.flagged_no_motion += o.flagged_no_motion;
     }
     const auto [vlo, vhi] = Wilson(sum.voted_correct, sum.links);
     const auto [rlo, rhi] = Wilson(sum.relinked_correct, sum.links);
     char line[512];
-    std::snprintf(line, sizeof line, "%s,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%.4f,%.4f\n", condition.c_str(), bodies, sum.links,
+    std::snprintf(line, sizeof line, "%s,%d,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%d,%d,%d,%.4f,%.4f\n", condition.c_str(), bodies, sum.links,
                   static_cast<double>(sum.voted_correct) / sum.links, vlo, vhi,
-                  static_cast<double>(sum.relinked_correct) / sum.links, rlo, rhi, sum.wrong, sum.flagged, sum.flagged_wrong,
+                  static_cast<double>(sum.relinked_correct) / sum.links, rlo, rhi, sum.wrong, sum.flagged, sum.flagged_no_motion,
+                  sum.flagged_wrong,
                   sum.wrong > 0 ? static_cast<double>(sum.flagged_wrong) / sum.wrong : NAN,
                   sum.flagged > 0 ? static_cast<double>(sum.flagged_wrong) / sum.flagged : NAN);
     c_csv += line;

@@ -32,15 +32,19 @@ double AngleDeg(const Eigen::Matrix3d& r) {
   return Eigen::AngleAxisd(r).angle() * kRadToDeg;
 }
 
-// The direction of least signal over noise: the generalised eigenvector v of (signal, noise)
-// with the smallest eigenvalue; returns sqrt of it (the spread along v in units of its noise)
-// and v, normalised. Without a usable noise matrix: infinity, and *direction is left alone.
-double LeastSignalToNoise(const Eigen::Matrix3d& signal, const Eigen::Matrix3d& noise, Eigen::Vector3d* direction) {
+// The directions of least and most signal over noise: the generalised eigenvectors of
+// (signal, noise); returns sqrt of the smallest eigenvalue (the spread along that direction in
+// units of its noise), sets *direction to it (normalised) and *largest to sqrt of the largest.
+// Without a usable noise matrix: infinity for both, and *direction is left alone.
+double LeastSignalToNoise(const Eigen::Matrix3d& signal, const Eigen::Matrix3d& noise, Eigen::Vector3d* direction,
+                          double* largest) {
   if (!noise.allFinite() || Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(noise).eigenvalues()(0) <= 0.0) {
+    *largest = std::numeric_limits<double>::infinity();
     return std::numeric_limits<double>::infinity();
   }
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix3d> g(signal, noise);
   *direction = g.eigenvectors().col(0).normalized();
+  *largest = std::sqrt(std::max(0.0, g.eigenvalues()(2)));
   return std::sqrt(std::max(0.0, g.eigenvalues()(0)));
 }
 
@@ -186,15 +190,19 @@ JointCentre FitJointCentreScore(const JointCentreOptions& options, const Segment
   }
   Eigen::Vector3d c_parent = r_mean * c_child + p_mean;
 
-  if (result.rom_deg < options.min_rom_deg) {
+  // Rotation noise d (covariance C, child frame) adds E[[d]x^T [d]x] = tr(C) I - C to M / N:
+  // the direction of least signal over noise is the generalised eigenvector of (M / N, noise).
+  const Eigen::Matrix3d c = child.rotation_covariance_rad2 + r_centre.transpose() * parent.rotation_covariance_rad2 * r_centre;
+  double strongest = 0.0;
+  result.weak_spread_ratio =
+      LeastSignalToNoise(m / n, c.trace() * Eigen::Matrix3d::Identity() - c, &result.weak_direction, &strongest);
+  if (result.rom_deg < options.min_rom_deg || strongest < options.min_weak_spread_ratio) {
     result.status = JointStatus::kNoMotion;
-    result.message = "the segments turned " + std::to_string(result.rom_deg) + " deg relative to each other; need " +
-                     std::to_string(options.min_rom_deg);
+    result.message = strongest < options.min_weak_spread_ratio
+                         ? "the relative rotation is within the poses' noise (" + std::to_string(strongest) + " x)"
+                         : "the segments turned " + std::to_string(result.rom_deg) + " deg relative to each other; need " +
+                               std::to_string(options.min_rom_deg);
   } else {
-    // Rotation noise d (covariance C, child frame) adds E[[d]x^T [d]x] = tr(C) I - C to M / N:
-    // the direction of least signal over noise is the generalised eigenvector of (M / N, noise).
-    const Eigen::Matrix3d c = child.rotation_covariance_rad2 + r_centre.transpose() * parent.rotation_covariance_rad2 * r_centre;
-    result.weak_spread_ratio = LeastSignalToNoise(m / n, c.trace() * Eigen::Matrix3d::Identity() - c, &result.weak_direction);
     if (result.conditioning < options.min_conditioning || result.weak_spread_ratio < options.min_weak_spread_ratio) {
       result.status = JointStatus::kDegenerate;
       result.message = "hinge-like motion: weak_direction (child frame) is not constrained (conditioning " +
@@ -384,11 +392,15 @@ JointCentre FitJointCentreSphere(const JointCentreOptions& options, const Segmen
       }
     }
   }
-  result.weak_spread_ratio = LeastSignalToNoise(scatter / static_cast<double>(total), noise, &result.weak_direction);
+  double strongest = 0.0;
+  result.weak_spread_ratio = LeastSignalToNoise(scatter / static_cast<double>(total), noise, &result.weak_direction, &strongest);
   const double weak_spread_mm = std::sqrt(std::max(0.0, result.weak_direction.dot(scatter * result.weak_direction)) /
                                           static_cast<double>(total));
   const double noise_mm = std::sqrt(result.weak_direction.dot(noise * result.weak_direction));
-  if (result.IsUsable() && !(result.weak_spread_ratio >= options.min_weak_spread_ratio)) {
+  if (result.IsUsable() && !(strongest >= options.min_weak_spread_ratio)) {
+    result.status = JointStatus::kNoMotion;
+    result.message = "the markers move within their noise (" + std::to_string(strongest) + " x) in the posed frame";
+  } else if (result.IsUsable() && !(result.weak_spread_ratio >= options.min_weak_spread_ratio)) {
     result.status = JointStatus::kDegenerate;
     result.message = "the points spread " + std::to_string(weak_spread_mm) + " mm along weak_direction, " +
                      std::to_string(result.weak_spread_ratio) + " x their noise " + std::to_string(noise_mm) +

@@ -67,7 +67,9 @@ struct JointCentreOptions {
   // [p]x C [p]x^T from the posed group's rotation noise; the fit's RMS residual, isotropic, when
   // the poses carry no estimate; floored at 0.1 mm). Pure noise gives about 1. 1.5: experiment 02
   // keeps ball joints moved through 5 deg (1 mm noise) and rejects the hinges of the synthetic
-  // bodies. weak_direction is then the direction that attains the minimum.
+  // bodies. weak_direction is then the direction that attains the minimum. When even the largest
+  // ratio is below this, the two groups do not move relative to each other beyond noise
+  // (kNoMotion: two groups of one body part).
   double min_weak_spread_ratio = 1.5;
   bool compute_covariance = true;
 
