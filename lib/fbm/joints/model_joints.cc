@@ -111,7 +111,8 @@ ModelJoints FitModelJoints(const ModelJointsOptions& options, const Trajectories
   auto pair_index = [n](int a, int b) {
     if (a > b) std::swap(a, b);
     // Row a holds n - 1 - a pairs; rows before it sum to a (2n - a - 1) / 2.
-    return static_cast<std::size_t>(a * (2 * n - a - 1) / 2 + (b - a - 1));
+    const auto ua = static_cast<std::size_t>(a), un = static_cast<std::size_t>(n);
+    return ua * (2 * un - ua - 1) / 2 + static_cast<std::size_t>(b - a - 1);
   };
 
   out.links.resize(static_cast<std::size_t>(n));
