@@ -215,7 +215,9 @@ nlohmann::json ModelJointsToJson(const ModelJoints& joints, const FbmModel& mode
                       {"pose_message", p.message},
                       {"reference_frame", p.reference_frame},
                       {"pose_frames", p.NumValidFrames()},
-                      {"median_pose_rms_mm", Num(p.MedianRmsMm())}});
+                      {"median_pose_rms_mm", Num(p.MedianRmsMm())},
+                      {"marker_noise_mm", Num(p.marker_noise_mm)},
+                      {"rotation_noise_deg", Num(p.RotationNoiseRad() * 180.0 / M_PI)}});
   }
   nlohmann::json links = nlohmann::json::array();
   for (const GroupLink& l : joints.links) {
@@ -239,11 +241,14 @@ nlohmann::json ModelJointsToJson(const ModelJoints& joints, const FbmModel& mode
                      {"rms_gap_mm", Num(j.rms_gap_mm)},
                      {"rom_deg", j.rom_deg},
                      {"conditioning", j.conditioning},
+                     {"weak_spread_ratio", Num(j.weak_spread_ratio)},
                      {"weak_direction", Vec(j.weak_direction)},
                      {"frames_used", j.frames_used},
                      {"radii_mm", radii},
-                     {"covariance_parent_mm2", j.has_covariance ? Mat(j.covariance_parent_mm2) : nlohmann::json(nullptr)},
-                     {"covariance_child_mm2", j.has_covariance ? Mat(j.covariance_child_mm2) : nlohmann::json(nullptr)},
+                     {"covariance_parent_mm2", j.has_covariance && j.centre_in_parent.allFinite() ? Mat(j.covariance_parent_mm2)
+                                                                                                   : nlohmann::json(nullptr)},
+                     {"covariance_child_mm2", j.has_covariance && j.centre_in_child.allFinite() ? Mat(j.covariance_child_mm2)
+                                                                                                 : nlohmann::json(nullptr)},
                      {"candidates", cands},
                      {"best_candidate", l.best_candidate},
                      {"flagged", l.flagged},
