@@ -157,15 +157,14 @@ ModelJoints FitModelJoints(const ModelJointsOptions& options, const Trajectories
     std::vector<double> key(static_cast<std::size_t>(n), kInf);
     std::vector<int> from(static_cast<std::size_t>(n), -1);
     key[static_cast<std::size_t>(out.root_group)] = 0.0;
-    // Voted links that cannot be fitted (a group without pose, too few frames) are kept: weight 0.
+    // Voted links the joint fits cannot judge are kept (weight 0): a group without pose, too few
+    // frames, or no relative motion at all (two groups of one body part, which the votes joined).
     std::vector<double> weight = gap;
     for (int g = 0; g < n; ++g) {
       const int p = voted[static_cast<std::size_t>(g)];
       if (p < 0) continue;
       const std::size_t i = pair_index(g, p);
-      if (status[i] == JointStatus::kNoPose || status[i] == JointStatus::kTooFewFrames || status[i] == JointStatus::kSolverFailed) {
-        weight[i] = 0.0;
-      }
+      if (!HasResidual(status[i])) weight[i] = 0.0;
     }
     for (int it = 0; it < n; ++it) {
       int u = -1;

@@ -16,8 +16,9 @@
 //
 // relink = true (a documented variant; the paper's voting is the default) chooses parents by
 // joint residual instead: the minimum spanning tree of the pairs with a residual, weighted by it
-// (Prim, from the voted root), rooted at the voted root. Voted links that cannot be fitted are
-// kept (weight 0); a group that no fitted pair reaches keeps its voted parent.
+// (Prim, from the voted root), rooted at the voted root. Voted links the fits cannot judge (no
+// pose, too few frames, no relative motion) are kept (weight 0); a group that no fitted pair
+// reaches keeps its voted parent.
 
 #include <string>
 #include <vector>
