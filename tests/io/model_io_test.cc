@@ -73,3 +73,36 @@ TEST(ModelIo, MatrixCsvLeavesUnknownEmpty) {
 
 }  // namespace
 }  // namespace fbm
+
+namespace fbm {
+namespace {
+
+std::string ErrorOfModel(const nlohmann::json& j) {
+  try {
+    ModelFromJson(j, "m.json");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ModelIo, RefusesGroupsThatAreNotOneTree) {
+  // Hand-edited models reach `fbm joints` and `fbm score`: a bad tree is a clear error.
+  nlohmann::json j = ModelToJson(HandModel());
+  j["groups"][1]["id"] = 5;
+  EXPECT_EQ(ErrorOfModel(j), "m.json: malformed fbm model: group 1 has id 5");
+  j = ModelToJson(HandModel());
+  j["groups"][1]["parent"] = 7;
+  EXPECT_EQ(ErrorOfModel(j), "m.json: malformed fbm model: group 1 has parent 7");
+  j = ModelToJson(HandModel());
+  j["groups"][1]["parent"] = nullptr;
+  EXPECT_EQ(ErrorOfModel(j), "m.json: malformed fbm model: group 1 has no parent but is not the root");
+  j = ModelToJson(HandModel());
+  j["groups"][0]["parent"] = 1;  // 0 -> 1 -> 0
+  EXPECT_EQ(ErrorOfModel(j), "m.json: malformed fbm model: group 0 is the root but has a parent");
+  j["root_group"] = 5;
+  EXPECT_NE(ErrorOfModel(j), "");
+}
+
+}  // namespace
+}  // namespace fbm

@@ -102,6 +102,25 @@ FbmModel ModelFromJson(const nlohmann::json& j, const std::string& name) {
       m.groups.push_back(std::move(group));
     }
     m.root_group = j.at("root_group");
+    // The groups as later stages index them: ids 0, 1, ... in order, parents in range, one tree
+    // rooted at root_group.
+    const int n = static_cast<int>(m.groups.size());
+    for (int g = 0; g < n; ++g) {
+      const FbmGroup& group = m.groups[static_cast<std::size_t>(g)];
+      if (group.id != g) throw Error(name + ": malformed fbm model: group " + std::to_string(g) + " has id " + std::to_string(group.id));
+      if (group.parent < -1 || group.parent >= n || group.parent == g) {
+        throw Error(name + ": malformed fbm model: group " + std::to_string(g) + " has parent " + std::to_string(group.parent));
+      }
+      if ((group.parent < 0) != (g == m.root_group)) {
+        throw Error(name + ": malformed fbm model: group " + std::to_string(g) +
+                    (group.parent < 0 ? " has no parent but is not the root" : " is the root but has a parent"));
+      }
+      int steps = 0;
+      for (int a = g; a >= 0; a = m.groups[static_cast<std::size_t>(a)].parent) {
+        if (++steps > n) throw Error(name + ": malformed fbm model: the parents of group " + std::to_string(g) + " form a cycle");
+      }
+    }
+    if (n > 0 && (m.root_group < 0 || m.root_group >= n)) throw Error(name + ": malformed fbm model: root_group out of range");
     m.distance_threshold = ThresholdFromJson(j.at("thresholds").at("distance"), "distance");
     m.coherence_threshold = ThresholdFromJson(j.at("thresholds").at("coherence"), "coherence");
     for (const auto& p : j.value("unknown_pairs", nlohmann::json::array())) m.unknown_pairs.emplace_back(index(p[0]), index(p[1]));

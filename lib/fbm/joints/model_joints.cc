@@ -80,7 +80,7 @@ ModelJoints FitModelJoints(const ModelJointsOptions& options, const Trajectories
   out.root_group = model.root_group;
   std::vector<int> voted(static_cast<std::size_t>(n));
   for (int g = 0; g < n; ++g) {
-    FBM_CHECK(model.groups[static_cast<std::size_t>(g)].id == g);
+    if (model.groups[static_cast<std::size_t>(g)].id != g) throw Error("joints: the model's groups must be numbered 0, 1, ... in order");
     voted[static_cast<std::size_t>(g)] = model.groups[static_cast<std::size_t>(g)].parent;
   }
   out.poses.resize(static_cast<std::size_t>(n));
