@@ -43,6 +43,13 @@ if(FBM_SANITIZE)
   string(REPLACE ";" "," _fbm_san "${FBM_SANITIZE}")
   add_compile_options(-fsanitize=${_fbm_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${_fbm_san})
+  if(FBM_SANITIZE MATCHES "address")
+    # Eigen 3.4 stops trusting glibc's 16-byte malloc alignment under AddressSanitizer and
+    # switches to its own aligned allocator, while the system libceres was built without ASan:
+    # Eigen objects allocated inside Ceres and freed in our code (ceres::GradientChecker's
+    # ProbeResults) would then be freed by the wrong routine. Keep the system library's ABI.
+    add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
 endif()
 
 add_subdirectory(lib)
