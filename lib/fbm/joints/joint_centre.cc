@@ -13,20 +13,13 @@
 #include "fbm/core/error.h"
 #include "fbm/joints/cost_functions/joint_gap_cost.h"
 #include "fbm/joints/cost_functions/sphere_cost.h"
+#include "fbm/joints/rigid_fit.h"
 
 namespace fbm {
 namespace {
 
 constexpr double kRadToDeg = 57.29577951308232;
 const Eigen::Vector3d kNaN3 = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-
-// The rotation nearest (Frobenius) to a matrix: the chordal mean of rotations.
-Eigen::Matrix3d ProjectToRotation(const Eigen::Matrix3d& m) {
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) d(2, 2) = -1.0;
-  return svd.matrixU() * d * svd.matrixV().transpose();
-}
 
 double AngleDeg(const Eigen::Matrix3d& r) {
   return Eigen::AngleAxisd(r).angle() * kRadToDeg;
@@ -169,7 +162,7 @@ JointCentre FitJointCentreScore(const JointCentreOptions& options, const Segment
   p_mean /= n;
   Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
   Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  const Eigen::Matrix3d r_centre = ProjectToRotation(r_mean);
+  const Eigen::Matrix3d r_centre = NearestRotation(r_mean);
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const Eigen::Matrix3d dr = rot[i] - r_mean;
     m += dr.transpose() * dr;

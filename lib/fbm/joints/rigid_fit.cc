@@ -10,6 +10,13 @@
 
 namespace fbm {
 
+Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& m) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) d(2, 2) = -1.0;
+  return svd.matrixU() * d * svd.matrixV().transpose();
+}
+
 RigidFit FitRigidTransform(const Eigen::Ref<const Eigen::Matrix3Xd>& a, const Eigen::Ref<const Eigen::Matrix3Xd>& b,
                            double min_spread_mm) {
   FBM_CHECK(a.cols() == b.cols());
@@ -25,11 +32,7 @@ RigidFit FitRigidTransform(const Eigen::Ref<const Eigen::Matrix3Xd>& a, const Ei
   fit.spread_mm = std::sqrt(std::max(0.0, spread.eigenvalues()(1)) / static_cast<double>(n));
   if (!(fit.spread_mm >= min_spread_mm)) return fit;
 
-  const Eigen::Matrix3d h = b0 * a0.transpose();
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) d(2, 2) = -1.0;
-  const Eigen::Matrix3d r = svd.matrixU() * d * svd.matrixV().transpose();
+  const Eigen::Matrix3d r = NearestRotation(b0 * a0.transpose());
   fit.b_from_a.linear() = r;
   fit.b_from_a.translation() = cb - r * ca;
   fit.rms_mm = std::sqrt(((r * a0) - b0).colwise().squaredNorm().mean());

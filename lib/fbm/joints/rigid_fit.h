@@ -19,6 +19,11 @@ struct RigidFit {
   bool ok = false;         // false: fewer than 3 points, or spread_mm < min_spread_mm
 };
 
+// The rotation nearest to m in the Frobenius norm (det +1; U diag(1, 1, det(U V^T)) V^T of m's
+// SVD): the Kabsch solution for m = sum b_i a_i^T, and the chordal mean of rotations for their
+// average.
+Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& m);
+
 // a, b: 3 x n, n >= 0, same n. min_spread_mm >= 0.
 RigidFit FitRigidTransform(const Eigen::Ref<const Eigen::Matrix3Xd>& a, const Eigen::Ref<const Eigen::Matrix3Xd>& b,
                            double min_spread_mm = 1.0);
