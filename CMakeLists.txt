@@ -21,6 +21,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Boost.Math (header-only): distributions and special functions
 if(FBM_BUILD_EXPERIMENTS)
   find_package(CLI11 2.1 REQUIRED)
 endif()

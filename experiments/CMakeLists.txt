@@ -21,3 +21,8 @@ add_executable(fbm_exp03_selector_pipeline 03_selector_pipeline/main.cc)
 target_link_libraries(fbm_exp03_selector_pipeline PRIVATE fbm_structure fbm_synth fbm_io fbm_experiment_support CLI11::CLI11)
 target_compile_definitions(fbm_exp03_selector_pipeline PRIVATE FBM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(fbm_exp03_selector_pipeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(fbm_exp04_method_comparison 04_method_comparison/main.cc)
+target_link_libraries(fbm_exp04_method_comparison PRIVATE fbm_structure fbm_synth fbm_io fbm_experiment_support CLI11::CLI11)
+target_compile_definitions(fbm_exp04_method_comparison PRIVATE FBM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(fbm_exp04_method_comparison PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -21,7 +21,11 @@ struct InferArgs {
   int threads = 0;
   double min_motion_mm = 20.0;
   std::uint64_t seed = 1;
-  bool drop_unseen = false;
+  bool drop_unseen = false, strict = false;
+  std::string method = "paper";
+  std::string auto_gmm = "bic", auto_clustering = "average", auto_parents = "tree", auto_transform = "log";
+  bool auto_coherence = false, auto_no_refine = false;
+  double auto_noise_floor = 1.25, auto_min_valid = 0.05;
   ReadOptions read;
 };
 
@@ -44,12 +48,54 @@ void PrintModelSummary(const FbmModel& m) {
     if (g.parent >= 0) {
       int total = 0;
       for (const auto& [h, c] : g.votes) total += c;
-      parent += " (" + std::to_string(g.votes.at(g.parent)) + "/" + std::to_string(total) + " votes)";
+      const auto it = g.votes.find(g.parent);
+      parent += " (" + std::to_string(it == g.votes.end() ? 0 : it->second) + "/" + std::to_string(total) + " votes)";
     }
     std::printf("G%-3d %-28s %s\n", g.id, parent.c_str(), markers.c_str());
   }
+  if (!m.unassigned.empty()) {
+    std::string u;
+    for (int k : m.unassigned) u += " " + m.markers[k];
+    std::printf("unassigned:%s\n", u.c_str());
+  }
   for (const auto& n : m.notes) std::printf("note: %s\n", n.c_str());
 }
+
+namespace {
+
+void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
+  if (a.method == "auto") {
+    o->method = FbmMethod::kAuto;
+  } else if (a.method != "paper") {
+    throw Error("--method: expected paper or auto, got '" + a.method + "'");
+  }
+  AutoOptions& x = o->automatic;
+  if (a.auto_clustering == "scan") {
+    x.clustering = AutoClustering::kScan;
+  } else if (!ParseLinkage(a.auto_clustering, &x.linkage)) {
+    throw Error("--auto-clustering: expected average, single, complete or scan, got '" + a.auto_clustering + "'");
+  }
+  if (a.auto_parents == "votes") {
+    x.parents = ParentRule::kVotes;
+  } else if (a.auto_parents != "tree") {
+    throw Error("--auto-parents: expected tree or votes, got '" + a.auto_parents + "'");
+  }
+  if (a.auto_transform == "identity") {
+    x.gmm.transform = MixtureTransform::kIdentity;
+  } else if (a.auto_transform != "log") {
+    throw Error("--auto-transform: expected log or identity, got '" + a.auto_transform + "'");
+  }
+  const MixtureTransform transform = x.gmm.transform;
+  if (!ParseMixtureSelector(a.auto_gmm, &x.gmm)) throw Error("--auto-gmm: expected fj, bic, aic or fixed:K, got '" + a.auto_gmm + "'");
+  x.gmm.transform = transform;
+  x.use_coherence = a.auto_coherence;
+  x.refine = !a.auto_no_refine;
+  x.noise_floor_factor = a.auto_noise_floor;
+  x.min_valid_fraction = a.auto_min_valid;
+  x.gmm.em.seed = a.seed;
+}
+
+}  // namespace
 
 void AddInferCommand(CLI::App& app) {
   auto a = std::make_shared<InferArgs>();
@@ -58,6 +104,23 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_option("-o,--output", a->model_out, "write the model as JSON (without: print a summary)");
   cmd->add_option("--dot", a->dot_out, "write the tree as Graphviz DOT");
   cmd->add_option("--matrices", a->matrices_prefix, "write PREFIX_distance_range.csv and PREFIX_coherence_range.csv");
+  cmd->add_option("--method", a->method, "paper (the seed paper's method, as published) or auto (tuning-free)")
+      ->capture_default_str();
+  cmd->add_option("--auto-clustering", a->auto_clustering,
+                  "auto: average|single|complete linkage, or scan (the paper's first-marker scan)")
+      ->capture_default_str();
+  cmd->add_option("--auto-parents", a->auto_parents, "auto: tree (minimum spanning tree) or votes (the paper's)")
+      ->capture_default_str();
+  cmd->add_option("--auto-transform", a->auto_transform, "auto: fit the threshold mixture to log or identity values")
+      ->capture_default_str();
+  cmd->add_option("--auto-gmm", a->auto_gmm, "auto: selector of the threshold mixture (bic, aic, fj, fixed:K)")
+      ->capture_default_str();
+  cmd->add_flag("--auto-coherence", a->auto_coherence, "auto: judge pairs by R^c as well as R^E");
+  cmd->add_flag("--auto-no-refine", a->auto_no_refine, "auto: keep the linkage clusters as merged (no marker moves)");
+  cmd->add_option("--auto-noise-floor", a->auto_noise_floor, "auto: a pair's limit is at least F x its noise floor; 0: off")
+      ->capture_default_str();
+  cmd->add_option("--auto-min-valid", a->auto_min_valid, "auto: a lone marker seen in fewer than this share of frames is unassigned")
+      ->capture_default_str();
   cmd->add_option("--s", a->s, "tuning parameter s of eq. (5) for both criteria (default 1)");
   cmd->add_option("--s-distance", a->s_distance, "s for the distance criterion R^E");
   cmd->add_option("--s-coherence", a->s_coherence, "s for the coherence criterion R^c");
@@ -76,13 +139,21 @@ void AddInferCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of the mixture fits")->capture_default_str();
   cmd->add_option("--threads", a->threads, "threads for the pairwise statistics (0: all)")->capture_default_str();
-  cmd->add_flag("--drop-unseen", a->drop_unseen, "drop markers that are valid in no frame instead of refusing");
+  cmd->add_flag("--drop-unseen", a->drop_unseen, "drop markers that are valid in no frame (the default; kept for scripts)");
+  cmd->add_flag("--strict", a->strict, "refuse a capture with a marker that is valid in no frame instead of dropping it");
   AddReadOptions(cmd, &a->read);
   cmd->callback([a] {
     Capture cap = ReadCapture(a->file, a->read);
-    std::vector<std::string> dropped;
-    if (a->drop_unseen) cap = DropNeverSeenMarkers(cap, &dropped);
     FbmOptions o;
+    ParseAutoOptions(*a, &o);
+    std::vector<std::string> dropped;
+    if (!a->strict) cap = DropNeverSeenMarkers(cap, &dropped);
+    if (!dropped.empty()) {
+      std::fprintf(stderr, "fbm: note: %s: %zu markers are never seen and were dropped (--strict refuses):", a->file.c_str(),
+                   dropped.size());
+      for (std::size_t k = 0; k < dropped.size() && k < 8; ++k) std::fprintf(stderr, " %s", dropped[k].c_str());
+      std::fprintf(stderr, "%s\n", dropped.size() > 8 ? " ..." : "");
+    }
     const double s = a->s.value_or(1.0);
     o.s_distance = a->s_distance.value_or(s);
     o.s_coherence = a->s_coherence.value_or(s);
@@ -118,7 +189,9 @@ void AddInferCommand(CLI::App& app) {
     std::string error;
     if (!o.IsValid(&error)) throw Error(error);
 
-    const FbmResult r = InferFbm(o, cap);
+    FbmResult r = InferFbm(o, cap);
+    r.model.unseen = dropped;
+    if (!dropped.empty()) r.model.notes.push_back(std::to_string(dropped.size()) + " never-seen markers dropped (unseen)");
     if (!a->matrices_prefix.empty()) {
       WriteFileAtomically(a->matrices_prefix + "_distance_range.csv",
                           EncodeLabelledMatrixCsv(cap.labels, r.ranges.distance_range));

@@ -60,12 +60,17 @@ struct FbmModel {
   int peak_marker = 0;               // P0
   int static_frame = 0;              // the most static frame (0-based)
   std::string up_axis;               // "x", "y" or "z"
+  std::string method = "paper";      // "paper" (the seed's method) or "auto"
   std::vector<FbmGroup> groups;
   int root_group = 0;
   FbmThreshold distance_threshold;
   FbmThreshold coherence_threshold;
   std::vector<std::pair<int, int>> unknown_pairs;  // marker pairs without statistics
   std::vector<std::string> notes;                  // degenerate outcomes worth a look
+  std::vector<int> unassigned;                     // markers in no group (auto: ghosts, fragments)
+  std::vector<std::string> unseen;                 // labels dropped because never seen
+  std::vector<double> marker_noise_mm;             // per marker (auto), NaN when unknown; empty for paper
+  nlohmann::json decisions = nlohmann::json::object();  // what the method decided, method-specific
   nlohmann::json options;                          // every option used
 
   // The group holding a marker, or -1.

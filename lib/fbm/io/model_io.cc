@@ -52,6 +52,9 @@ nlohmann::json ModelToJson(const FbmModel& m) {
   }
   nlohmann::json unknown = nlohmann::json::array();
   for (const auto& [a, b] : m.unknown_pairs) unknown.push_back({L[a], L[b]});
+  nlohmann::json unassigned = nlohmann::json::array(), noise = nlohmann::json::array();
+  for (int k : m.unassigned) unassigned.push_back(L[k]);
+  for (double v : m.marker_noise_mm) noise.push_back(Number(v));
   return {{"schema", "fbm-model"},
           {"schema_version", m.schema_version},
           {"fbm_version", m.fbm_version},
@@ -59,8 +62,13 @@ nlohmann::json ModelToJson(const FbmModel& m) {
                       {"markers", m.source.markers}, {"rate_hz", m.source.rate_hz}}},
           {"markers", L},
           {"tdcb", {{"up", m.up_axis}, {"static_frame", m.static_frame}, {"peak_marker", L[m.peak_marker]}, {"order", order}}},
+          {"method", m.method},
           {"groups", groups},
           {"root_group", m.root_group},
+          {"unassigned", unassigned},
+          {"unseen", m.unseen},
+          {"marker_noise_mm", noise},
+          {"decisions", m.decisions},
           {"thresholds", {{"distance", ThresholdToJson(m.distance_threshold)},
                           {"coherence", ThresholdToJson(m.coherence_threshold)}}},
           {"unknown_pairs", unknown},
@@ -125,6 +133,11 @@ FbmModel ModelFromJson(const nlohmann::json& j, const std::string& name) {
     m.coherence_threshold = ThresholdFromJson(j.at("thresholds").at("coherence"), "coherence");
     for (const auto& p : j.value("unknown_pairs", nlohmann::json::array())) m.unknown_pairs.emplace_back(index(p[0]), index(p[1]));
     m.notes = j.value("notes", std::vector<std::string>{});
+    m.method = j.value("method", "paper");
+    for (const auto& l : j.value("unassigned", nlohmann::json::array())) m.unassigned.push_back(index(l));
+    m.unseen = j.value("unseen", std::vector<std::string>{});
+    for (const auto& v : j.value("marker_noise_mm", nlohmann::json::array())) m.marker_noise_mm.push_back(NumberOr(v));
+    m.decisions = j.value("decisions", nlohmann::json::object());
     m.options = j.value("options", nlohmann::json::object());
     return m;
   } catch (const nlohmann::json::exception& e) {

@@ -6,7 +6,7 @@
 #include <thread>
 
 #include "fbm/core/error.h"
-#include "fbm/gmm/threshold.h"
+#include "fbm/structure/range_threshold.h"
 #include "fbm/stats/quantile.h"
 #include "fbm/structure/parent_votes.h"
 #include "fbm/structure/sibling_clusters.h"
@@ -32,40 +32,33 @@ double MotionExtent(const Trajectories& t, int m) {
   return std::sqrt(sq);
 }
 
-FbmThreshold MakeThreshold(const char* criterion, const MixtureFitOptions& gmm, const Eigen::MatrixXd& range, double s) {
-  // The log transform's offset keeps exact zeros (noise-free rigid pairs) finite.
-  constexpr double kLogOffset = 1e-6;
-  const bool log = gmm.transform == MixtureTransform::kLog;
-  std::vector<double> values;
-  for (int a = 0; a < range.rows(); ++a) {
-    for (int b = a + 1; b < range.cols(); ++b) {
-      if (!std::isnan(range(a, b))) values.push_back(log ? std::log(range(a, b) + kLogOffset) : range(a, b));
-    }
+// Thresholds (eq. 5), sibling clustering and parent voting, as the seed paper describes them.
+void InferPaperStructure(const FbmOptions& options, const FbmResult& r, const PaperMixtures* fitted, FbmModel* out) {
+  FbmModel& model = *out;
+  const PaperMixtures own = fitted ? PaperMixtures{} : FitPaperMixtures(options, r.ranges);
+  const PaperMixtures& mixtures = fitted ? *fitted : own;
+  model.distance_threshold = RangeThreshold(mixtures.distance, options.s_distance);
+  model.coherence_threshold = RangeThreshold(mixtures.coherence, options.s_coherence);
+
+  const auto groups = ComputeSiblingClusters(r.tdcb.order, r.ranges.distance_range, r.ranges.coherence_range,
+                                             model.distance_threshold.value, model.coherence_threshold.value);
+  int root = 0;
+  for (int g = 0; g < static_cast<int>(groups.size()); ++g) {
+    if (std::find(groups[g].begin(), groups[g].end(), r.tdcb.peak_marker) != groups[g].end()) root = g;
   }
-  const MixtureFit fit = FitMixture(gmm, values);
-  const ThresholdResult t = ComputeThreshold(fit.mixture, s);
-  FbmThreshold out;
-  out.criterion = criterion;
-  out.transform = gmm.TransformName();
-  // mu1, o and the components stay in the fitted (transformed) domain; the threshold is mapped
-  // back to mm.
-  out.value = log ? std::exp(t.value) - kLogOffset : t.value;
-  out.s = s;
-  out.mu1 = t.mu1;
-  out.crossing = t.crossing;
-  out.components = fit.mixture.components;
-  out.selector = gmm.SelectorName();
-  out.criterion_path = fit.criterion;
-  out.num_values = fit.num_values;
-  out.note = t.note;
-  if (!fit.message.empty()) out.note += (out.note.empty() ? "" : "; ") + fit.message;
-  return out;
+  const ParentVotesResult votes = ComputeParentVotes(groups, r.ranges.distance_range, root);
+  for (int g = 0; g < static_cast<int>(groups.size()); ++g) {
+    model.groups.push_back({g, groups[g], groups[g].front(), votes.parent[g], votes.votes[g]});
+  }
+  model.root_group = root;
+  model.notes.insert(model.notes.end(), votes.notes.begin(), votes.notes.end());
 }
 
 }  // namespace
 
 bool FbmOptions::IsValid(std::string* error) const {
   if (!ranges.IsValid(error) || !gmm.IsValid(error) || !tdcb.IsValid(error)) return false;
+  if (method == FbmMethod::kAuto && !automatic.IsValid(error)) return false;
   if (!std::isfinite(s_distance) || !std::isfinite(s_coherence)) {
     *error = "s must be finite";
     return false;
@@ -78,7 +71,8 @@ bool FbmOptions::IsValid(std::string* error) const {
 }
 
 nlohmann::json FbmOptions::ToJson() const {
-  return {
+  nlohmann::json j = {
+      {"method", method == FbmMethod::kPaper ? "paper" : "auto"},
       {"distance_percentiles", {ranges.distance_low_percent, ranges.distance_high_percent}},
       {"coherence_percentiles", {ranges.coherence_low_percent, ranges.coherence_high_percent}},
       {"cosine", ranges.cosine == CosineDenominator::kProductOfNorms ? "product" : "sum"},
@@ -98,6 +92,8 @@ nlohmann::json FbmOptions::ToJson() const {
       {"tdcb_buckets", tdcb.num_buckets},
       {"min_motion_mm", min_motion_mm},
   };
+  if (method == FbmMethod::kAuto) j["auto"] = automatic.ToJson();
+  return j;
 }
 
 Capture DropNeverSeenMarkers(const Capture& cap, std::vector<std::string>* dropped) {
@@ -165,7 +161,33 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
   FbmResult r;
   r.ranges = ComputePairwiseRanges(options.ranges, t);
   r.tdcb = ComputeTdcbOrder(options.tdcb, t);
+  InferFbmStructure(options, cap, nullptr, &r);
+  return r;
+}
+
+PaperMixtures FitPaperMixtures(const FbmOptions& options, const PairwiseRanges& ranges) {
+  // The two mixtures are independent: fit them side by side.
+  PaperMixtures m;
+  std::exception_ptr failure;
+  std::thread coherence_fit([&] {
+    try {
+      m.coherence = FitRangeMixture("coherence", options.gmm, ranges.coherence_range);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
+  m.distance = FitRangeMixture("distance", options.gmm, ranges.distance_range);
+  coherence_fit.join();
+  if (failure) std::rethrow_exception(failure);
+  return m;
+}
+
+void InferFbmStructure(const FbmOptions& options, const Capture& cap, const PaperMixtures* mixtures, FbmResult* result) {
+  FbmResult& r = *result;
+  const Trajectories& t = cap.points;
+  const int M = t.NumMarkers();
   FbmModel& model = r.model;
+  model = FbmModel{};
   model.fbm_version = FBM_VERSION;
   model.source = {cap.source.path, cap.source.format, t.NumFrames(), M, cap.rate_hz};
   model.markers = cap.labels;
@@ -174,38 +196,18 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
   model.static_frame = r.tdcb.static_frame;
   model.up_axis = std::string(AxisName(options.tdcb.up));
   if (!r.tdcb.note.empty()) model.notes.push_back(r.tdcb.note);
-  // The two mixtures are independent: fit them side by side.
-  std::exception_ptr failure;
-  std::thread coherence_fit([&] {
-    try {
-      model.coherence_threshold = MakeThreshold("coherence", options.gmm, r.ranges.coherence_range, options.s_coherence);
-    } catch (...) {
-      failure = std::current_exception();
-    }
-  });
-  model.distance_threshold = MakeThreshold("distance", options.gmm, r.ranges.distance_range, options.s_distance);
-  coherence_fit.join();
-  if (failure) std::rethrow_exception(failure);
   model.unknown_pairs = r.ranges.unknown_pairs;
   if (!model.unknown_pairs.empty()) {
     model.notes.push_back(std::to_string(model.unknown_pairs.size()) + " marker pairs share fewer than " +
                           std::to_string(options.ranges.min_common_frames) + " usable frames and have no statistics");
   }
-
-  const auto groups = ComputeSiblingClusters(r.tdcb.order, r.ranges.distance_range, r.ranges.coherence_range,
-                                             model.distance_threshold.value, model.coherence_threshold.value);
-  int root = 0;
-  for (int g = 0; g < static_cast<int>(groups.size()); ++g) {
-    if (std::find(groups[g].begin(), groups[g].end(), r.tdcb.peak_marker) != groups[g].end()) root = g;
+  model.method = options.method == FbmMethod::kPaper ? "paper" : "auto";
+  if (options.method == FbmMethod::kAuto) {
+    InferAutoStructure(options.automatic, options.ranges, t, r.ranges, r.tdcb, &model);
+  } else {
+    InferPaperStructure(options, r, mixtures, &model);
   }
-  const ParentVotesResult votes = ComputeParentVotes(groups, r.ranges.distance_range, root);
-  for (int g = 0; g < static_cast<int>(groups.size()); ++g) {
-    model.groups.push_back({g, groups[g], groups[g].front(), votes.parent[g], votes.votes[g]});
-  }
-  model.root_group = root;
-  model.notes.insert(model.notes.end(), votes.notes.begin(), votes.notes.end());
   model.options = options.ToJson();
-  return r;
 }
 
 }  // namespace fbm

@@ -12,13 +12,23 @@
 #include "fbm/core/fbm_model.h"
 #include "fbm/gmm/mixture_fit.h"
 #include "fbm/stats/pairwise_ranges.h"
+#include "fbm/structure/auto_inference.h"
+#include "fbm/structure/range_threshold.h"
 #include "fbm/structure/tdcb.h"
 
 namespace fbm {
 
+// The inference method: the seed paper's, exactly as published, or the tuning-free one
+// (structure/auto_inference.h). Both share the ranges and the TDCB order.
+enum class FbmMethod { kPaper, kAuto };
+
 struct FbmOptions {
+  FbmMethod method = FbmMethod::kPaper;
+  // The options of `--method auto`; unused by the paper's method.
+  AutoOptions automatic;
   PairwiseRangeOptions ranges;
-  // The mixtures of both criteria; fitted to the raw values of the known pairs, as the paper.
+  // The paper's method only, from here to s_coherence:
+  // the mixtures of both criteria; fitted to the raw values of the known pairs, as the paper.
   MixtureFitOptions gmm;
   // The tuning parameter s of eq. (5), per criterion; the paper's default 1.
   double s_distance = 1.0;
@@ -41,6 +51,17 @@ struct FbmResult {
 // Throws fbm::Error naming the capture's file for input FBM cannot use: fewer than 2 markers,
 // too few frames, a marker never seen, a static capture.
 FbmResult InferFbm(const FbmOptions& options, const Capture& capture);
+
+// The steps after the pairwise ranges and the TDCB order, for callers that vary the method's
+// options over one capture (sweeps over s): `result->ranges` and `result->tdcb` must have been
+// computed from `capture` with `options.ranges` and `options.tdcb`; the model is rebuilt. With
+// `mixtures` (from FitPaperMixtures with the same options) the paper's method does not refit them.
+struct PaperMixtures {
+  RangeMixture distance, coherence;
+};
+PaperMixtures FitPaperMixtures(const FbmOptions& options, const PairwiseRanges& ranges);
+void InferFbmStructure(const FbmOptions& options, const Capture& capture, const PaperMixtures* mixtures,
+                       FbmResult* result);
 
 // The capture without markers that are valid in no frame; their labels go to *dropped.
 Capture DropNeverSeenMarkers(const Capture& capture, std::vector<std::string>* dropped);

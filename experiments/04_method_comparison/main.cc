@@ -1,0 +1,234 @@
+// Experiment 04: the seed paper's method against `--method auto`, judged by the truth.
+//
+// Paired design: every method sees the same captures. The paper runs over a grid of s (the same
+// s for both criteria) and is also reported at its best s per condition, chosen knowing the
+// truth (the s of the highest mean ARI: an oracle no user has). Auto runs with its defaults,
+// nothing tuned, and with each of its levers switched back to the paper's behaviour (ablation).
+// The pairwise ranges and the TDCB order are computed once per capture and shared; the paper's
+// mixtures are fitted once per capture and reused over the grid.
+//
+// Conditions (each `--seeds` captures, 60 s at 100 Hz unless said; "demo artefacts": 0.5 mm
+// noise, 5 mm breathing, 10 mm/rad STA + 2 mm wobble, 2 % occlusion, as `fbm demo`):
+//   human_rom     body human (43 Plug-in-Gait-like markers), ROM, demo artefacts;
+//   human_dense   body human-dense (120 markers), ROM, demo artefacts;
+//   dog_gait      body dog, gait, demo artefacts;
+//   chain4x3      body chain, 4 segments x 3 markers, ROM, demo artefacts;
+//   chain40x10    body chain, 40 x 10 (400 markers), ROM 30 s, demo artefacts;
+//   poor_rom      human_rom with joint amplitudes x 0.4;
+//   occlusion10   human_rom with 10 % occlusion;  occlusion20  with 20 %;
+//   noise1        human_rom with 1 mm noise;
+//   sta15         human_rom with 15 mm/rad STA;
+//   gait_only     body human, gait (no ROM), demo artefacts;
+//   swaps_ghosts  human_rom with 3 label swaps and 3 ghost markers.
+//
+//   fbm_exp04_method_comparison [--out DIR] [--seeds N] [--seed S] [--threads N] [--conditions ...]
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "experiments/common/experiment_support.h"
+#include "fbm/core/internal/parallel.h"
+#include "fbm/io/file.h"
+#include "fbm/structure/pipeline.h"
+#include "fbm/structure/score.h"
+#include "fbm/synth/synthesize.h"
+
+namespace {
+
+using fbm::experiments::BootstrapMeanInterval;
+using fbm::experiments::Mean;
+using fbm::experiments::TrialSeed;
+using fbm::experiments::Wilson;
+
+const std::vector<std::string> kConditions = {"human_rom", "human_dense", "dog_gait",    "chain4x3",
+                                              "chain40x10", "poor_rom",   "occlusion10", "occlusion20",
+                                              "noise1",    "sta15",       "gait_only",   "swaps_ghosts"};
+const std::vector<double> kSGrid = {-0.5, 0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0};
+
+struct Variant {
+  std::string name;
+  fbm::FbmOptions options;
+};
+
+// auto with its defaults, then each lever switched back to the paper's behaviour.
+std::vector<Variant> AutoVariants() {
+  std::vector<Variant> v;
+  fbm::FbmOptions base;
+  base.method = fbm::FbmMethod::kAuto;
+  v.push_back({"auto", base});
+  auto with = [&](const std::string& name, auto change) {
+    fbm::FbmOptions o = base;
+    change(o.automatic);
+    v.push_back({name, o});
+  };
+  with("auto-deepest-valley", [](fbm::AutoOptions& a) { a.threshold_rule = fbm::ThresholdRule::kDeepestValley; });
+  with("auto-no-noise-floor", [](fbm::AutoOptions& a) { a.noise_floor_factor = 0; });
+  with("auto-scan", [](fbm::AutoOptions& a) { a.clustering = fbm::AutoClustering::kScan; });
+  with("auto-single-linkage", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kSingle; });
+  with("auto-no-refine", [](fbm::AutoOptions& a) { a.refine = false; });
+  with("auto-votes", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kVotes; });
+  with("auto-identity-mixture", [](fbm::AutoOptions& a) { a.gmm.transform = fbm::MixtureTransform::kIdentity; });
+  with("auto-with-coherence", [](fbm::AutoOptions& a) { a.use_coherence = true; });
+  return v;
+}
+
+fbm::synth::SynthOptions ConditionOptions(const std::string& c, std::uint64_t seed) {
+  fbm::synth::SynthOptions o;
+  o.body = "human";
+  o.motion.type = fbm::synth::MotionType::kRom;
+  o.motion.seconds = 60;
+  o.artefacts.noise_mm = 0.5;
+  o.artefacts.breathing_mm = 5;
+  o.artefacts.sta_mm_per_rad = 10;
+  o.artefacts.sta_wobble_mm = 2;
+  o.artefacts.occluded_fraction = 0.02;
+  o.seed = seed;
+  if (c == "human_dense") o.body = "human-dense";
+  if (c == "dog_gait") o.body = "dog", o.motion.type = fbm::synth::MotionType::kGait;
+  if (c == "chain4x3") o.body = "chain", o.chain_segments = 4, o.chain_markers = 3;
+  if (c == "chain40x10") o.body = "chain", o.chain_segments = 40, o.chain_markers = 10, o.motion.seconds = 30;
+  if (c == "poor_rom") o.motion.amplitude_scale = 0.4;
+  if (c == "occlusion10") o.artefacts.occluded_fraction = 0.10;
+  if (c == "occlusion20") o.artefacts.occluded_fraction = 0.20;
+  if (c == "noise1") o.artefacts.noise_mm = 1.0;
+  if (c == "sta15") o.artefacts.sta_mm_per_rad = 15;
+  if (c == "gait_only") o.motion.type = fbm::synth::MotionType::kGait;
+  if (c == "swaps_ghosts") o.artefacts.swaps = 3, o.artefacts.ghosts = 3;
+  return o;
+}
+
+struct Score {
+  double ari = NAN, rooted = NAN, edge_f1 = NAN, groups = NAN;
+  bool exact = false;
+};
+
+Score ScoreOf(const fbm::FbmModel& model, const fbm::ReferenceStructure& truth) {
+  const fbm::StructureScore s = fbm::ScoreStructure(model, truth);
+  return {s.partition.adjusted_rand_index, s.rooted_accuracy, s.edge_f1, static_cast<double>(model.groups.size()),
+          s.partition.adjusted_rand_index > 1.0 - 1e-12 && s.links_correct == s.links && s.root_correct};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"experiment 04: the paper's method against --method auto"};
+  std::string out = "results/04_method_comparison";
+  int seeds = 50, threads = 2;
+  std::uint64_t seed = 1;
+  std::vector<std::string> conditions = kConditions;
+  app.add_option("--out", out)->capture_default_str();
+  app.add_option("--seeds", seeds, "captures per condition")->capture_default_str();
+  app.add_option("--conditions", conditions)->capture_default_str();
+  app.add_option("--seed", seed)->capture_default_str();
+  app.add_option("--threads", threads)->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  const std::string revision = fbm::experiments::GitRevision(FBM_SOURCE_DIR);
+  std::filesystem::create_directories(out);
+
+  const std::vector<Variant> autos = AutoVariants();
+  std::vector<std::string> methods;
+  for (double s : kSGrid) {
+    char name[32];
+    std::snprintf(name, sizeof name, "paper-s%+.1f", s);
+    methods.push_back(name);
+  }
+  for (const auto& v : autos) methods.push_back(v.name);
+  const std::size_t np = kSGrid.size(), nm = methods.size();
+
+  std::string per_capture = "condition,capture,seed,method,ari,exact,rooted_accuracy,edge_f1,groups\n";
+  std::string table =
+      "condition,method,captures,mean_ari,ari_ci_low,ari_ci_high,exact_recovery,exact_ci_low,exact_ci_high,"
+      "mean_rooted_accuracy,rooted_ci_low,rooted_ci_high,mean_edge_f1,f1_ci_low,f1_ci_high,mean_groups,"
+      "ari_minus_best_paper,diff_ci_low,diff_ci_high,f1_minus_best_paper,f1_diff_ci_low,f1_diff_ci_high\n";
+  nlohmann::json best_s = nlohmann::json::object();
+  for (std::size_t ci = 0; ci < conditions.size(); ++ci) {
+    const std::string& condition = conditions[ci];
+    std::vector<std::vector<Score>> scores(static_cast<std::size_t>(seeds), std::vector<Score>(nm));
+    fbm::internal::ParallelFor(
+        static_cast<std::size_t>(seeds),
+        [&](std::size_t b, std::size_t e) {
+          for (std::size_t i = b; i < e; ++i) {
+            const fbm::synth::SynthResult syn = fbm::synth::Synthesize(ConditionOptions(condition, TrialSeed(seed, ci, i)));
+            fbm::FbmOptions paper;
+            paper.ranges.num_threads = 1;
+            fbm::FbmResult shared = fbm::InferFbm(paper, syn.capture);  // ranges, TDCB, paper at s = 1
+            const fbm::PaperMixtures mixtures = fbm::FitPaperMixtures(paper, shared.ranges);
+            for (std::size_t k = 0; k < np; ++k) {
+              paper.s_distance = paper.s_coherence = kSGrid[k];
+              fbm::InferFbmStructure(paper, syn.capture, &mixtures, &shared);
+              scores[i][k] = ScoreOf(shared.model, syn.truth.structure);
+            }
+            for (std::size_t v = 0; v < autos.size(); ++v) {
+              fbm::InferFbmStructure(autos[v].options, syn.capture, nullptr, &shared);
+              scores[i][np + v] = ScoreOf(shared.model, syn.truth.structure);
+            }
+          }
+        },
+        1, static_cast<unsigned>(threads));
+    // The oracle: the paper's s of the highest mean ARI on this condition.
+    std::size_t best = 0;
+    std::vector<double> mean_ari(nm);
+    for (std::size_t k = 0; k < nm; ++k) {
+      std::vector<double> a;
+      for (const auto& s : scores) a.push_back(s[k].ari);
+      mean_ari[k] = Mean(a);
+      if (k < np && mean_ari[k] > mean_ari[best]) best = k;
+    }
+    best_s[condition] = kSGrid[best];
+    for (std::size_t k = 0; k < nm; ++k) {
+      std::vector<double> ari, rooted, f1, groups, dari, df1;
+      int exact = 0;
+      for (int i = 0; i < seeds; ++i) {
+        const Score& x = scores[static_cast<std::size_t>(i)][k];
+        const Score& p = scores[static_cast<std::size_t>(i)][best];
+        ari.push_back(x.ari);
+        rooted.push_back(x.rooted);
+        f1.push_back(x.edge_f1);
+        groups.push_back(x.groups);
+        dari.push_back(x.ari - p.ari);
+        df1.push_back(x.edge_f1 - p.edge_f1);
+        exact += x.exact;
+        char line[256];
+        std::snprintf(line, sizeof line, "%s,%d,%llu,%s,%.6f,%d,%.6f,%.6f,%.0f\n", condition.c_str(), i,
+                      static_cast<unsigned long long>(TrialSeed(seed, ci, static_cast<std::uint64_t>(i))), methods[k].c_str(),
+                      x.ari, x.exact ? 1 : 0, x.rooted, x.edge_f1, x.groups);
+        per_capture += line;
+      }
+      const std::uint64_t bs = TrialSeed(seed, 1000 + ci, k);
+      const auto [alo, ahi] = BootstrapMeanInterval(ari, bs);
+      const auto [elo, ehi] = Wilson(exact, seeds);
+      const auto [rlo, rhi] = BootstrapMeanInterval(rooted, bs + 1);
+      const auto [flo, fhi] = BootstrapMeanInterval(f1, bs + 2);
+      const auto [dlo, dhi] = BootstrapMeanInterval(dari, bs + 3);
+      const auto [glo, ghi] = BootstrapMeanInterval(df1, bs + 4);
+      char line[768];
+      std::snprintf(line, sizeof line,
+                    "%s,%s,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.2f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                    condition.c_str(), methods[k].c_str(), seeds, Mean(ari), alo, ahi, static_cast<double>(exact) / seeds, elo,
+                    ehi, Mean(rooted), rlo, rhi, Mean(f1), flo, fhi, Mean(groups), Mean(dari), dlo, dhi, Mean(df1), glo, ghi);
+      table += line;
+      if (k == best || k >= np) {
+        std::printf("%-12s %-22s%s ARI %.3f [%.3f, %.3f]  exact %.2f  rooted %.3f  F1 %.3f  groups %5.1f  dARI %+.3f [%+.3f, %+.3f]\n",
+                    condition.c_str(), methods[k].c_str(), k == best ? "*" : " ", Mean(ari), alo, ahi,
+                    static_cast<double>(exact) / seeds, Mean(rooted), Mean(f1), Mean(groups), Mean(dari), dlo, dhi);
+      }
+    }
+    std::fflush(stdout);
+  }
+  fbm::WriteFileAtomically(out + "/table.csv", table);
+  fbm::WriteFileAtomically(out + "/captures.csv", per_capture);
+  nlohmann::json variants = nlohmann::json::object();
+  for (const auto& v : autos) variants[v.name] = v.options.ToJson();
+  const nlohmann::json run = {{"experiment", "04_method_comparison"}, {"seeds", seeds},       {"seed", seed},
+                              {"conditions", conditions},           {"s_grid", kSGrid},     {"best_paper_s", best_s},
+                              {"auto_variants", variants},          {"threads", threads},   {"git_revision", revision}};
+  fbm::WriteFileAtomically(out + "/run.json", run.dump(2) + "\n");
+  std::printf("wrote %s/table.csv, captures.csv and run.json\n", out.c_str());
+  return 0;
+}

@@ -1,0 +1,246 @@
+#include "fbm/structure/auto_inference.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include <boost/math/distributions/normal.hpp>
+
+#include "fbm/core/error.h"
+#include "fbm/structure/parent_votes.h"
+#include "fbm/structure/range_threshold.h"
+#include "fbm/structure/sibling_clusters.h"
+
+namespace fbm {
+namespace {
+
+// The expected P_lo..P_hi range of a normal variable of unit sd.
+double NormalRangeFactor(double low_percent, double high_percent) {
+  const boost::math::normal n;
+  auto z = [&](double p) { return boost::math::quantile(n, std::clamp(p / 100.0, 1e-12, 1.0 - 1e-12)); };
+  return z(high_percent) - z(low_percent);
+}
+
+// Minimum spanning tree (Prim) of the groups under `weight` (infinite: no edge), rooted at
+// `root`. Groups no edge reaches hang from the root.
+std::vector<int> SpanningTreeParents(const Eigen::MatrixXd& weight, int root) {
+  const int G = static_cast<int>(weight.rows());
+  std::vector<int> parent(G, -1);
+  std::vector<double> best(G, std::numeric_limits<double>::infinity());
+  std::vector<int> via(G, root);
+  std::vector<char> in(G, 0);
+  in[root] = 1;
+  for (int g = 0; g < G; ++g) {
+    if (!in[g]) best[g] = weight(root, g), via[g] = root;
+  }
+  for (int step = 1; step < G; ++step) {
+    int next = -1;
+    for (int g = 0; g < G; ++g) {
+      if (!in[g] && (next < 0 || best[g] < best[next])) next = g;
+    }
+    in[next] = 1;
+    parent[next] = via[next];
+    for (int g = 0; g < G; ++g) {
+      if (!in[g] && weight(next, g) < best[g]) best[g] = weight(next, g), via[g] = next;
+    }
+  }
+  return parent;
+}
+
+// The deepest minimum of the mixture density on [lowest mean, heaviest component's mean], on a
+// grid of 2 000 points; NaN for fewer than two components.
+double DeepestValley(const GaussianMixture& g) {
+  if (g.components.size() < 2) return NAN;
+  std::size_t heaviest = 0;
+  for (std::size_t k = 1; k < g.components.size(); ++k) {
+    if (g.components[k].weight > g.components[heaviest].weight) heaviest = k;
+  }
+  const double lo = g.components.front().mean;
+  double hi = g.components[heaviest].mean;
+  if (heaviest == 0) hi = g.components.back().mean;  // the rigid pairs dominate: the far side
+  constexpr int kSteps = 2000;
+  double best_x = NAN, best_d = std::numeric_limits<double>::infinity();
+  for (int i = 1; i < kSteps; ++i) {
+    const double x = lo + (hi - lo) * i / kSteps;
+    const double d = g.Density(x);
+    if (d < best_d) best_d = d, best_x = x;
+  }
+  return best_x;
+}
+
+}  // namespace
+
+bool AutoOptions::IsValid(std::string* error) const {
+  if (!noise.IsValid(error) || !gmm.IsValid(error)) return false;
+  if (!(noise_floor_factor >= 0) || !std::isfinite(noise_floor_factor)) {
+    *error = "auto: noise_floor_factor must be finite and >= 0";
+    return false;
+  }
+  if (!(min_valid_fraction >= 0 && min_valid_fraction <= 1)) {
+    *error = "auto: min_valid_fraction must be in [0, 1]";
+    return false;
+  }
+  return true;
+}
+
+nlohmann::json AutoOptions::ToJson() const {
+  return {{"noise_difference_order", noise.difference_order},
+          {"gmm", gmm.SelectorName()},
+          {"gmm_transform", gmm.TransformName()},
+          {"gmm_kmax", gmm.kmax},
+          {"threshold_rule", threshold_rule == ThresholdRule::kDeepestValley ? "deepest_valley" : "lowest_crossing"},
+          {"use_coherence", use_coherence},
+          {"noise_floor_factor", noise_floor_factor},
+          {"clustering", clustering == AutoClustering::kLinkage ? "linkage" : "scan"},
+          {"linkage", LinkageName(linkage)},
+          {"log_linkage", log_linkage},
+          {"refine", refine},
+          {"parents", parents == ParentRule::kSpanningTree ? "spanning_tree" : "votes"},
+          {"min_valid_fraction", min_valid_fraction}};
+}
+
+void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& range_options, const Trajectories& t,
+                        const PairwiseRanges& ranges, const TdcbResult& tdcb, FbmModel* model) {
+  std::string error;
+  if (!options.IsValid(&error)) throw Error(error);
+  const int M = t.NumMarkers();
+  const Eigen::MatrixXd& RE = ranges.distance_range;
+  const Eigen::MatrixXd& RC = ranges.coherence_range;
+
+  // 1. Noise and the noise floor of each pair's R^E. The percentile levels are those of R^E;
+  //    the pipeline's defaults are the paper's 0.5 and 99.5.
+  const MarkerNoise noise = EstimateMarkerNoise(options.noise, t);
+  model->marker_noise_mm = noise.sigma_mm;
+  const double range_factor =
+      NormalRangeFactor(range_options.distance_low_percent, range_options.distance_high_percent);
+  auto sigma = [&](int m) { return std::isfinite(noise.sigma_mm[m]) ? noise.sigma_mm[m] : noise.median_sigma_mm; };
+
+  // 2. Thresholds.
+  {
+    const RangeMixture mixture = FitRangeMixture("distance", options.gmm, RE);
+    model->distance_threshold = RangeThreshold(mixture, 1.0);
+    if (options.threshold_rule == ThresholdRule::kDeepestValley) {
+      const double v = DeepestValley(mixture.fit.mixture);
+      if (std::isfinite(v)) {
+        const bool log = options.gmm.transform == MixtureTransform::kLog;
+        model->distance_threshold.value = log ? std::exp(v) - 1e-6 : v;
+        model->distance_threshold.crossing = v;
+        model->distance_threshold.note += std::string(model->distance_threshold.note.empty() ? "" : "; ") +
+                                          "auto: the deepest valley of the mixture density (o records it)";
+      }
+    }
+  }
+  if (options.use_coherence) model->coherence_threshold = ComputeRangeThreshold("coherence", options.gmm, RC, 1.0);
+  const double te = model->distance_threshold.value, tc = model->coherence_threshold.value;
+
+  // 3. Dissimilarities and clustering.
+  Eigen::MatrixXd z = Eigen::MatrixXd::Constant(M, M, NAN);
+  int floor_wins = 0;
+  for (int a = 0; a < M; ++a) {
+    for (int b = a + 1; b < M; ++b) {
+      if (std::isnan(RE(a, b))) continue;
+      const double floor = options.noise_floor_factor * range_factor * std::hypot(sigma(a), sigma(b));
+      double limit = std::isfinite(te) ? te : 0.0;
+      if (std::isfinite(floor) && floor > limit) limit = floor, ++floor_wins;
+      double ratio = RE(a, b) / std::max(limit, 1e-9);
+      if (options.use_coherence && std::isfinite(tc) && !std::isnan(RC(a, b))) {
+        ratio = std::max(ratio, RC(a, b) / std::max(tc, 1e-12));
+      }
+      const double v = options.log_linkage ? std::log(std::max(ratio, 1e-12)) : ratio;
+      z(a, b) = z(b, a) = v;
+    }
+  }
+  const double cut = options.log_linkage ? 0.0 : 1.0;
+  std::vector<std::vector<int>> clusters;
+  int moves = 0;
+  std::vector<double> merge_heights;
+  if (options.clustering == AutoClustering::kLinkage) {
+    LinkageOptions lo;
+    lo.linkage = options.linkage;
+    lo.threshold = cut;
+    LinkageClusters lc = ComputeLinkageClusters(lo, z);
+    clusters = std::move(lc.clusters);
+    merge_heights = std::move(lc.merge_heights);
+  } else {
+    // The paper's scan on the ratios (a ratio <= 1 on both criteria is the paper's "both below").
+    Eigen::MatrixXd ratio = options.log_linkage ? Eigen::MatrixXd(z.array().exp()) : z;
+    clusters = ComputeSiblingClusters(tdcb.order, ratio, ratio, 1.0, 1.0);
+  }
+  if (options.refine) moves = RefineClusters(z, cut, 20, &clusters);
+
+  // 4. Unassigned markers.
+  std::vector<std::vector<int>> groups;
+  model->unassigned.clear();
+  for (auto& c : clusters) {
+    if (c.size() == 1) {
+      const int m = c[0];
+      bool any_known = false;
+      for (int b = 0; b < M && !any_known; ++b) any_known = b != m && !std::isnan(RE(m, b));
+      const double valid = static_cast<double>(t.NumValid(m)) / std::max(1, t.NumFrames());
+      if (!any_known || valid < options.min_valid_fraction) {
+        model->unassigned.push_back(m);
+        continue;
+      }
+    }
+    groups.push_back(c);
+  }
+  std::sort(model->unassigned.begin(), model->unassigned.end());
+  if (groups.empty()) {  // nothing but fragments: keep them all as one claimless group each
+    for (int m : model->unassigned) groups.push_back({m});
+    model->unassigned.clear();
+  }
+
+  // Ids and member order by TDCB.
+  std::vector<int> rank(M, 0);
+  for (int k = 0; k < static_cast<int>(tdcb.order.size()); ++k) rank[tdcb.order[k]] = k;
+  for (auto& g : groups) std::sort(g.begin(), g.end(), [&](int a, int b) { return rank[a] < rank[b]; });
+  std::sort(groups.begin(), groups.end(), [&](const auto& a, const auto& b) { return rank[a[0]] < rank[b[0]]; });
+  const int G = static_cast<int>(groups.size());
+  int root = 0;
+  {
+    int best_rank = std::numeric_limits<int>::max();
+    for (int g = 0; g < G; ++g) {
+      for (int m : groups[g]) {
+        if (m == tdcb.peak_marker) best_rank = -1, root = g;
+        if (best_rank >= 0 && rank[m] < best_rank) best_rank = rank[m], root = g;
+      }
+      if (best_rank < 0) break;
+    }
+  }
+
+  // 5. Parents. The paper's votes are computed either way and recorded.
+  const ParentVotesResult votes = ComputeParentVotes(groups, RE, root);
+  std::vector<int> parent = votes.parent;
+  if (options.parents == ParentRule::kSpanningTree && G > 1) {
+    Eigen::MatrixXd w = Eigen::MatrixXd::Constant(G, G, std::numeric_limits<double>::infinity());
+    for (int g = 0; g < G; ++g) {
+      for (int h = g + 1; h < G; ++h) {
+        for (int a : groups[g]) {
+          for (int b : groups[h]) {
+            if (!std::isnan(RE(a, b))) w(g, h) = w(h, g) = std::min(w(g, h), RE(a, b));
+          }
+        }
+      }
+    }
+    parent = SpanningTreeParents(w, root);
+  }
+  model->groups.clear();
+  for (int g = 0; g < G; ++g) model->groups.push_back({g, groups[g], groups[g].front(), parent[g], votes.votes[g]});
+  model->root_group = root;
+  model->notes.insert(model->notes.end(), votes.notes.begin(), votes.notes.end());
+  if (!model->unassigned.empty()) {
+    model->notes.push_back(std::to_string(model->unassigned.size()) +
+                           " markers belong to no body part (alone, and seen in few frames or with no known pair)");
+  }
+  model->decisions = {{"marker_noise_median_mm", std::isfinite(noise.median_sigma_mm) ? nlohmann::json(noise.median_sigma_mm)
+                                                                                      : nlohmann::json(nullptr)},
+                      {"noise_range_factor", range_factor},
+                      {"pairs_limited_by_noise_floor", floor_wins},
+                      {"merges", merge_heights.size()},
+                      {"refinement_moves", moves},
+                      {"clusters", clusters.size()},
+                      {"options", options.ToJson()}};
+}
+
+}  // namespace fbm

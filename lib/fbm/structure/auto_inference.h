@@ -1,0 +1,89 @@
+#pragma once
+// `--method auto`: the body parts and their tree without a tuning parameter. It shares the
+// paper's pairwise ranges (R^E, R^c, eqs. 1-3) and TDCB order (eq. 4), and replaces the three
+// steps the paper tunes by hand with s:
+//
+//  1. Noise: each marker's measurement noise sigma from its own trajectory
+//     (stats/marker_noise.h). A rigid pair's distance then varies with sd sqrt(sa^2 + sb^2), so
+//     its R^E (a P_lo..P_hi range) should be about 2 z sqrt(sa^2 + sb^2), z the normal quantile
+//     of P_hi: the pair's noise floor.
+//  2. Thresholds: a Gaussian mixture (BIC) of log R^E over the known pairs, the crossing of the
+//     densities of its two lowest components (eq. 5 at s = 1, in the log domain; or the deepest
+//     valley of the density, `threshold_rule`). R^E of rigid
+//     pairs spans noise to soft-tissue artefact, of jointed pairs tens to hundreds of mm: a
+//     multiplicative scale, which the log makes additive. A pair's own limit is the larger of
+//     that threshold and `noise_floor_factor` times its noise floor, so a noisy marker is not
+//     split off its body part. The same for R^c when `use_coherence`.
+//  3. Clustering: the dissimilarity of a pair is its R^E over its limit (with R^c: the larger
+//     of the two ratios), in the log domain; average-linkage agglomeration merges clusters while
+//     the mean log ratio between them is <= 0 (the geometric mean of the ratios <= 1), then each
+//     marker moves to the cluster it fits best (structure/linkage_clusters.h). Every pair between
+//     two clusters votes, instead of each marker against the first marker of its group only.
+//  4. Unassigned: a marker alone in its cluster that is seen in fewer than
+//     `min_valid_fraction` of the frames, or has no known pair, claims no body part: it goes to
+//     the model's `unassigned` list (ghosts, unlabelled fragments).
+//  5. Parents: the minimum spanning tree of the groups with the smallest R^E between their
+//     markers as the weight (adjacent parts have markers near their joint, whose distance
+//     hardly changes), rooted at the group of the TDCB peak marker P0 as the paper roots it; or
+//     the paper's voting.
+// Group ids follow the TDCB order (a group's position is that of its first marker), markers in
+// a group in TDCB order, so ids and orientation mean what they mean for the paper's method.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "fbm/core/fbm_model.h"
+#include "fbm/gmm/mixture_fit.h"
+#include "fbm/stats/marker_noise.h"
+#include "fbm/stats/pairwise_ranges.h"
+#include "fbm/structure/linkage_clusters.h"
+#include "fbm/structure/tdcb.h"
+
+namespace fbm {
+
+enum class AutoClustering { kLinkage, kScan };  // kScan: the paper's first-marker scan
+enum class ParentRule { kSpanningTree, kVotes };
+// Where the mixture puts the rigid/jointed boundary: the crossing of the two lowest components
+// (eq. 5 at s = 1), or the deepest minimum of the mixture's density between the lowest
+// component's mean and the heaviest component's mean (the valley between the rigid pairs and
+// the bulk of the jointed ones, wherever the components that model each side lie).
+enum class ThresholdRule { kLowestCrossing, kDeepestValley };
+
+struct AutoOptions {
+  MarkerNoiseOptions noise;
+  // Mixture of the thresholds; log values by default (see 2. above).
+  MixtureFitOptions gmm = [] {
+    MixtureFitOptions g;
+    g.transform = MixtureTransform::kLog;
+    return g;
+  }();
+  ThresholdRule threshold_rule = ThresholdRule::kLowestCrossing;
+  // Judge pairs by R^c too (a pair is as far apart as the worse of its two ratios).
+  bool use_coherence = false;
+  // A pair's limit is at least this many times its noise floor; 0: the mixture's threshold only.
+  // 1.25: a quarter above what white noise alone gives, for the sampling spread of the outer
+  // percentiles and of the noise estimates; it matters for markers noisier than the rest.
+  double noise_floor_factor = 1.25;
+  AutoClustering clustering = AutoClustering::kLinkage;
+  Linkage linkage = Linkage::kAverage;
+  // Link on log ratios (geometric mean of the ratios) or on the ratios themselves.
+  bool log_linkage = true;
+  bool refine = true;
+  ParentRule parents = ParentRule::kSpanningTree;
+  // A marker alone in its cluster and valid in fewer than this share of the frames is
+  // unassigned; [0, 1]. 0.05: a real marker occluded 95 % of a capture is rare, a ghost is seen
+  // for moments.
+  double min_valid_fraction = 0.05;
+
+  bool IsValid(std::string* error) const;
+  nlohmann::json ToJson() const;
+};
+
+// Fills model->groups, root_group, distance_threshold, coherence_threshold, unassigned,
+// marker_noise_mm and decisions from the ranges and the TDCB order of `trajectories`.
+void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& range_options,
+                        const Trajectories& trajectories, const PairwiseRanges& ranges, const TdcbResult& tdcb,
+                        FbmModel* model);
+
+}  // namespace fbm
