@@ -12,12 +12,13 @@ if(FBM_BUILD_TESTS)
             io/trc_test.cc io/tsv_test.cc io/csv_test.cc io/file_test.cc io/model_io_test.cc
     DEPS fbm_io)
   fbm_add_test(stats_test
-    SOURCES stats/quantile_test.cc stats/pairwise_ranges_test.cc stats/partition_metrics_test.cc
+    SOURCES stats/quantile_test.cc stats/pairwise_ranges_test.cc stats/partition_metrics_test.cc stats/marker_noise_test.cc
     DEPS fbm_stats fbm_synth)
   fbm_add_test(gmm_test SOURCES gmm/em_test.cc gmm/threshold_test.cc gmm/figueiredo_jain_test.cc DEPS fbm_gmm)
   fbm_add_test(structure_test
     SOURCES structure/tdcb_test.cc structure/sibling_clusters_test.cc structure/parent_votes_test.cc
             structure/pipeline_test.cc structure/score_test.cc
+            structure/linkage_clusters_test.cc structure/auto_inference_test.cc structure/vertical_test.cc
     DEPS fbm_structure fbm_synth)
   fbm_add_test(synth_test
     SOURCES synth/rigid_chain_test.cc synth/body_test.cc synth/kinematics_test.cc synth/synthesize_test.cc

@@ -64,17 +64,35 @@ void AddDemoCommand(CLI::App& app) {
     const ReferenceStructure truth = sr.truth.structure;
     const StructureScore score = ScoreStructure(r.model, truth);
     const std::string report_text = ScoreReport(score, r.model, truth);
+    // The tuning-free method on the same capture, scored side by side.
+    FbmOptions auto_options;
+    auto_options.method = FbmMethod::kAuto;
+    const FbmResult ra = InferFbm(auto_options, cap);
+    const std::string model_auto = a->out_dir + "/model_auto.json";
+    WriteModelJson(ra.model, model_auto);
+    const StructureScore sa = ScoreStructure(ra.model, truth);
+    char side[512];
+    std::snprintf(side, sizeof side,
+                  "methods side by side   paper (s = 1)   auto\n"
+                  "  ARI                  %13.3f   %.3f\n"
+                  "  groups               %13d   %d (for %d segments)\n"
+                  "  rooted accuracy      %13.3f   %.3f\n"
+                  "  edge F1              %13.3f   %.3f\n",
+                  score.partition.adjusted_rand_index, sa.partition.adjusted_rand_index, score.num_groups, sa.num_groups,
+                  score.num_segments, score.rooted_accuracy, sa.rooted_accuracy, score.edge_f1, sa.edge_f1);
+    const std::string side_text = std::string(side) + "  (auto's model: " + model_auto + ")\n";
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::string report = "# fbm demo\n\n";
     report += "Capture: `" + files[0] + "` (" + a->o.body + ", " + a->motion + ", " + std::to_string(cap.NumMarkers()) +
               " markers, " + std::to_string(cap.NumFrames()) + " frames at " + std::to_string(static_cast<int>(cap.rate_hz)) +
               " Hz), synthesized with `" + sr.truth.parameters.dump() + "`.\n\n";
     report += "FBM inferred with the paper's method (default options); model `" + model + "`, tree `" + dot + "`.\n\n";
-    report += "```\n" + report_text + joints_text + "```\n";
+    report += "```\n" + report_text + joints_text + "```\n\n```\n" + side_text + "```\n";
     WriteFileAtomically(a->out_dir + "/report.md", report);
     PrintModelSummary(r.model);
-    std::printf("\nscore against the truth (%s/truth.json):\n%s%s\nwrote %s, model.json, joints.json, tree.dot, report.md in %s (%.1f s)\n",
-                a->out_dir.c_str(), report_text.c_str(), joints_text.c_str(), files[0].c_str(), a->out_dir.c_str(), seconds);
+    std::printf("\nscore against the truth (%s/truth.json):\n%s%s\n%s\nwrote %s, model.json, model_auto.json, joints.json, tree.dot, report.md in %s (%.1f s)\n",
+                a->out_dir.c_str(), report_text.c_str(), joints_text.c_str(), side_text.c_str(), files[0].c_str(),
+                a->out_dir.c_str(), seconds);
   });
 }
 

@@ -25,7 +25,7 @@ struct InferArgs {
   std::string method = "paper";
   std::string auto_gmm = "bic", auto_clustering = "average", auto_parents = "tree", auto_transform = "log";
   bool auto_coherence = false, auto_no_refine = false;
-  double auto_noise_floor = 1.25, auto_min_valid = 0.05;
+  double auto_noise_floor = 1.25, auto_min_valid = 0.25;
   ReadOptions read;
 };
 
@@ -124,7 +124,8 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_option("--s", a->s, "tuning parameter s of eq. (5) for both criteria (default 1)");
   cmd->add_option("--s-distance", a->s_distance, "s for the distance criterion R^E");
   cmd->add_option("--s-coherence", a->s_coherence, "s for the coherence criterion R^c");
-  cmd->add_option("--up", a->up, "vertical axis x|y|z (default: y for .trc, z otherwise)");
+  cmd->add_option("--up", a->up,
+                  "vertical axis x|y|z (default: the file's C3D POINT:Y_SCREEN, else y for .trc, z otherwise)");
   cmd->add_option("--root", a->root, "marker label to use as P0 instead of the peak marker");
   cmd->add_option("--gmm", a->gmm, "mixture selector: bic, aic, fj (Figueiredo-Jain) or fixed:K")->capture_default_str();
   cmd->add_option("--gmm-kmax", a->gmm_kmax, "largest number of components")->capture_default_str();
@@ -157,10 +158,14 @@ void AddInferCommand(CLI::App& app) {
     const double s = a->s.value_or(1.0);
     o.s_distance = a->s_distance.value_or(s);
     o.s_coherence = a->s_coherence.value_or(s);
-    const std::string up = a->up.empty() ? (cap.source.format == "trc" ? "y" : "z") : a->up;
-    const auto axis = ParseAxis(up);
-    if (!axis) throw Error("--up: expected x, y or z, got '" + up + "'");
-    o.tdcb.up = *axis;
+    if (a->up.empty()) {
+      std::string source;
+      o.tdcb.up_direction = FileVertical(cap, &source);
+    } else {
+      const auto axis = ParseAxis(a->up);
+      if (!axis) throw Error("--up: expected x, y or z, got '" + a->up + "'");
+      o.tdcb.up = *axis;
+    }
     if (!a->root.empty()) {
       o.tdcb.root_marker = cap.FindMarker(a->root);
       if (o.tdcb.root_marker < 0) throw Error("--root: " + a->file + " has no marker '" + a->root + "'");

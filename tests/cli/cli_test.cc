@@ -153,12 +153,19 @@ TEST(CliInfer, NeverSeenMarkersAreRefusedOrDropped) {
   for (int f = 0; f < c.NumFrames(); ++f) c.points.SetMissing(4, f);
   const std::string path = testing::TempPath("unseen.c3d");
   WriteCapture(c, path);
-  const RunResult refused = RunFbm("infer " + path);
+  const RunResult refused = RunFbm("infer " + path + " --strict");
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.out.find("'S1M1' is never seen"), std::string::npos) << refused.out;
-  const RunResult dropped = RunFbm("infer " + path + " --drop-unseen");
-  EXPECT_EQ(dropped.exit_code, 0) << dropped.out;
-  EXPECT_NE(dropped.out.find("dropped 1 never-seen markers"), std::string::npos);
+  for (const char* method : {"paper", "auto"}) {
+    const std::string model = testing::TempPath(std::string("unseen_") + method + ".json");
+    const RunResult dropped = RunFbm("infer " + path + " --method " + std::string(method) + " -o " + model);
+    EXPECT_EQ(dropped.exit_code, 0) << dropped.out;
+    EXPECT_NE(dropped.out.find("1 markers are never seen and were dropped"), std::string::npos) << dropped.out;
+    const FbmModel m = ReadModelJson(model);
+    EXPECT_EQ(m.unseen, std::vector<std::string>{"S1M1"});
+    EXPECT_EQ(m.method, method);
+  }
+  EXPECT_EQ(RunFbm("infer " + path + " --method fast").exit_code, 2);
 }
 
 TEST(CliDemo, RunsAndWritesItsFiles) {
@@ -171,6 +178,8 @@ TEST(CliDemo, RunsAndWritesItsFiles) {
   EXPECT_NE(r.out.find("partition        ARI"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("rooted accuracy"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("links usable"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("methods side by side"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/model_auto.json"));
 }
 
 TEST(CliSynth, SameSeedSameBytesAndScoresAgainstItsTruth) {

@@ -60,6 +60,7 @@ struct FbmModel {
   int peak_marker = 0;               // P0
   int static_frame = 0;              // the most static frame (0-based)
   std::string up_axis;               // "x", "y" or "z"
+  nlohmann::json vertical = nlohmann::json::object();  // how the vertical was found (see README)
   std::string method = "paper";      // "paper" (the seed's method) or "auto"
   std::vector<FbmGroup> groups;
   int root_group = 0;

@@ -63,6 +63,7 @@ nlohmann::json ModelToJson(const FbmModel& m) {
           {"markers", L},
           {"tdcb", {{"up", m.up_axis}, {"static_frame", m.static_frame}, {"peak_marker", L[m.peak_marker]}, {"order", order}}},
           {"method", m.method},
+          {"vertical", m.vertical},
           {"groups", groups},
           {"root_group", m.root_group},
           {"unassigned", unassigned},
@@ -134,6 +135,7 @@ FbmModel ModelFromJson(const nlohmann::json& j, const std::string& name) {
     for (const auto& p : j.value("unknown_pairs", nlohmann::json::array())) m.unknown_pairs.emplace_back(index(p[0]), index(p[1]));
     m.notes = j.value("notes", std::vector<std::string>{});
     m.method = j.value("method", "paper");
+    m.vertical = j.value("vertical", nlohmann::json::object());
     for (const auto& l : j.value("unassigned", nlohmann::json::array())) m.unassigned.push_back(index(l));
     m.unseen = j.value("unseen", std::vector<std::string>{});
     for (const auto& v : j.value("marker_noise_mm", nlohmann::json::array())) m.marker_noise_mm.push_back(NumberOr(v));

@@ -72,9 +72,9 @@ struct AutoOptions {
   bool refine = true;
   ParentRule parents = ParentRule::kSpanningTree;
   // A marker alone in its cluster and valid in fewer than this share of the frames is
-  // unassigned; [0, 1]. 0.05: a real marker occluded 95 % of a capture is rare, a ghost is seen
-  // for moments.
-  double min_valid_fraction = 0.05;
+  // unassigned; [0, 1]. 0.25: a ghost or an unlabelled fragment is seen for moments; a body part
+  // is not claimed on a quarter of a capture by one marker.
+  double min_valid_fraction = 0.25;
 
   bool IsValid(std::string* error) const;
   nlohmann::json ToJson() const;

@@ -144,7 +144,7 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
   if (!unseen.empty()) {
     throw Error(name + ": marker '" + unseen[0] + "' is never seen" +
                 (unseen.size() > 1 ? " (and " + std::to_string(unseen.size() - 1) + " more)" : "") +
-                "; drop never-seen markers with --drop-unseen");
+                "; fbm infer drops never-seen markers unless --strict");
   }
   if (options.tdcb.root_marker >= M) throw Error(name + ": root marker index out of range");
   if (options.min_motion_mm > 0) {
@@ -160,8 +160,27 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
 
   FbmResult r;
   r.ranges = ComputePairwiseRanges(options.ranges, t);
-  r.tdcb = ComputeTdcbOrder(options.tdcb, t);
+  TdcbOptions tdcb = options.tdcb;
+  nlohmann::json vertical;
+  std::string file_source;
+  const Eigen::Vector3d file_up = FileVertical(cap, &file_source);
+  {
+    const Eigen::Vector3d u = tdcb.up_direction ? tdcb.up_direction->normalized() : AxisVector(tdcb.up);
+    vertical = {{"up", {u.x(), u.y(), u.z()}}, {"how", tdcb.up_direction ? "given as a direction" : "given as an axis"}};
+  }
+  const Eigen::Vector3d used = tdcb.up_direction ? tdcb.up_direction->normalized() : AxisVector(tdcb.up);
+  const double angle = std::acos(std::clamp(used.dot(file_up), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+  vertical["file_up"] = {file_up.x(), file_up.y(), file_up.z()};
+  vertical["file_up_source"] = file_source;
+  vertical["angle_to_file_up_deg"] = angle;
+  r.tdcb = ComputeTdcbOrder(tdcb, t);
   InferFbmStructure(options, cap, nullptr, &r);
+  r.model.vertical = vertical;
+  if (angle > 30.0) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "the vertical used is %.0f deg from the one %s implies", angle, file_source.c_str());
+    r.model.notes.push_back(buf);
+  }
   return r;
 }
 
@@ -195,6 +214,13 @@ void InferFbmStructure(const FbmOptions& options, const Capture& cap, const Pape
   model.peak_marker = r.tdcb.peak_marker;
   model.static_frame = r.tdcb.static_frame;
   model.up_axis = std::string(AxisName(options.tdcb.up));
+  if (options.tdcb.up_direction) {
+    int k = 0;
+    for (int i = 1; i < 3; ++i) {
+      if (std::abs(r.tdcb.up_used[i]) > std::abs(r.tdcb.up_used[k])) k = i;
+    }
+    model.up_axis = std::string(1, "xyz"[k]);
+  }
   if (!r.tdcb.note.empty()) model.notes.push_back(r.tdcb.note);
   model.unknown_pairs = r.ranges.unknown_pairs;
   if (!model.unknown_pairs.empty()) {

@@ -15,6 +15,7 @@
 #include "fbm/structure/auto_inference.h"
 #include "fbm/structure/range_threshold.h"
 #include "fbm/structure/tdcb.h"
+#include "fbm/structure/vertical.h"
 
 namespace fbm {
 

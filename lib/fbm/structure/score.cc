@@ -15,10 +15,19 @@ StructureScore ScoreStructure(const FbmModel& model, const ReferenceStructure& t
     for (int m : g.markers) model_group_of[m] = g.id;
   }
   std::vector<int> part_model, part_truth;
+  // A marker of a real segment that the model leaves unassigned counts as a group of its own
+  // (labels after the model's groups), so leaving hard markers out never raises the score.
+  int next_singleton = static_cast<int>(model.groups.size());
   std::vector<std::map<int, int>> counts(model.groups.size());  // group -> segment -> markers
   std::set<std::string> model_labels(model.markers.begin(), model.markers.end());
   for (std::size_t m = 0; m < model.markers.size(); ++m) {
     const int t = truth.FindMarker(model.markers[m]);
+    if (t >= 0 && truth.marker_segment[t] >= 0 && model_group_of[m] < 0) {
+      part_model.push_back(next_singleton++);
+      part_truth.push_back(truth.marker_segment[t]);
+      ++r.markers_unassigned;
+      continue;
+    }
     if (t < 0 || truth.marker_segment[t] < 0 || model_group_of[m] < 0) {
       ++r.markers_only_in_model;
       continue;
@@ -101,6 +110,7 @@ nlohmann::json StructureScore::ToJson(const FbmModel& model, const ReferenceStru
   return {{"markers_scored", markers_scored},
           {"markers_only_in_model", markers_only_in_model},
           {"markers_only_in_truth", markers_only_in_truth},
+          {"markers_unassigned", markers_unassigned},
           {"adjusted_rand_index", partition.adjusted_rand_index},
           {"normalized_mutual_information", partition.normalized_mutual_information},
           {"variation_of_information_nats", partition.variation_of_information},

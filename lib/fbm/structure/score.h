@@ -29,6 +29,7 @@ struct StructureScore {
   int markers_scored = 0;
   int markers_only_in_model = 0;  // including markers the truth puts on no segment
   int markers_only_in_truth = 0;
+  int markers_unassigned = 0;     // body markers the model leaves unassigned: scored as singletons
   PartitionAgreement partition;
   int num_groups = 0;
   int num_segments = 0;  // segments with scored markers

@@ -35,6 +35,8 @@ std::string_view AxisName(Axis a) {
   return "?";
 }
 
+Eigen::Vector3d AxisVector(Axis a) { return UpVector(a); }
+
 std::optional<Axis> ParseAxis(std::string_view name) {
   if (name == "x" || name == "X") return Axis::kX;
   if (name == "y" || name == "Y") return Axis::kY;
@@ -129,7 +131,8 @@ TdcbResult ComputeTdcbOrder(const TdcbOptions& options, const Trajectories& t) {
   for (const auto& p : pose) cov += (p - c) * (p - c).transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   Eigen::Vector3d e1 = eig.eigenvectors().col(2);  // largest eigenvalue last
-  const Eigen::Vector3d up = UpVector(options.up);
+  const Eigen::Vector3d up = options.up_direction ? options.up_direction->normalized() : UpVector(options.up);
+  r.up_used = up;
   constexpr double kSin10Deg = 0.17364817766693033;
   if (std::abs(e1.dot(up)) >= kSin10Deg) {
     if (e1.dot(up) < 0) e1 = -e1;

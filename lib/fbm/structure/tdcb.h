@@ -32,11 +32,14 @@ namespace fbm {
 enum class Axis { kX, kY, kZ };
 std::string_view AxisName(Axis axis);
 std::optional<Axis> ParseAxis(std::string_view name);
+Eigen::Vector3d AxisVector(Axis axis);  // the unit vector of +axis
 
 struct TdcbOptions {
   // The lab's vertical axis. Vicon, Qualisys and most C3D files are z-up; OpenSim TRC files
   // are y-up (the CLI picks the default by file format).
   Axis up = Axis::kZ;
+  // Any unit vector as the vertical (a detected one, structure/vertical.h); overrides `up`.
+  std::optional<Eigen::Vector3d> up_direction;
   // Marker index to use as P0 instead of the peak; -1: the peak.
   int root_marker = -1;
   // Equal-width D^TD buckets; the paper's 10. >= 1.
@@ -53,6 +56,7 @@ struct TdcbResult {
   int static_frame = 0;
   bool static_frame_complete = true;  // every marker valid there
   Eigen::Vector3d principal_axis = Eigen::Vector3d::UnitZ();  // e1, pointing to the top
+  Eigen::Vector3d up_used = Eigen::Vector3d::UnitZ();         // the vertical used
   std::string note;
 };
 
