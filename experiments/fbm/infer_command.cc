@@ -18,6 +18,8 @@ struct InferArgs {
   std::string up, root, gmm = "bic", gmm_transform = "identity", cosine = "product", quantile = "linear";
   int gmm_kmax = 6;
   int min_common_frames = 20;
+  int gradient_lag = 1;
+  double auto_allowance = 0.08;
   int threads = 0;
   double min_motion_mm = 20.0;
   std::uint64_t seed = 1;
@@ -92,6 +94,7 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   x.refine = !a.auto_no_refine;
   x.noise_floor_factor = a.auto_noise_floor;
   x.min_valid_fraction = a.auto_min_valid;
+  x.deformation_allowance = a.auto_allowance;
   x.gmm.em.seed = a.seed;
 }
 
@@ -135,6 +138,11 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_option("--quantile", a->quantile, "percentile definition: linear|lower|higher|nearest|midpoint")
       ->capture_default_str();
   cmd->add_option("--min-common-frames", a->min_common_frames, "fewer shared usable frames make a pair unknown")
+      ->capture_default_str();
+  cmd->add_option("--gradient-lag", a->gradient_lag, "frames between the positions of a gradient in R^c (the paper: 1)")
+      ->capture_default_str();
+  cmd->add_option("--auto-allowance", a->auto_allowance,
+                  "auto: a pair's limit is at least this share of the median R^E (deformation allowance); 0: off")
       ->capture_default_str();
   cmd->add_option("--min-motion", a->min_motion_mm, "refuse captures where no marker moves this far (mm); 0: off")
       ->capture_default_str();
@@ -189,6 +197,7 @@ void AddInferCommand(CLI::App& app) {
     if (!q) throw Error("--quantile: unknown method '" + a->quantile + "'");
     o.ranges.quantile = *q;
     o.ranges.min_common_frames = a->min_common_frames;
+    o.ranges.gradient_lag_frames = a->gradient_lag;
     o.ranges.num_threads = a->threads;
     o.min_motion_mm = a->min_motion_mm;
     std::string error;

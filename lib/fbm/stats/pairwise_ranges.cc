@@ -17,17 +17,17 @@ struct Gradients {
   std::vector<double> norm;  // per frame, 0 when unusable
 };
 
-Gradients ComputeGradients(const Trajectories& t, int m) {
+Gradients ComputeGradients(const Trajectories& t, int m, int lag) {
   const int n = t.NumFrames();
   Gradients g;
   g.xyz.assign(3 * static_cast<std::size_t>(n), 0.0);
   g.norm.assign(n, 0.0);
   const float* p = t.MarkerData(m);
   const std::uint8_t* v = t.MarkerValidity(m);
-  for (int f = 1; f < n; ++f) {
-    if (!v[f] || !v[f - 1]) continue;
-    const double dx = double{p[3 * f]} - p[3 * f - 3], dy = double{p[3 * f + 1]} - p[3 * f - 2],
-                 dz = double{p[3 * f + 2]} - p[3 * f - 1];
+  for (int f = lag; f < n; ++f) {
+    if (!v[f] || !v[f - lag]) continue;
+    const int b = 3 * (f - lag);
+    const double dx = double{p[3 * f]} - p[b], dy = double{p[3 * f + 1]} - p[b + 1], dz = double{p[3 * f + 2]} - p[b + 2];
     g.xyz[3 * f] = dx;
     g.xyz[3 * f + 1] = dy;
     g.xyz[3 * f + 2] = dz;
@@ -40,6 +40,10 @@ Gradients ComputeGradients(const Trajectories& t, int m) {
 
 bool PairwiseRangeOptions::IsValid(std::string* error) const {
   auto levels_ok = [](double lo, double hi) { return lo >= 0 && lo < hi && hi <= 100; };
+  if (gradient_lag_frames < 1) {
+    *error = "gradient_lag_frames must be >= 1";
+    return false;
+  }
   if (!levels_ok(distance_low_percent, distance_high_percent)) {
     *error = "distance percentile levels must satisfy 0 <= low < high <= 100";
     return false;
@@ -70,7 +74,7 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
   r.common_frames = Eigen::MatrixXi::Zero(M, M);
   r.gradient_frames = Eigen::MatrixXi::Zero(M, M);
   std::vector<Gradients> grads(M);
-  for (int m = 0; m < M; ++m) grads[m] = ComputeGradients(t, m);
+  for (int m = 0; m < M; ++m) grads[m] = ComputeGradients(t, m, o.gradient_lag_frames);
 
   std::vector<std::pair<int, int>> pairs;
   pairs.reserve(static_cast<std::size_t>(M) * (M > 0 ? M - 1 : 0) / 2);

@@ -46,6 +46,10 @@ struct PairwiseRangeOptions {
   double coherence_low_percent = 1.0;
   double coherence_high_percent = 99.0;
   CosineDenominator cosine = CosineDenominator::kProductOfNorms;
+  // The gradient of eq. (2) over this many frames, Delta_k(n) = P_k(n) - P_k(n - lag); the
+  // paper's 1. At 100-200 Hz the one-frame gradient of a slow segment is mostly noise; a lag
+  // of L frames raises the motion L times against the same noise. >= 1.
+  int gradient_lag_frames = 1;
   QuantileMethod quantile = QuantileMethod::kLinear;  // numpy's default
   // Fewer usable frames than this make a pair unknown. 20 frames keep the outer percentiles of a
   // short trial from resting on one or two samples; >= 1.

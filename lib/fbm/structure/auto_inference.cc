@@ -77,6 +77,10 @@ bool AutoOptions::IsValid(std::string* error) const {
     *error = "auto: noise_floor_factor must be finite and >= 0";
     return false;
   }
+  if (!(deformation_allowance >= 0 && deformation_allowance < 1)) {
+    *error = "auto: deformation_allowance must be in [0, 1)";
+    return false;
+  }
   if (!(min_valid_fraction >= 0 && min_valid_fraction <= 1)) {
     *error = "auto: min_valid_fraction must be in [0, 1]";
     return false;
@@ -92,6 +96,8 @@ nlohmann::json AutoOptions::ToJson() const {
           {"threshold_rule", threshold_rule == ThresholdRule::kDeepestValley ? "deepest_valley" : "lowest_crossing"},
           {"use_coherence", use_coherence},
           {"noise_floor_factor", noise_floor_factor},
+          {"deformation_allowance", deformation_allowance},
+          {"rigid_cores", rigid_cores},
           {"clustering", clustering == AutoClustering::kLinkage ? "linkage" : "scan"},
           {"linkage", LinkageName(linkage)},
           {"log_linkage", log_linkage},
@@ -134,32 +140,60 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   if (options.use_coherence) model->coherence_threshold = ComputeRangeThreshold("coherence", options.gmm, RC, 1.0);
   const double te = model->distance_threshold.value, tc = model->coherence_threshold.value;
 
-  // 3. Dissimilarities and clustering.
-  Eigen::MatrixXd z = Eigen::MatrixXd::Constant(M, M, NAN);
+  // The deformation allowance, from the median R^E.
+  double allowance = 0;
+  {
+    std::vector<double> known;
+    for (int a = 0; a < M; ++a) {
+      for (int b = a + 1; b < M; ++b) {
+        if (!std::isnan(RE(a, b))) known.push_back(RE(a, b));
+      }
+    }
+    if (!known.empty()) {
+      std::nth_element(known.begin(), known.begin() + static_cast<long>(known.size() / 2), known.end());
+      allowance = options.deformation_allowance * known[known.size() / 2];
+    }
+  }
+  // 3. Dissimilarities (with and without the allowance) and clustering.
+  Eigen::MatrixXd z = Eigen::MatrixXd::Constant(M, M, NAN), z_rigid = z;
   int floor_wins = 0;
+  auto dissimilarity = [&](double ratio) { return options.log_linkage ? std::log(std::max(ratio, 1e-12)) : ratio; };
   for (int a = 0; a < M; ++a) {
     for (int b = a + 1; b < M; ++b) {
       if (std::isnan(RE(a, b))) continue;
       const double floor = options.noise_floor_factor * range_factor * std::hypot(sigma(a), sigma(b));
-      double limit = std::isfinite(te) ? te : 0.0;
-      if (std::isfinite(floor) && floor > limit) limit = floor, ++floor_wins;
-      double ratio = RE(a, b) / std::max(limit, 1e-9);
+      double rigid_limit = std::isfinite(te) ? te : 0.0;
+      if (std::isfinite(floor) && floor > rigid_limit) rigid_limit = floor, ++floor_wins;
+      const double limit = std::max(rigid_limit, allowance);
+      double ratio = RE(a, b) / std::max(limit, 1e-9), rigid_ratio = RE(a, b) / std::max(rigid_limit, 1e-9);
       if (options.use_coherence && std::isfinite(tc) && !std::isnan(RC(a, b))) {
         ratio = std::max(ratio, RC(a, b) / std::max(tc, 1e-12));
+        rigid_ratio = std::max(rigid_ratio, RC(a, b) / std::max(tc, 1e-12));
       }
-      const double v = options.log_linkage ? std::log(std::max(ratio, 1e-12)) : ratio;
-      z(a, b) = z(b, a) = v;
+      z(a, b) = z(b, a) = dissimilarity(ratio);
+      z_rigid(a, b) = z_rigid(b, a) = dissimilarity(rigid_ratio);
     }
   }
   const double cut = options.log_linkage ? 0.0 : 1.0;
   std::vector<std::vector<int>> clusters;
   int moves = 0;
   std::vector<double> merge_heights;
+  std::vector<int> core(M, -1);
+  int num_cores = 0;
   if (options.clustering == AutoClustering::kLinkage) {
     LinkageOptions lo;
     lo.linkage = options.linkage;
     lo.threshold = cut;
-    LinkageClusters lc = ComputeLinkageClusters(lo, z);
+    if (options.rigid_cores) {
+      for (const auto& c : ComputeLinkageClusters(lo, z_rigid).clusters) {
+        if (c.size() < 2) continue;
+        for (int m : c) core[m] = num_cores;
+        ++num_cores;
+      }
+    } else {
+      core.clear();
+    }
+    LinkageClusters lc = ComputeLinkageClusters(lo, z, core);
     clusters = std::move(lc.clusters);
     merge_heights = std::move(lc.merge_heights);
   } else {
@@ -167,7 +201,8 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     Eigen::MatrixXd ratio = options.log_linkage ? Eigen::MatrixXd(z.array().exp()) : z;
     clusters = ComputeSiblingClusters(tdcb.order, ratio, ratio, 1.0, 1.0);
   }
-  if (options.refine) moves = RefineClusters(z, cut, 20, &clusters);
+  if (options.clustering == AutoClustering::kScan) core.clear();
+  if (options.refine) moves = RefineClusters(z, cut, 20, &clusters, core);
 
   // 4. Unassigned markers.
   std::vector<std::vector<int>> groups;
@@ -236,8 +271,10 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   model->decisions = {{"marker_noise_median_mm", std::isfinite(noise.median_sigma_mm) ? nlohmann::json(noise.median_sigma_mm)
                                                                                       : nlohmann::json(nullptr)},
                       {"noise_range_factor", range_factor},
+                      {"deformation_allowance_mm", allowance},
                       {"pairs_limited_by_noise_floor", floor_wins},
                       {"merges", merge_heights.size()},
+                      {"rigid_cores", num_cores},
                       {"refinement_moves", moves},
                       {"clusters", clusters.size()},
                       {"options", options.ToJson()}};

@@ -65,6 +65,18 @@ struct AutoOptions {
   // 1.25: a quarter above what white noise alone gives, for the sampling spread of the outer
   // percentiles and of the noise estimates; it matters for markers noisier than the rest.
   double noise_floor_factor = 1.25;
+  // Deformation allowance: a pair's limit is at least this share of the median R^E of all known
+  // pairs. Soft tissue (STA, breathing) and joint motion both grow with how far the joints move,
+  // and the median R^E, dominated by pairs across joints, measures that; 0: off. 0.08: skin
+  // markers move 10-30 mm over bones (Leardini et al. 2005) while markers across a joint
+  // change their distance by hundreds of mm over a full range of motion. See README for the
+  // measurements behind it, the ablation and its failure on other captures.
+  double deformation_allowance = 0.08;
+  // Rigid cores: clusters of two or more markers that are rigid at the noise edge (the limits
+  // without the deformation allowance) are separate rigid bodies and never merge with each other;
+  // the allowance only lets markers that have no rigid partner (soft-tissue markers, each
+  // moving on its own) join a cluster.
+  bool rigid_cores = true;
   AutoClustering clustering = AutoClustering::kLinkage;
   Linkage linkage = Linkage::kAverage;
   // Link on log ratios (geometric mean of the ratios) or on the ratios themselves.

@@ -39,7 +39,8 @@ bool LinkageOptions::IsValid(std::string* error) const {
   return true;
 }
 
-LinkageClusters ComputeLinkageClusters(const LinkageOptions& options, const Eigen::MatrixXd& d) {
+LinkageClusters ComputeLinkageClusters(const LinkageOptions& options, const Eigen::MatrixXd& d,
+                                       const std::vector<int>& cannot_link) {
   std::string error;
   if (!options.IsValid(&error)) throw Error(error);
   FBM_CHECK(d.rows() == d.cols());
@@ -59,9 +60,12 @@ LinkageClusters ComputeLinkageClusters(const LinkageOptions& options, const Eige
       lo(a, b) = hi(a, b) = d(a, b);
     }
   }
+  FBM_CHECK(cannot_link.empty() || static_cast<int>(cannot_link.size()) == M);
   std::vector<std::vector<int>> members(M);
   std::vector<char> active(M, 1);
+  std::vector<int> label(M, -1);  // per active cluster: the cannot-link label it carries
   for (int a = 0; a < M; ++a) members[a] = {a};
+  if (!cannot_link.empty()) label = cannot_link;
   auto link = [&](int i, int j) {
     switch (options.linkage) {
       case Linkage::kAverage: return sum(i, j) / known(i, j);
@@ -78,6 +82,7 @@ LinkageClusters ComputeLinkageClusters(const LinkageOptions& options, const Eige
       if (!active[i]) continue;
       for (int j = i + 1; j < M; ++j) {
         if (!active[j] || known(i, j) == 0) continue;
+        if (label[i] >= 0 && label[j] >= 0 && label[i] != label[j]) continue;
         const double pairs = static_cast<double>(members[i].size() * members[j].size());
         if (known(i, j) < options.min_known_fraction * pairs) continue;
         const double l = link(i, j);
@@ -94,6 +99,7 @@ LinkageClusters ComputeLinkageClusters(const LinkageOptions& options, const Eige
       lo(bi, k) = lo(k, bi) = std::min(lo(bi, k), lo(bj, k));
       hi(bi, k) = hi(k, bi) = std::max(hi(bi, k), hi(bj, k));
     }
+    if (label[bi] < 0) label[bi] = label[bj];
     members[bi].insert(members[bi].end(), members[bj].begin(), members[bj].end());
     members[bj].clear();
     active[bj] = 0;
@@ -106,7 +112,8 @@ LinkageClusters ComputeLinkageClusters(const LinkageOptions& options, const Eige
   return r;
 }
 
-int RefineClusters(const Eigen::MatrixXd& d, double threshold, int max_rounds, std::vector<std::vector<int>>* clusters) {
+int RefineClusters(const Eigen::MatrixXd& d, double threshold, int max_rounds, std::vector<std::vector<int>>* clusters,
+                   const std::vector<int>& cannot_link) {
   const int M = static_cast<int>(d.rows());
   std::vector<int> cluster_of(M, -1);
   for (std::size_t c = 0; c < clusters->size(); ++c) {
@@ -117,7 +124,7 @@ int RefineClusters(const Eigen::MatrixXd& d, double threshold, int max_rounds, s
   for (int round = 0; round < max_rounds; ++round) {
     bool moved = false;
     for (int m = 0; m < M; ++m) {
-      if (cluster_of[m] < 0) continue;
+      if (cluster_of[m] < 0 || (!cannot_link.empty() && cannot_link[m] >= 0)) continue;
       std::vector<double> sum(C, 0.0);
       std::vector<int> count(C, 0);
       for (int b = 0; b < M; ++b) {

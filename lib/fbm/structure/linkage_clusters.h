@@ -44,11 +44,14 @@ struct LinkageClusters {
 };
 
 // `dissimilarity` is M x M, symmetric, NaN for an unknown pair (the diagonal is ignored).
-LinkageClusters ComputeLinkageClusters(const LinkageOptions& options, const Eigen::MatrixXd& dissimilarity);
+// `cannot_link` (empty, or one label per marker): markers of different labels >= 0 never end in
+// one cluster; -1 is free to join anything.
+LinkageClusters ComputeLinkageClusters(const LinkageOptions& options, const Eigen::MatrixXd& dissimilarity,
+                                       const std::vector<int>& cannot_link = {});
 
 // Moves markers between `clusters` as described above; returns the number of moves. Clusters
-// left empty are removed.
+// left empty are removed. Markers with a `cannot_link` label >= 0 stay where they are.
 int RefineClusters(const Eigen::MatrixXd& dissimilarity, double threshold, int max_rounds,
-                   std::vector<std::vector<int>>* clusters);
+                   std::vector<std::vector<int>>* clusters, const std::vector<int>& cannot_link = {});
 
 }  // namespace fbm

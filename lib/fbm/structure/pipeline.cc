@@ -78,6 +78,7 @@ nlohmann::json FbmOptions::ToJson() const {
       {"cosine", ranges.cosine == CosineDenominator::kProductOfNorms ? "product" : "sum"},
       {"quantile_method", std::string(QuantileMethodName(ranges.quantile))},
       {"min_common_frames", ranges.min_common_frames},
+      {"gradient_lag_frames", ranges.gradient_lag_frames},
       {"gmm", gmm.SelectorName()},
       {"gmm_kmax", gmm.kmax},
       {"gmm_min_values_per_component", gmm.min_values_per_component},
