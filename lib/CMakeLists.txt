@@ -11,7 +11,7 @@ fbm_add_library(fbm_io
   DEPS fbm_core nlohmann_json::nlohmann_json)
 
 fbm_add_library(fbm_stats
-  SOURCES fbm/stats/quantile.cc fbm/stats/pairwise_ranges.cc fbm/stats/partition_metrics.cc fbm/stats/marker_noise.cc
+  SOURCES fbm/stats/quantile.cc fbm/stats/pairwise_ranges.cc fbm/stats/partition_metrics.cc fbm/stats/marker_noise.cc fbm/stats/rigid_fit.cc
   DEPS fbm_core Threads::Threads)
 
 fbm_add_library(fbm_gmm
@@ -21,9 +21,9 @@ fbm_add_library(fbm_gmm
 fbm_add_library(fbm_structure
   SOURCES fbm/structure/tdcb.cc fbm/structure/sibling_clusters.cc fbm/structure/parent_votes.cc
           fbm/structure/pipeline.cc fbm/structure/score.cc fbm/structure/range_threshold.cc
-          fbm/structure/linkage_clusters.cc fbm/structure/auto_inference.cc fbm/structure/vertical.cc
+          fbm/structure/linkage_clusters.cc fbm/structure/auto_inference.cc fbm/structure/vertical.cc fbm/structure/relative_rotation.cc
   DEPS fbm_gmm fbm_stats Boost::headers)
 
 fbm_add_library(fbm_joints
-  SOURCES fbm/joints/rigid_fit.cc fbm/joints/segment_poses.cc fbm/joints/joint_centre.cc fbm/joints/model_joints.cc
+  SOURCES fbm/joints/segment_poses.cc fbm/joints/joint_centre.cc fbm/joints/model_joints.cc
   DEPS fbm_structure Ceres::ceres)

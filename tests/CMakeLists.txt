@@ -12,7 +12,7 @@ if(FBM_BUILD_TESTS)
             io/trc_test.cc io/tsv_test.cc io/csv_test.cc io/file_test.cc io/model_io_test.cc
     DEPS fbm_io)
   fbm_add_test(stats_test
-    SOURCES stats/quantile_test.cc stats/pairwise_ranges_test.cc stats/partition_metrics_test.cc stats/marker_noise_test.cc
+    SOURCES stats/quantile_test.cc stats/pairwise_ranges_test.cc stats/partition_metrics_test.cc stats/marker_noise_test.cc stats/rigid_fit_test.cc
     DEPS fbm_stats fbm_synth)
   fbm_add_test(gmm_test SOURCES gmm/em_test.cc gmm/threshold_test.cc gmm/figueiredo_jain_test.cc DEPS fbm_gmm)
   fbm_add_test(structure_test
@@ -24,7 +24,7 @@ if(FBM_BUILD_TESTS)
     SOURCES synth/rigid_chain_test.cc synth/body_test.cc synth/kinematics_test.cc synth/synthesize_test.cc
     DEPS fbm_synth fbm_stats)
   fbm_add_test(joints_test
-    SOURCES joints/rigid_fit_test.cc joints/segment_poses_test.cc joints/joint_centre_test.cc joints/model_joints_test.cc
+    SOURCES joints/segment_poses_test.cc joints/joint_centre_test.cc joints/model_joints_test.cc
             joints/real_hip_test.cc
     DEPS fbm_joints fbm_synth)
   if(FBM_BUILD_EXPERIMENTS)

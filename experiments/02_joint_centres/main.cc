@@ -43,7 +43,7 @@
 #include "fbm/core/internal/parallel.h"
 #include "fbm/io/file.h"
 #include "fbm/joints/model_joints.h"
-#include "fbm/joints/rigid_fit.h"
+#include "fbm/stats/rigid_fit.h"
 #include "fbm/structure/pipeline.h"
 #include "fbm/structure/score.h"
 #include "fbm/synth/synthesize.h"

@@ -70,6 +70,7 @@ std::vector<Variant> AutoVariants() {
   with("auto-deepest-valley", [](fbm::AutoOptions& a) { a.threshold_rule = fbm::ThresholdRule::kDeepestValley; });
   with("auto-no-allowance", [](fbm::AutoOptions& a) { a.deformation_allowance = 0; });
   with("auto-no-rigid-cores", [](fbm::AutoOptions& a) { a.rigid_cores = false; });
+  with("auto-no-rotation-test", [](fbm::AutoOptions& a) { a.min_rotation_deg = 0; });
   with("auto-no-noise-floor", [](fbm::AutoOptions& a) { a.noise_floor_factor = 0; });
   with("auto-scan", [](fbm::AutoOptions& a) { a.clustering = fbm::AutoClustering::kScan; });
   with("auto-single-linkage", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kSingle; });

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "fbm/core/error.h"
-#include "fbm/joints/rigid_fit.h"
+#include "fbm/stats/rigid_fit.h"
 #include "fbm/synth/rigid_chain.h"
 #include "tests/support/test_data.h"
 

@@ -13,7 +13,7 @@
 #include "fbm/core/error.h"
 #include "fbm/joints/cost_functions/joint_gap_cost.h"
 #include "fbm/joints/cost_functions/sphere_cost.h"
-#include "fbm/joints/rigid_fit.h"
+#include "fbm/stats/rigid_fit.h"
 
 namespace fbm {
 namespace {

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "fbm/core/error.h"
-#include "fbm/joints/rigid_fit.h"
+#include "fbm/stats/rigid_fit.h"
 
 namespace fbm {
 namespace {

@@ -98,6 +98,7 @@ nlohmann::json AutoOptions::ToJson() const {
           {"noise_floor_factor", noise_floor_factor},
           {"deformation_allowance", deformation_allowance},
           {"rigid_cores", rigid_cores},
+          {"min_rotation_deg", min_rotation_deg},
           {"clustering", clustering == AutoClustering::kLinkage ? "linkage" : "scan"},
           {"linkage", LinkageName(linkage)},
           {"log_linkage", log_linkage},
@@ -179,7 +180,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   int moves = 0;
   std::vector<double> merge_heights;
   std::vector<int> core(M, -1);
-  int num_cores = 0;
+  int num_cores = 0, cores_unified = 0;
   if (options.clustering == AutoClustering::kLinkage) {
     LinkageOptions lo;
     lo.linkage = options.linkage;
@@ -193,6 +194,44 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     } else {
       core.clear();
     }
+    // Cores that do not turn against each other are one body part: unify their labels.
+    int unified = 0;
+    if (options.rigid_cores && options.min_rotation_deg > 0 && num_cores > 1) {
+      std::vector<std::vector<int>> members(num_cores);
+      for (int m = 0; m < M; ++m) {
+        if (core[m] >= 0) members[core[m]].push_back(m);
+      }
+      std::vector<int> root(num_cores);
+      std::iota(root.begin(), root.end(), 0);
+      auto find = [&](int x) {
+        while (root[x] != x) x = root[x] = root[root[x]];
+        return x;
+      };
+      for (int i = 0; i < num_cores; ++i) {
+        for (int j = i + 1; j < num_cores; ++j) {
+          double sum = 0;
+          int n = 0;
+          for (int a : members[i]) {
+            for (int b : members[j]) {
+              if (!std::isnan(z(a, b))) sum += z(a, b), ++n;
+            }
+          }
+          if (n == 0 || sum / n > cut || find(i) == find(j)) continue;
+          double sigma_ij = 0;
+          for (int m : members[i]) sigma_ij = std::max(sigma_ij, sigma(m));
+          for (int m : members[j]) sigma_ij = std::max(sigma_ij, sigma(m));
+          const RelativeRotation rot = ComputeRelativeRotation(t, members[i], members[j], sigma_ij, tdcb.static_frame);
+          if (rot.ok && rot.p99_deg <= std::max(options.min_rotation_deg, 3.0 * rot.noise_sd_deg)) {
+            root[find(j)] = find(i);
+            ++unified;
+          }
+        }
+      }
+      for (int m = 0; m < M; ++m) {
+        if (core[m] >= 0) core[m] = find(core[m]);
+      }
+    }
+    cores_unified = unified;
     LinkageClusters lc = ComputeLinkageClusters(lo, z, core);
     clusters = std::move(lc.clusters);
     merge_heights = std::move(lc.merge_heights);
@@ -275,6 +314,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
                       {"pairs_limited_by_noise_floor", floor_wins},
                       {"merges", merge_heights.size()},
                       {"rigid_cores", num_cores},
+                      {"cores_joined_without_rotation", cores_unified},
                       {"refinement_moves", moves},
                       {"clusters", clusters.size()},
                       {"options", options.ToJson()}};

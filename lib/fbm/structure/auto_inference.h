@@ -38,6 +38,7 @@
 #include "fbm/stats/marker_noise.h"
 #include "fbm/stats/pairwise_ranges.h"
 #include "fbm/structure/linkage_clusters.h"
+#include "fbm/structure/relative_rotation.h"
 #include "fbm/structure/tdcb.h"
 
 namespace fbm {
@@ -77,6 +78,12 @@ struct AutoOptions {
   // the allowance only lets markers that have no rigid partner (soft-tissue markers, each
   // moving on its own) join a cluster.
   bool rigid_cores = true;
+  // Two rigid cores whose markers are within the allowance of each other may still merge when
+  // one does not turn relative to the other (structure/relative_rotation.h): the 99th
+  // percentile of the relative rotation is below the larger of `min_rotation_deg` and 3 noise
+  // sd. Parts of one body part that slide against each other (breathing, skin) do not rotate;
+  // a joint does. 0: never merge cores.
+  double min_rotation_deg = 3.0;
   AutoClustering clustering = AutoClustering::kLinkage;
   Linkage linkage = Linkage::kAverage;
   // Link on log ratios (geometric mean of the ratios) or on the ratios themselves.

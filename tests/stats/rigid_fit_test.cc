@@ -1,4 +1,4 @@
-#include "fbm/joints/rigid_fit.h"
+#include "fbm/stats/rigid_fit.h"
 
 #include <random>
 

@@ -1,0 +1,79 @@
+#include "fbm/structure/relative_rotation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fbm/stats/quantile.h"
+#include "fbm/stats/rigid_fit.h"
+
+namespace fbm {
+namespace {
+
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+Eigen::Matrix3Xd Positions(const Trajectories& t, const std::vector<int>& markers, int f) {
+  Eigen::Matrix3Xd p(3, static_cast<int>(markers.size()));
+  for (std::size_t k = 0; k < markers.size(); ++k) p.col(static_cast<int>(k)) = t.Position(markers[k], f);
+  return p;
+}
+
+bool AllValid(const Trajectories& t, const std::vector<int>& markers, int f) {
+  for (int m : markers) {
+    if (!t.IsValid(m, f)) return false;
+  }
+  return true;
+}
+
+double RmsRadius(const Eigen::Matrix3Xd& p) {
+  const Eigen::Vector3d c = p.rowwise().mean();
+  return std::sqrt((p.colwise() - c).squaredNorm() / static_cast<double>(p.cols()));
+}
+
+}  // namespace
+
+RelativeRotation ComputeRelativeRotation(const Trajectories& t, const std::vector<int>& a_in, const std::vector<int>& b_in,
+                                         double sigma, int reference_frame, int max_frames) {
+  RelativeRotation r;
+  const bool swap = a_in.size() < 3;
+  const std::vector<int>& a = swap ? b_in : a_in;
+  const std::vector<int>& b = swap ? a_in : b_in;
+  if (a.size() < 3 || b.size() < 2) return r;
+  std::vector<int> both = a;
+  both.insert(both.end(), b.begin(), b.end());
+  const int N = t.NumFrames();
+  int ref = -1;
+  for (int k = 0; k < N && ref < 0; ++k) {
+    const int f = (std::max(0, reference_frame) + k) % N;
+    if (AllValid(t, both, f)) ref = f;
+  }
+  if (ref < 0) return r;
+  const Eigen::Matrix3Xd a_ref = Positions(t, a, ref), b_ref = Positions(t, b, ref);
+  const double ra = RmsRadius(a_ref), rb = RmsRadius(b_ref);
+  if (!(ra > 0 && rb > 0)) return r;
+  const int step = std::max(1, N / std::max(1, max_frames));
+  std::vector<double> angles;
+  for (int f = 0; f < N; f += step) {
+    if (!AllValid(t, both, f)) continue;
+    const RigidFit fa = FitRigidTransform(a_ref, Positions(t, a, f));
+    if (!fa.ok) continue;
+    const Eigen::Matrix3Xd q = fa.b_from_a.inverse() * Positions(t, b, f);  // b in a's reference frame
+    double angle = 0;
+    if (b.size() >= 3) {
+      const RigidFit fb = FitRigidTransform(b_ref, q);
+      if (!fb.ok) continue;
+      angle = Eigen::AngleAxisd(fb.b_from_a.rotation()).angle();
+    } else {
+      const Eigen::Vector3d u = (b_ref.col(1) - b_ref.col(0)).normalized(), v = (q.col(1) - q.col(0)).normalized();
+      angle = std::acos(std::clamp(u.dot(v), -1.0, 1.0));
+    }
+    angles.push_back(angle * kDeg);
+  }
+  r.frames_used = static_cast<int>(angles.size());
+  if (angles.size() < 20) return r;
+  r.p99_deg = Percentile(angles, 99.0);
+  r.noise_sd_deg = std::sqrt(2.0) * sigma * (1.0 / ra + 1.0 / rb) * kDeg;
+  r.ok = true;
+  return r;
+}
+
+}  // namespace fbm

@@ -1,0 +1,34 @@
+#pragma once
+// How far one rigid cluster of markers turns relative to another over a capture: the test that
+// tells a joint (a rotation about a point) from soft tissue or breathing that moves one part of a
+// body part against the rest (a translation: chest-wall markers over the back), which distances
+// alone cannot.
+//
+// In a reference frame (the first frame, from `reference_frame` on, with every marker of both
+// clusters valid) each cluster has a reference shape. In every usable frame (all markers valid;
+// at most `max_frames` spread evenly), the pose of the cluster with three or more markers is
+// fitted (Kabsch, stats/rigid_fit.h), the other cluster's markers are mapped into its reference
+// frame, and their rotation from their own reference shape is measured: by a Kabsch fit when it
+// has three or more markers, by the angle its single marker-to-marker direction turns when it
+// has two. The result is the 99th percentile of that angle over the frames, and the angle that
+// measurement noise alone gives: sqrt(2) sigma (1 / r_A + 1 / r_B) in radians, r the RMS distance
+// of a cluster's markers from their centroid, as one standard deviation.
+
+#include <vector>
+
+#include "fbm/core/trajectories.h"
+
+namespace fbm {
+
+struct RelativeRotation {
+  bool ok = false;             // false: neither cluster has 3 markers, or fewer than 20 usable frames
+  double p99_deg = 0.0;        // 99th percentile of the relative rotation angle
+  double noise_sd_deg = 0.0;   // what noise alone gives (one sd)
+  int frames_used = 0;
+};
+
+RelativeRotation ComputeRelativeRotation(const Trajectories& trajectories, const std::vector<int>& a,
+                                         const std::vector<int>& b, double noise_sigma_mm, int reference_frame = 0,
+                                         int max_frames = 1000);
+
+}  // namespace fbm
