@@ -56,7 +56,8 @@ struct Variant {
   fbm::FbmOptions options;
 };
 
-// auto with its defaults, then each lever switched back to the paper's behaviour.
+// auto with its defaults, then each lever switched (back to the paper's behaviour, or to the
+// alternative that the defaults were chosen against).
 std::vector<Variant> AutoVariants() {
   std::vector<Variant> v;
   fbm::FbmOptions base;
@@ -67,15 +68,14 @@ std::vector<Variant> AutoVariants() {
     change(o.automatic);
     v.push_back({name, o});
   };
-  with("auto-deepest-valley", [](fbm::AutoOptions& a) { a.threshold_rule = fbm::ThresholdRule::kDeepestValley; });
   with("auto-no-allowance", [](fbm::AutoOptions& a) { a.deformation_allowance = 0; });
   with("auto-no-rigid-cores", [](fbm::AutoOptions& a) { a.rigid_cores = false; });
   with("auto-no-rotation-test", [](fbm::AutoOptions& a) { a.min_rotation_deg = 0; });
   with("auto-no-noise-floor", [](fbm::AutoOptions& a) { a.noise_floor_factor = 0; });
   with("auto-scan", [](fbm::AutoOptions& a) { a.clustering = fbm::AutoClustering::kScan; });
   with("auto-single-linkage", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kSingle; });
-  with("auto-no-refine", [](fbm::AutoOptions& a) { a.refine = false; });
-  with("auto-votes", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kVotes; });
+  with("auto-refine", [](fbm::AutoOptions& a) { a.refine = true; });
+  with("auto-spanning-tree", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kSpanningTree; });
   with("auto-identity-mixture", [](fbm::AutoOptions& a) { a.gmm.transform = fbm::MixtureTransform::kIdentity; });
   with("auto-with-coherence", [](fbm::AutoOptions& a) { a.use_coherence = true; });
   return v;

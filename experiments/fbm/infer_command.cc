@@ -25,8 +25,8 @@ struct InferArgs {
   std::uint64_t seed = 1;
   bool drop_unseen = false, strict = false;
   std::string method = "paper";
-  std::string auto_gmm = "bic", auto_clustering = "average", auto_parents = "tree", auto_transform = "log";
-  bool auto_coherence = false, auto_no_refine = false;
+  std::string auto_gmm = "bic", auto_clustering = "average", auto_parents = "votes", auto_transform = "log";
+  bool auto_coherence = false, auto_refine = false;
   double auto_noise_floor = 1.25, auto_min_valid = 0.25;
   ReadOptions read;
 };
@@ -91,7 +91,7 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   if (!ParseMixtureSelector(a.auto_gmm, &x.gmm)) throw Error("--auto-gmm: expected fj, bic, aic or fixed:K, got '" + a.auto_gmm + "'");
   x.gmm.transform = transform;
   x.use_coherence = a.auto_coherence;
-  x.refine = !a.auto_no_refine;
+  x.refine = a.auto_refine;
   x.noise_floor_factor = a.auto_noise_floor;
   x.min_valid_fraction = a.auto_min_valid;
   x.deformation_allowance = a.auto_allowance;
@@ -112,14 +112,14 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_option("--auto-clustering", a->auto_clustering,
                   "auto: average|single|complete linkage, or scan (the paper's first-marker scan)")
       ->capture_default_str();
-  cmd->add_option("--auto-parents", a->auto_parents, "auto: tree (minimum spanning tree) or votes (the paper's)")
+  cmd->add_option("--auto-parents", a->auto_parents, "auto: votes (the paper's) or tree (minimum spanning tree)")
       ->capture_default_str();
   cmd->add_option("--auto-transform", a->auto_transform, "auto: fit the threshold mixture to log or identity values")
       ->capture_default_str();
   cmd->add_option("--auto-gmm", a->auto_gmm, "auto: selector of the threshold mixture (bic, aic, fj, fixed:K)")
       ->capture_default_str();
   cmd->add_flag("--auto-coherence", a->auto_coherence, "auto: judge pairs by R^c as well as R^E");
-  cmd->add_flag("--auto-no-refine", a->auto_no_refine, "auto: keep the linkage clusters as merged (no marker moves)");
+  cmd->add_flag("--auto-refine", a->auto_refine, "auto: move single markers to the cluster they fit best afterwards");
   cmd->add_option("--auto-noise-floor", a->auto_noise_floor, "auto: a pair's limit is at least F x its noise floor; 0: off")
       ->capture_default_str();
   cmd->add_option("--auto-min-valid", a->auto_min_valid, "auto: a lone marker seen in fewer than this share of frames is unassigned")

@@ -48,27 +48,6 @@ std::vector<int> SpanningTreeParents(const Eigen::MatrixXd& weight, int root) {
   return parent;
 }
 
-// The deepest minimum of the mixture density on [lowest mean, heaviest component's mean], on a
-// grid of 2 000 points; NaN for fewer than two components.
-double DeepestValley(const GaussianMixture& g) {
-  if (g.components.size() < 2) return NAN;
-  std::size_t heaviest = 0;
-  for (std::size_t k = 1; k < g.components.size(); ++k) {
-    if (g.components[k].weight > g.components[heaviest].weight) heaviest = k;
-  }
-  const double lo = g.components.front().mean;
-  double hi = g.components[heaviest].mean;
-  if (heaviest == 0) hi = g.components.back().mean;  // the rigid pairs dominate: the far side
-  constexpr int kSteps = 2000;
-  double best_x = NAN, best_d = std::numeric_limits<double>::infinity();
-  for (int i = 1; i < kSteps; ++i) {
-    const double x = lo + (hi - lo) * i / kSteps;
-    const double d = g.Density(x);
-    if (d < best_d) best_d = d, best_x = x;
-  }
-  return best_x;
-}
-
 }  // namespace
 
 bool AutoOptions::IsValid(std::string* error) const {
@@ -93,7 +72,6 @@ nlohmann::json AutoOptions::ToJson() const {
           {"gmm", gmm.SelectorName()},
           {"gmm_transform", gmm.TransformName()},
           {"gmm_kmax", gmm.kmax},
-          {"threshold_rule", threshold_rule == ThresholdRule::kDeepestValley ? "deepest_valley" : "lowest_crossing"},
           {"use_coherence", use_coherence},
           {"noise_floor_factor", noise_floor_factor},
           {"deformation_allowance", deformation_allowance},
@@ -127,16 +105,6 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   {
     const RangeMixture mixture = FitRangeMixture("distance", options.gmm, RE);
     model->distance_threshold = RangeThreshold(mixture, 1.0);
-    if (options.threshold_rule == ThresholdRule::kDeepestValley) {
-      const double v = DeepestValley(mixture.fit.mixture);
-      if (std::isfinite(v)) {
-        const bool log = options.gmm.transform == MixtureTransform::kLog;
-        model->distance_threshold.value = log ? std::exp(v) - 1e-6 : v;
-        model->distance_threshold.crossing = v;
-        model->distance_threshold.note += std::string(model->distance_threshold.note.empty() ? "" : "; ") +
-                                          "auto: the deepest valley of the mixture density (o records it)";
-      }
-    }
   }
   if (options.use_coherence) model->coherence_threshold = ComputeRangeThreshold("coherence", options.gmm, RC, 1.0);
   const double te = model->distance_threshold.value, tc = model->coherence_threshold.value;

@@ -8,8 +8,7 @@
 //     its R^E (a P_lo..P_hi range) should be about 2 z sqrt(sa^2 + sb^2), z the normal quantile
 //     of P_hi: the pair's noise floor.
 //  2. Thresholds: a Gaussian mixture (BIC) of log R^E over the known pairs, the crossing of the
-//     densities of its two lowest components (eq. 5 at s = 1, in the log domain; or the deepest
-//     valley of the density, `threshold_rule`). R^E of rigid
+//     densities of its two lowest components (eq. 5 at s = 1, in the log domain). R^E of rigid
 //     pairs spans noise to soft-tissue artefact, of jointed pairs tens to hundreds of mm: a
 //     multiplicative scale, which the log makes additive. A pair's own limit is the larger of
 //     that threshold and `noise_floor_factor` times its noise floor, so a noisy marker is not
@@ -45,11 +44,6 @@ namespace fbm {
 
 enum class AutoClustering { kLinkage, kScan };  // kScan: the paper's first-marker scan
 enum class ParentRule { kSpanningTree, kVotes };
-// Where the mixture puts the rigid/jointed boundary: the crossing of the two lowest components
-// (eq. 5 at s = 1), or the deepest minimum of the mixture's density between the lowest
-// component's mean and the heaviest component's mean (the valley between the rigid pairs and
-// the bulk of the jointed ones, wherever the components that model each side lie).
-enum class ThresholdRule { kLowestCrossing, kDeepestValley };
 
 struct AutoOptions {
   MarkerNoiseOptions noise;
@@ -59,7 +53,6 @@ struct AutoOptions {
     g.transform = MixtureTransform::kLog;
     return g;
   }();
-  ThresholdRule threshold_rule = ThresholdRule::kLowestCrossing;
   // Judge pairs by R^c too (a pair is as far apart as the worse of its two ratios).
   bool use_coherence = false;
   // A pair's limit is at least this many times its noise floor; 0: the mixture's threshold only.
@@ -88,8 +81,12 @@ struct AutoOptions {
   Linkage linkage = Linkage::kAverage;
   // Link on log ratios (geometric mean of the ratios) or on the ratios themselves.
   bool log_linkage = true;
-  bool refine = true;
-  ParentRule parents = ParentRule::kSpanningTree;
+  // Off by default: in experiment 04 moving single markers to the cluster they fit best on
+  // average lowered the ARI on Plug-in-Gait-like bodies (markers on joint axes fit both sides).
+  bool refine = false;
+  // Votes by default: experiment 04 gives them the higher rooted accuracy and edge F1 on 8 of 10
+  // conditions; the spanning tree wins on quadrupeds.
+  ParentRule parents = ParentRule::kVotes;
   // A marker alone in its cluster and valid in fewer than this share of the frames is
   // unassigned; [0, 1]. 0.25: a ghost or an unlabelled fragment is seen for moments; a body part
   // is not claimed on a quarter of a capture by one marker.
