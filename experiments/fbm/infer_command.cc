@@ -128,7 +128,8 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_option("--s-distance", a->s_distance, "s for the distance criterion R^E");
   cmd->add_option("--s-coherence", a->s_coherence, "s for the coherence criterion R^c");
   cmd->add_option("--up", a->up,
-                  "vertical axis x|y|z (default: the file's C3D POINT:Y_SCREEN, else y for .trc, z otherwise)");
+                  "vertical axis x|y|z, or auto: estimated from the floor under the motion (default: y for .trc, z "
+                  "otherwise)");
   cmd->add_option("--root", a->root, "marker label to use as P0 instead of the peak marker");
   cmd->add_option("--gmm", a->gmm, "mixture selector: bic, aic, fj (Figueiredo-Jain) or fixed:K")->capture_default_str();
   cmd->add_option("--gmm-kmax", a->gmm_kmax, "largest number of components")->capture_default_str();
@@ -167,11 +168,12 @@ void AddInferCommand(CLI::App& app) {
     o.s_distance = a->s_distance.value_or(s);
     o.s_coherence = a->s_coherence.value_or(s);
     if (a->up.empty()) {
-      std::string source;
-      o.tdcb.up_direction = FileVertical(cap, &source);
+      o.tdcb.up_direction = ConventionalVertical(cap);
+    } else if (a->up == "auto") {
+      o.detect_vertical = true;
     } else {
       const auto axis = ParseAxis(a->up);
-      if (!axis) throw Error("--up: expected x, y or z, got '" + a->up + "'");
+      if (!axis) throw Error("--up: expected auto, x, y or z, got '" + a->up + "'");
       o.tdcb.up = *axis;
     }
     if (!a->root.empty()) {

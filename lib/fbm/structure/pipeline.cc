@@ -163,16 +163,29 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
   r.ranges = ComputePairwiseRanges(options.ranges, t);
   TdcbOptions tdcb = options.tdcb;
   nlohmann::json vertical;
-  std::string file_source;
-  const Eigen::Vector3d file_up = FileVertical(cap, &file_source);
+  const Eigen::Vector3d file_up = ConventionalVertical(cap);
+  const std::string file_source = "the convention of ." + (cap.source.format.empty() ? std::string("c3d") : cap.source.format) + " files";
+  const VerticalEstimate estimate = EstimateVertical(t);
+  if (options.detect_vertical) tdcb.up_direction = estimate.up;
   {
     const Eigen::Vector3d u = tdcb.up_direction ? tdcb.up_direction->normalized() : AxisVector(tdcb.up);
-    vertical = {{"up", {u.x(), u.y(), u.z()}}, {"how", tdcb.up_direction ? "given as a direction" : "given as an axis"}};
+    vertical = {{"up", {u.x(), u.y(), u.z()}},
+                {"how", options.detect_vertical ? "detected (floor rule)"
+                                                : tdcb.up_direction ? "given as a direction" : "given as an axis"},
+                {"estimate", {{"up", {estimate.up.x(), estimate.up.y(), estimate.up.z()}},
+                              {"nearest_axis", estimate.nearest_axis},
+                              {"angle_to_axis_deg", estimate.angle_to_axis_deg},
+                              {"floor_spread_mm", estimate.floor_spread_mm},
+                              {"ratio_opposite", estimate.ratio_opposite},
+                              {"ratio_other", estimate.ratio_other},
+                              {"confident", estimate.confident},
+                              {"frames_used", estimate.frames_used}}}};
   }
   const Eigen::Vector3d used = tdcb.up_direction ? tdcb.up_direction->normalized() : AxisVector(tdcb.up);
   const double angle = std::acos(std::clamp(used.dot(file_up), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
   vertical["file_up"] = {file_up.x(), file_up.y(), file_up.z()};
   vertical["file_up_source"] = file_source;
+  if (const auto screen = StatedScreenVertical(cap)) vertical["c3d_y_screen"] = {screen->x(), screen->y(), screen->z()};
   vertical["angle_to_file_up_deg"] = angle;
   r.tdcb = ComputeTdcbOrder(tdcb, t);
   InferFbmStructure(options, cap, nullptr, &r);
@@ -180,6 +193,15 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
   if (angle > 30.0) {
     char buf[200];
     std::snprintf(buf, sizeof buf, "the vertical used is %.0f deg from the one %s implies", angle, file_source.c_str());
+    r.model.notes.push_back(buf);
+  }
+  const double to_estimate = std::acos(std::clamp(used.dot(estimate.up), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+  vertical["angle_to_estimate_deg"] = to_estimate;
+  if (!options.detect_vertical && estimate.confident && to_estimate > 30.0) {
+    char buf[240];
+    std::snprintf(buf, sizeof buf,
+                  "the floor under the motion suggests %s as the vertical, %.0f deg from the one used; check --up",
+                  estimate.nearest_axis.c_str(), to_estimate);
     r.model.notes.push_back(buf);
   }
   return r;

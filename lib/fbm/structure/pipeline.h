@@ -35,6 +35,10 @@ struct FbmOptions {
   double s_distance = 1.0;
   double s_coherence = 1.0;
   TdcbOptions tdcb;
+  // Use the vertical estimated from the motion (structure/vertical.h, `--up auto`) instead of
+  // tdcb.up / tdcb.up_direction. Either way the estimate is recorded in FbmModel::vertical, and a
+  // note is added when a confident estimate is more than 30 degrees from the vertical used.
+  bool detect_vertical = false;
   // A capture in which no marker moves more than this (the norm of its per-axis 1-99 percentile
   // ranges) is refused as static: FBM needs motion. 20 mm; 0 disables the check.
   double min_motion_mm = 20.0;
