@@ -161,14 +161,17 @@ int main(int argc, char** argv) {
             fbm::FbmOptions paper;
             paper.ranges.num_threads = 1;
             fbm::FbmResult shared = fbm::InferFbm(paper, syn.capture);  // ranges, TDCB, paper at s = 1
-            const fbm::PaperMixtures mixtures = fbm::FitPaperMixtures(paper, shared.ranges);
+            fbm::PaperMixtures mixtures = fbm::FitPaperMixtures(paper, shared.ranges);
             for (std::size_t k = 0; k < np; ++k) {
               paper.s_distance = paper.s_coherence = kSGrid[k];
               fbm::InferFbmStructure(paper, syn.capture, &mixtures, &shared);
               scores[i][k] = ScoreOf(shared.model, syn.truth.structure);
             }
+            // auto's mixture of log R^E, fitted once for the variants that share its options.
+            mixtures.auto_distance = fbm::FitRangeMixture("distance", autos[0].options.automatic.gmm, shared.ranges.distance_range);
             for (std::size_t v = 0; v < autos.size(); ++v) {
-              fbm::InferFbmStructure(autos[v].options, syn.capture, nullptr, &shared);
+              const bool same_gmm = autos[v].options.automatic.gmm.transform == autos[0].options.automatic.gmm.transform;
+              fbm::InferFbmStructure(autos[v].options, syn.capture, same_gmm ? &mixtures : nullptr, &shared);
               scores[i][np + v] = ScoreOf(shared.model, syn.truth.structure);
             }
           }

@@ -86,7 +86,8 @@ nlohmann::json AutoOptions::ToJson() const {
 }
 
 void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& range_options, const Trajectories& t,
-                        const PairwiseRanges& ranges, const TdcbResult& tdcb, FbmModel* model) {
+                        const PairwiseRanges& ranges, const TdcbResult& tdcb, FbmModel* model,
+                        const RangeMixture* distance_mixture) {
   std::string error;
   if (!options.IsValid(&error)) throw Error(error);
   const int M = t.NumMarkers();
@@ -103,8 +104,8 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
 
   // 2. Thresholds.
   {
-    const RangeMixture mixture = FitRangeMixture("distance", options.gmm, RE);
-    model->distance_threshold = RangeThreshold(mixture, 1.0);
+    const RangeMixture own = distance_mixture ? RangeMixture{} : FitRangeMixture("distance", options.gmm, RE);
+    model->distance_threshold = RangeThreshold(distance_mixture ? *distance_mixture : own, 1.0);
   }
   if (options.use_coherence) model->coherence_threshold = ComputeRangeThreshold("coherence", options.gmm, RC, 1.0);
   const double te = model->distance_threshold.value, tc = model->coherence_threshold.value;

@@ -37,6 +37,7 @@
 #include "fbm/stats/marker_noise.h"
 #include "fbm/stats/pairwise_ranges.h"
 #include "fbm/structure/linkage_clusters.h"
+#include "fbm/structure/range_threshold.h"
 #include "fbm/structure/relative_rotation.h"
 #include "fbm/structure/tdcb.h"
 
@@ -98,8 +99,10 @@ struct AutoOptions {
 
 // Fills model->groups, root_group, distance_threshold, coherence_threshold, unassigned,
 // marker_noise_mm and decisions from the ranges and the TDCB order of `trajectories`.
+// `distance_mixture`: the mixture of R^E fitted with options.gmm (FitRangeMixture), to reuse one
+// fit over many calls; nullptr fits it.
 void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& range_options,
                         const Trajectories& trajectories, const PairwiseRanges& ranges, const TdcbResult& tdcb,
-                        FbmModel* model);
+                        FbmModel* model, const RangeMixture* distance_mixture = nullptr);
 
 }  // namespace fbm

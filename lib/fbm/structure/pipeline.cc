@@ -252,7 +252,8 @@ void InferFbmStructure(const FbmOptions& options, const Capture& cap, const Pape
   }
   model.method = options.method == FbmMethod::kPaper ? "paper" : "auto";
   if (options.method == FbmMethod::kAuto) {
-    InferAutoStructure(options.automatic, options.ranges, t, r.ranges, r.tdcb, &model);
+    InferAutoStructure(options.automatic, options.ranges, t, r.ranges, r.tdcb, &model,
+                       mixtures && mixtures->auto_distance ? &*mixtures->auto_distance : nullptr);
   } else {
     InferPaperStructure(options, r, mixtures, &model);
   }
