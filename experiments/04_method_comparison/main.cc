@@ -21,7 +21,12 @@
 //   gait_only     body human, gait (no ROM), demo artefacts;
 //   swaps_ghosts  human_rom with 3 label swaps and 3 ghost markers.
 //
+// Real recordings (`--real`): the labelled files of FBM_DATA_DIR whose marker set has a label map
+// in experiments/04_method_comparison/label_maps (the truth from the labels' convention); the
+// paper over the same s grid (and its best s per file, again an oracle) and auto, into real.csv.
+//
 //   fbm_exp04_method_comparison [--out DIR] [--seeds N] [--seed S] [--threads N] [--conditions ...]
+//   fbm_exp04_method_comparison --real [--out DIR]
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -34,7 +39,10 @@
 
 #include "experiments/common/experiment_support.h"
 #include "fbm/core/internal/parallel.h"
+#include "fbm/core/data_dir.h"
+#include "fbm/io/capture_io.h"
 #include "fbm/io/file.h"
+#include "fbm/io/label_map.h"
 #include "fbm/structure/pipeline.h"
 #include "fbm/structure/score.h"
 #include "fbm/synth/synthesize.h"
@@ -117,6 +125,59 @@ Score ScoreOf(const fbm::FbmModel& model, const fbm::ReferenceStructure& truth) 
           s.partition.adjusted_rand_index > 1.0 - 1e-12 && s.links_correct == s.links && s.root_correct};
 }
 
+// (file under FBM_DATA_DIR, label map under label_maps/)
+const std::vector<std::pair<std::string, std::string>> kRealFiles = {
+    {"btkdata/PiG_Motion-FlatFoot-Full.c3d", "plug_in_gait.json"},
+    {"c3d-org-samples/sample_01/Eb015pi.c3d", "segment_clusters_lower_body.json"},
+    {"btkdata/mocap36.c3d", "skeleton_segment_names.json"}};
+
+int RunReal(const std::string& out, const std::string& revision) {
+  std::string csv = "file,label_map,method,s,ari,rooted_accuracy,edge_f1,groups,segments,markers_scored,markers_unassigned\n";
+  for (const auto& [file, map] : kRealFiles) {
+    const std::string path = fbm::DataDir() + "/" + file;
+    if (!std::filesystem::exists(path)) {
+      std::printf("skipped %s: not found (set FBM_DATA_DIR)\n", path.c_str());
+      continue;
+    }
+    const fbm::Capture cap = [&] {
+      std::vector<std::string> dropped;
+      return fbm::DropNeverSeenMarkers(fbm::ReadCapture(path), &dropped);
+    }();
+    const std::string map_path = std::string(FBM_SOURCE_DIR) + "/experiments/04_method_comparison/label_maps/" + map;
+    const fbm::MappedFile mf(map_path);
+    const fbm::ReferenceStructure truth =
+        fbm::ReferenceFromLabelMap(nlohmann::json::parse(mf.text()), cap.labels, map_path);
+    fbm::FbmOptions paper;
+    fbm::FbmResult shared = fbm::InferFbm(paper, cap);
+    const fbm::PaperMixtures mixtures = fbm::FitPaperMixtures(paper, shared.ranges);
+    auto add = [&](const std::string& method, double s) {
+      const fbm::StructureScore sc = fbm::ScoreStructure(shared.model, truth);
+      char line[512];
+      std::snprintf(line, sizeof line, "%s,%s,%s,%s,%.4f,%.4f,%.4f,%zu,%d,%d,%d\n", file.c_str(), map.c_str(), method.c_str(),
+                    std::isnan(s) ? "" : std::to_string(s).c_str(), sc.partition.adjusted_rand_index, sc.rooted_accuracy,
+                    sc.edge_f1, shared.model.groups.size(), sc.num_segments, sc.markers_scored, sc.markers_unassigned);
+      csv += line;
+      std::printf("%-42s %-6s s %5s  ARI %.3f  rooted %.3f  F1 %.3f  groups %zu for %d segments\n", file.c_str(),
+                  method.c_str(), std::isnan(s) ? "-" : std::to_string(s).substr(0, 4).c_str(), sc.partition.adjusted_rand_index,
+                  sc.rooted_accuracy, sc.edge_f1, shared.model.groups.size(), sc.num_segments);
+    };
+    for (double s : kSGrid) {
+      paper.s_distance = paper.s_coherence = s;
+      fbm::InferFbmStructure(paper, cap, &mixtures, &shared);
+      add("paper", s);
+    }
+    fbm::FbmOptions automatic;
+    automatic.method = fbm::FbmMethod::kAuto;
+    fbm::InferFbmStructure(automatic, cap, nullptr, &shared);
+    add("auto", NAN);
+  }
+  fbm::WriteFileAtomically(out + "/real.csv", csv);
+  const nlohmann::json run = {{"experiment", "04_method_comparison --real"}, {"s_grid", kSGrid}, {"git_revision", revision}};
+  fbm::WriteFileAtomically(out + "/real_run.json", run.dump(2) + "\n");
+  std::printf("wrote %s/real.csv\n", out.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -130,9 +191,12 @@ int main(int argc, char** argv) {
   app.add_option("--conditions", conditions)->capture_default_str();
   app.add_option("--seed", seed)->capture_default_str();
   app.add_option("--threads", threads)->capture_default_str();
+  bool real = false;
+  app.add_flag("--real", real, "score the labelled real recordings instead of the synthetic conditions");
   CLI11_PARSE(app, argc, argv);
   const std::string revision = fbm::experiments::GitRevision(FBM_SOURCE_DIR);
   std::filesystem::create_directories(out);
+  if (real) return RunReal(out, revision);
 
   const std::vector<Variant> autos = AutoVariants();
   std::vector<std::string> methods;

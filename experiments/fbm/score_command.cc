@@ -3,6 +3,9 @@
 #include <iostream>
 
 #include "experiments/fbm/commands.h"
+#include "fbm/core/error.h"
+#include "fbm/io/file.h"
+#include "fbm/io/label_map.h"
 #include "fbm/io/model_io.h"
 #include "fbm/io/truth_io.h"
 #include "fbm/structure/score.h"
@@ -47,11 +50,20 @@ void AddScoreCommand(CLI::App& app) {
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("score", "score an inferred model.json against a truth.json");
   cmd->add_option("MODEL", a->model, "model.json from fbm infer")->required();
-  cmd->add_option("TRUTH", a->truth, "truth.json from fbm synth")->required();
+  cmd->add_option("TRUTH", a->truth, "truth.json from fbm synth, or a label map (fbm-label-map) for a labelled recording")
+      ->required();
   cmd->add_flag("--json", a->json, "print JSON instead of a table");
   cmd->callback([a] {
     const FbmModel m = ReadModelJson(a->model);
-    const ReferenceStructure t = ReadTruthStructure(a->truth);
+    // TRUTH is a truth.json, or a label map (schema fbm-label-map) applied to the model's labels.
+    const MappedFile file(a->truth);
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(file.text());
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(a->truth + ": not JSON: " + e.what());
+    }
+    const ReferenceStructure t = IsLabelMap(j) ? ReferenceFromLabelMap(j, m.markers, a->truth) : ReadTruthStructure(a->truth);
     const StructureScore s = ScoreStructure(m, t);
     if (a->json) {
       std::cout << s.ToJson(m, t).dump(2) << "\n";

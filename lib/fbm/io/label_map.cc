@@ -1,0 +1,69 @@
+#include "fbm/io/label_map.h"
+
+#include <regex>
+
+#include "fbm/core/error.h"
+
+namespace fbm {
+
+bool IsLabelMap(const nlohmann::json& j) { return j.is_object() && j.value("schema", "") == "fbm-label-map"; }
+
+ReferenceStructure ReferenceFromLabelMap(const nlohmann::json& j, const std::vector<std::string>& labels,
+                                         const std::string& name) {
+  if (!IsLabelMap(j)) throw Error(name + ": not an fbm label map (no \"schema\": \"fbm-label-map\")");
+  try {
+    ReferenceStructure r;
+    for (const auto& s : j.at("segments")) r.segment_names.push_back(s.at("name").get<std::string>());
+    auto segment = [&](const std::string& s) {
+      for (std::size_t k = 0; k < r.segment_names.size(); ++k) {
+        if (r.segment_names[k] == s) return static_cast<int>(k);
+      }
+      throw Error(name + ": label map names an unknown segment '" + s + "'");
+    };
+    r.root_segment = -1;
+    for (const auto& s : j.at("segments")) {
+      const int parent = s.at("parent").is_null() ? -1 : segment(s.at("parent").get<std::string>());
+      r.segment_parent.push_back(parent);
+      if (parent < 0) {
+        if (r.root_segment >= 0) throw Error(name + ": label map has two root segments");
+        r.root_segment = static_cast<int>(r.segment_parent.size()) - 1;
+      }
+    }
+    if (r.root_segment < 0) throw Error(name + ": label map has no root segment");
+    for (std::size_t s = 0; s < r.segment_parent.size(); ++s) {
+      int steps = 0;
+      for (int a = static_cast<int>(s); a >= 0; a = r.segment_parent[a]) {
+        if (++steps > static_cast<int>(r.segment_parent.size())) throw Error(name + ": label map segments form a cycle");
+      }
+    }
+    // A rule's segment is a name, or "$1": the segment named by the first capture group.
+    std::vector<std::pair<std::regex, int>> rules;
+    for (const auto& rule : j.at("rules")) {
+      const std::string pattern = rule.at("match"), target = rule.at("segment");
+      try {
+        rules.emplace_back(std::regex(pattern, std::regex::ECMAScript), target == "$1" ? -2 : segment(target));
+      } catch (const std::regex_error&) {
+        throw Error(name + ": label map rule has a bad regular expression '" + pattern + "'");
+      }
+    }
+    for (const std::string& label : labels) {
+      const std::size_t colon = label.rfind(':');
+      const std::string bare = colon == std::string::npos ? label : label.substr(colon + 1);
+      int seg = -1;
+      for (const auto& [re, s] : rules) {
+        std::smatch match;
+        if (std::regex_match(bare, match, re)) {
+          seg = s == -2 ? (match.size() > 1 ? segment(match[1].str()) : -1) : s;
+          break;
+        }
+      }
+      r.marker_labels.push_back(label);
+      r.marker_segment.push_back(seg);
+    }
+    return r;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(name + ": malformed label map: " + e.what());
+  }
+}
+
+}  // namespace fbm
