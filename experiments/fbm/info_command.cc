@@ -1,10 +1,12 @@
 // fbm info FILE [--json]: what a capture file holds.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
 
 #include "experiments/fbm/commands.h"
+#include "fbm/structure/vertical.h"
 #include "fbm/core/gaps.h"
 #include "fbm/io/capture_io.h"
 
@@ -49,6 +51,17 @@ nlohmann::json InfoJson(const Capture& cap) {
   j["valid_fraction"] = samples > 0 ? cap.points.NumValidSamples() / samples : 0.0;
   j["gaps"] = total_gaps;
   j["markers_never_seen"] = never_seen;
+  // The vertical: the format's convention, what a C3D file shows upwards, and the floor rule.
+  const Eigen::Vector3d conv = ConventionalVertical(cap);
+  nlohmann::json v = {{"convention", {conv.x(), conv.y(), conv.z()}}};
+  if (const auto screen = StatedScreenVertical(cap)) v["c3d_y_screen"] = {screen->x(), screen->y(), screen->z()};
+  if (cap.NumMarkers() > 0 && cap.NumFrames() > 0) {
+    const VerticalEstimate e = EstimateVertical(cap.points);
+    v["estimate"] = {{"up", {e.up.x(), e.up.y(), e.up.z()}}, {"nearest_axis", e.nearest_axis},
+                     {"angle_to_axis_deg", e.angle_to_axis_deg}, {"confident", e.confident},
+                     {"ratio_opposite", e.ratio_opposite}, {"ratio_other", e.ratio_other}};
+  }
+  j["vertical"] = v;
   return j;
 }
 
@@ -71,6 +84,23 @@ void PrintInfo(const nlohmann::json& j) {
     std::printf("excluded:  %zu non-marker points (use --keep-non-markers)\n", j["excluded_points"].size());
   }
   for (const auto& w : j["warnings"]) std::printf("warning:   %s\n", w.get<std::string>().c_str());
+  const auto& v = j["vertical"];
+  auto axis = [](const nlohmann::json& a) {
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(a[k].get<double>()) > 0.5) return std::string(a[k].get<double>() > 0 ? "+" : "-") + "xyz"[k];
+    }
+    return std::string("?");
+  };
+  std::string vertical = "convention " + axis(v["convention"]);
+  if (v.contains("c3d_y_screen")) vertical += ", POINT:Y_SCREEN " + axis(v["c3d_y_screen"]);
+  if (v.contains("estimate")) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, ", floor rule %s (%.1f deg off the axis, %s)",
+                  v["estimate"]["nearest_axis"].get<std::string>().c_str(), v["estimate"]["angle_to_axis_deg"].get<double>(),
+                  v["estimate"]["confident"].get<bool>() ? "confident" : "not confident");
+    vertical += buf;
+  }
+  std::printf("vertical:  %s\n", vertical.c_str());
   std::printf("\n%-24s %8s %6s %8s %8s\n", "marker", "valid %", "gaps", "longest", "mean");
   for (const auto& m : j["markers"]) {
     std::printf("%-24s %8.2f %6d %8d %8.1f\n", m["label"].get<std::string>().c_str(),

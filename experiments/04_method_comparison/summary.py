@@ -1,0 +1,46 @@
+#!/usr/bin/python3
+"""Markdown tables of experiment 04 from results/04_method_comparison/table.csv (and real.csv):
+per condition the paper at its best s (oracle) and auto with its defaults, the paired
+differences, and the ablation (mean ARI of every auto variant). Reads results only."""
+import csv
+import os
+import sys
+
+out = sys.argv[1] if len(sys.argv) > 1 else 'results/04_method_comparison'
+rows = list(csv.DictReader(open(os.path.join(out, 'table.csv'))))
+conds = list(dict.fromkeys(r['condition'] for r in rows))
+print('| condition | paper best s | paper ARI | auto ARI | auto - paper ARI [95 % CI] | paper F1 | auto F1 | auto - paper F1 [95 % CI] | paper rooted | auto rooted | auto groups |')
+print('|---|---|---|---|---|---|---|---|---|---|---|')
+for c in conds:
+    d = {r['method']: r for r in rows if r['condition'] == c}
+    papers = [r for m, r in d.items() if m.startswith('paper')]
+    best = max(papers, key=lambda r: float(r['mean_ari']))
+    a = d['auto']
+    f = lambda r, k: '%.3f' % float(r[k])
+    print('| %s | %s | %s [%s, %s] | %s [%s, %s] | %+.3f [%+.3f, %+.3f] | %s | %s | %+.3f [%+.3f, %+.3f] | %s | %s | %s |' % (
+        c, best['method'].replace('paper-s', ''), f(best, 'mean_ari'), f(best, 'ari_ci_low'), f(best, 'ari_ci_high'),
+        f(a, 'mean_ari'), f(a, 'ari_ci_low'), f(a, 'ari_ci_high'),
+        float(a['ari_minus_best_paper']), float(a['diff_ci_low']), float(a['diff_ci_high']),
+        f(best, 'mean_edge_f1'), f(a, 'mean_edge_f1'),
+        float(a['f1_minus_best_paper']), float(a['f1_diff_ci_low']), float(a['f1_diff_ci_high']),
+        f(best, 'mean_rooted_accuracy'), f(a, 'mean_rooted_accuracy'), a['mean_groups']))
+print()
+variants = [m for m in dict.fromkeys(r['method'] for r in rows) if m.startswith('auto')]
+print('| condition | ' + ' | '.join(v.replace('auto-', '') for v in variants) + ' |')
+print('|---|' + '---|' * len(variants))
+for c in conds:
+    d = {r['method']: r for r in rows if r['condition'] == c}
+    print('| %s | ' % c + ' | '.join('%.3f' % float(d[v]['mean_ari']) for v in variants) + ' |')
+real = os.path.join(out, 'real.csv')
+if os.path.exists(real):
+    print()
+    print('| file | label map | paper s = 1 ARI | paper best s (ARI) | auto ARI | auto F1 | auto groups / segments |')
+    print('|---|---|---|---|---|---|---|')
+    rr = list(csv.DictReader(open(real)))
+    for fname in dict.fromkeys(r['file'] for r in rr):
+        d = [r for r in rr if r['file'] == fname]
+        p1 = [r for r in d if r['method'] == 'paper' and abs(float(r['s']) - 1) < 1e-9][0]
+        pb = max((r for r in d if r['method'] == 'paper'), key=lambda r: float(r['ari']))
+        a = [r for r in d if r['method'] == 'auto'][0]
+        print('| %s | %s | %.3f | %.2g (%.3f) | %.3f | %.3f | %s / %s |' % (fname, d[0]['label_map'], float(p1['ari']), float(pb['s']),
+              float(pb['ari']), float(a['ari']), float(a['edge_f1']), a['groups'], a['segments']))
