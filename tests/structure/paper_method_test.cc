@@ -1,0 +1,48 @@
+// `--method paper` stays exactly the seed's method: its outputs on two generated captures must
+// equal those the build before `--method auto` wrote (tests/structure/fixtures).
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "fbm/structure/pipeline.h"
+#include "fbm/synth/synthesize.h"
+
+namespace fbm {
+namespace {
+
+TEST(PaperMethod, OutputsAreThoseOfTheBuildBeforeAuto) {
+  constexpr double kThresholdTolerance = 1e-9;  // the same arithmetic: equal up to printing
+  std::ifstream in(std::string(FBM_TEST_SOURCE_DIR) + "/tests/structure/fixtures/paper_method_outputs.json");
+  ASSERT_TRUE(in.good());
+  const nlohmann::json fixture = nlohmann::json::parse(in);
+  for (const auto& [name, c] : fixture.at("captures").items()) {
+    const nlohmann::json& o = c.at("synth");
+    synth::SynthOptions so;
+    so.body = o.at("body");
+    so.motion.type = o.at("motion") == "gait" ? synth::MotionType::kGait : synth::MotionType::kRom;
+    so.motion.seconds = o.at("seconds");
+    so.artefacts.noise_mm = o.at("noise_mm");
+    so.artefacts.breathing_mm = o.value("breathing_mm", 0.0);
+    so.artefacts.sta_mm_per_rad = o.value("sta_mm_per_rad", 0.0);
+    so.artefacts.sta_wobble_mm = o.value("sta_wobble_mm", 0.0);
+    so.artefacts.occluded_fraction = o.at("occluded_fraction");
+    so.seed = o.at("seed");
+    const synth::SynthResult s = synth::Synthesize(so);
+    const FbmModel m = InferFbm(FbmOptions{}, s.capture).model;
+    EXPECT_EQ(m.method, "paper");
+    ASSERT_EQ(m.groups.size(), c.at("groups").size()) << name;
+    for (std::size_t g = 0; g < m.groups.size(); ++g) {
+      std::vector<std::string> labels;
+      for (int k : m.groups[g].markers) labels.push_back(m.markers[k]);
+      EXPECT_EQ(labels, c.at("groups")[g].get<std::vector<std::string>>()) << name << " group " << g;
+      EXPECT_EQ(m.groups[g].parent, c.at("parents")[g].get<int>()) << name << " group " << g;
+    }
+    EXPECT_EQ(m.root_group, c.at("root_group").get<int>());
+    EXPECT_NEAR(m.distance_threshold.value, c.at("distance_threshold").get<double>(), kThresholdTolerance) << name;
+    EXPECT_NEAR(m.coherence_threshold.value, c.at("coherence_threshold").get<double>(), kThresholdTolerance) << name;
+  }
+}
+
+}  // namespace
+}  // namespace fbm
