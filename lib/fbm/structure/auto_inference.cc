@@ -39,6 +39,7 @@ std::vector<int> SpanningTreeParents(const Eigen::MatrixXd& weight, int root) {
     for (int g = 0; g < G; ++g) {
       if (!in[g] && (next < 0 || best[g] < best[next])) next = g;
     }
+    FBM_CHECK(next >= 0);  // step < G: some group is still outside the tree
     in[next] = 1;
     parent[next] = via[next];
     for (int g = 0; g < G; ++g) {
