@@ -31,6 +31,12 @@ print('|---|' + '---|' * len(variants))
 for c in conds:
     d = {r['method']: r for r in rows if r['condition'] == c}
     print('| %s | ' % c + ' | '.join('%.3f' % float(d[v]['mean_ari']) for v in variants) + ' |')
+print()
+print('| condition (edge F1) | ' + ' | '.join(v.replace('auto-', '') for v in variants) + ' |')
+print('|---|' + '---|' * len(variants))
+for c in conds:
+    d = {r['method']: r for r in rows if r['condition'] == c}
+    print('| %s | ' % c + ' | '.join('%.3f' % float(d[v]['mean_edge_f1']) for v in variants) + ' |')
 real = os.path.join(out, 'real.csv')
 if os.path.exists(real):
     print()
