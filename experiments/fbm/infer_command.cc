@@ -26,7 +26,8 @@ struct InferArgs {
   bool drop_unseen = false, strict = false;
   std::string method = "paper";
   std::string auto_gmm = "bic", auto_clustering = "average", auto_parents = "votes", auto_transform = "log";
-  bool auto_coherence = false, auto_refine = false;
+  bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false;
+  double auto_min_rotation = 3.0;
   double auto_noise_floor = 1.25, auto_min_valid = 0.25;
   ReadOptions read;
 };
@@ -95,6 +96,8 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   x.noise_floor_factor = a.auto_noise_floor;
   x.min_valid_fraction = a.auto_min_valid;
   x.deformation_allowance = a.auto_allowance;
+  x.rigid_cores = !a.auto_no_rigid_cores;
+  x.min_rotation_deg = a.auto_min_rotation;
   x.gmm.em.seed = a.seed;
 }
 
@@ -117,6 +120,11 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_option("--auto-transform", a->auto_transform, "auto: fit the threshold mixture to log or identity values")
       ->capture_default_str();
   cmd->add_option("--auto-gmm", a->auto_gmm, "auto: selector of the threshold mixture (bic, aic, fj, fixed:K)")
+      ->capture_default_str();
+  cmd->add_flag("--auto-no-rigid-cores", a->auto_no_rigid_cores,
+                "auto: let rigid clusters merge through the deformation allowance");
+  cmd->add_option("--auto-min-rotation", a->auto_min_rotation,
+                  "auto: rigid cores turning less than this (deg, or 3 noise sd) against each other are one part; 0: never")
       ->capture_default_str();
   cmd->add_flag("--auto-coherence", a->auto_coherence, "auto: judge pairs by R^c as well as R^E");
   cmd->add_flag("--auto-refine", a->auto_refine, "auto: move single markers to the cluster they fit best afterwards");

@@ -57,6 +57,10 @@ bool AutoOptions::IsValid(std::string* error) const {
     *error = "auto: noise_floor_factor must be finite and >= 0";
     return false;
   }
+  if (!(min_rotation_deg >= 0) || !std::isfinite(min_rotation_deg)) {
+    *error = "auto: min_rotation_deg must be finite and >= 0";
+    return false;
+  }
   if (!(deformation_allowance >= 0 && deformation_allowance < 1)) {
     *error = "auto: deformation_allowance must be in [0, 1)";
     return false;

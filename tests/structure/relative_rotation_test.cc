@@ -1,0 +1,59 @@
+#include "fbm/structure/relative_rotation.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <Eigen/Geometry>
+
+namespace fbm {
+namespace {
+
+// Cluster A (4 markers) turns and moves as a whole; cluster B (3 or 2 markers) moves with it and,
+// in A's frame, either turns about a fixed point by a known angle (a joint) or translates (skin
+// over bone). The angle is then known exactly: a sweep from 0 to 30 deg.
+Trajectories Scene(bool joint, int b_markers) {
+  const int N = 500;
+  Trajectories t(4 + b_markers, N);
+  const Eigen::Vector3d a_local[4] = {{0, 0, 0}, {80, 0, 0}, {0, 60, 0}, {0, 0, 70}};
+  const Eigen::Vector3d b_local[3] = {{0, 0, -150}, {50, 0, -200}, {0, 40, -230}};
+  for (int f = 0; f < N; ++f) {
+    const double s = static_cast<double>(f) / (N - 1);
+    const Eigen::Isometry3d world_from_a =
+        Eigen::Translation3d(100 * s, -50 * s, 900) * Eigen::AngleAxisd(1.2 * s, Eigen::Vector3d(0.3, 0.4, 0.87).normalized());
+    for (int k = 0; k < 4; ++k) t.SetPosition(k, f, world_from_a * a_local[k]);
+    const Eigen::Isometry3d a_from_b = joint ? Eigen::Isometry3d(Eigen::AngleAxisd(s * 30.0 * M_PI / 180, Eigen::Vector3d::UnitY()))
+                                             : Eigen::Isometry3d(Eigen::Translation3d(8 * std::sin(6 * s), 0, 3 * s));
+    for (int k = 0; k < b_markers; ++k) t.SetPosition(4 + k, f, world_from_a * (a_from_b * b_local[k]));
+  }
+  return t;
+}
+
+TEST(RelativeRotation, MeasuresAJointsAngleAndIgnoresTranslation) {
+  constexpr double kTolDeg = 0.2;  // P99 of a uniform 0-30 deg sweep is 29.7 deg
+  for (int b : {3, 2}) {
+    const RelativeRotation j = ComputeRelativeRotation(Scene(true, b), {0, 1, 2, 3}, b == 3 ? std::vector<int>{4, 5, 6} : std::vector<int>{4, 5}, 0.0);
+    ASSERT_TRUE(j.ok);
+    EXPECT_NEAR(j.p99_deg, 29.7, kTolDeg) << b;
+    const RelativeRotation s = ComputeRelativeRotation(Scene(false, b), {0, 1, 2, 3}, b == 3 ? std::vector<int>{4, 5, 6} : std::vector<int>{4, 5}, 0.0);
+    ASSERT_TRUE(s.ok);
+    EXPECT_LT(s.p99_deg, 1e-3) << b;  // float storage only
+  }
+  // The roles swap when the first cluster is the smaller one.
+  const RelativeRotation swapped = ComputeRelativeRotation(Scene(true, 3), {4, 5, 6}, {0, 1, 2, 3}, 0.0);
+  ASSERT_TRUE(swapped.ok);
+  EXPECT_NEAR(swapped.p99_deg, 29.7, kTolDeg);
+}
+
+TEST(RelativeRotation, NeedsThreeMarkersOnOneSide) {
+  EXPECT_FALSE(ComputeRelativeRotation(Scene(true, 2), {0, 1}, {4, 5}, 0.5).ok);
+}
+
+TEST(RelativeRotation, NoiseSdFromTheClustersSize) {
+  const RelativeRotation r = ComputeRelativeRotation(Scene(false, 3), {0, 1, 2, 3}, {4, 5, 6}, 1.0);
+  ASSERT_TRUE(r.ok);
+  EXPECT_GT(r.noise_sd_deg, 0.5);  // sqrt(2) (1/r_A + 1/r_B) rad with r ~ 40 mm: ~ 3 deg
+  EXPECT_LT(r.noise_sd_deg, 10.0);
+}
+
+}  // namespace
+}  // namespace fbm
