@@ -77,6 +77,12 @@ std::vector<Variant> AutoVariants() {
     v.push_back({name, o});
   };
   with("auto-no-allowance", [](fbm::AutoOptions& a) { a.deformation_allowance = 0; });
+  // Sensitivity of the one prior in auto's defaults.
+  for (double f : {0.04, 0.06, 0.10, 0.12}) {
+    char name[48];
+    std::snprintf(name, sizeof name, "auto-allowance-%.2f", f);
+    with(name, [f](fbm::AutoOptions& a) { a.deformation_allowance = f; });
+  }
   with("auto-no-rigid-cores", [](fbm::AutoOptions& a) { a.rigid_cores = false; });
   with("auto-no-rotation-test", [](fbm::AutoOptions& a) { a.min_rotation_deg = 0; });
   with("auto-no-noise-floor", [](fbm::AutoOptions& a) { a.noise_floor_factor = 0; });
