@@ -86,10 +86,7 @@ void PrintInfo(const nlohmann::json& j) {
   for (const auto& w : j["warnings"]) std::printf("warning:   %s\n", w.get<std::string>().c_str());
   const auto& v = j["vertical"];
   auto axis = [](const nlohmann::json& a) {
-    for (int k = 0; k < 3; ++k) {
-      if (std::abs(a[k].get<double>()) > 0.5) return std::string(a[k].get<double>() > 0 ? "+" : "-") + "xyz"[k];
-    }
-    return std::string("?");
+    return NearestAxisName(Eigen::Vector3d(a[0].get<double>(), a[1].get<double>(), a[2].get<double>()));
   };
   std::string vertical = "convention " + axis(v["convention"]);
   if (v.contains("c3d_y_screen")) vertical += ", POINT:Y_SCREEN " + axis(v["c3d_y_screen"]);

@@ -32,6 +32,13 @@ double MotionExtent(const Trajectories& t, int m) {
   return std::sqrt(sq);
 }
 
+nlohmann::json Json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// The angle between two unit vectors, degrees.
+double AngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+}
+
 // Thresholds (eq. 5), sibling clustering and parent voting, as the seed paper describes them.
 void InferPaperStructure(const FbmOptions& options, const FbmResult& r, const PaperMixtures* fitted, FbmModel* out) {
   FbmModel& model = *out;
@@ -162,30 +169,29 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
   FbmResult r;
   r.ranges = ComputePairwiseRanges(options.ranges, t);
   TdcbOptions tdcb = options.tdcb;
-  nlohmann::json vertical;
-  const Eigen::Vector3d file_up = ConventionalVertical(cap);
-  const std::string file_source = "the convention of ." + (cap.source.format.empty() ? std::string("c3d") : cap.source.format) + " files";
   const VerticalEstimate estimate = EstimateVertical(t);
   if (options.detect_vertical) tdcb.up_direction = estimate.up;
-  {
-    const Eigen::Vector3d u = tdcb.up_direction ? tdcb.up_direction->normalized() : AxisVector(tdcb.up);
-    vertical = {{"up", {u.x(), u.y(), u.z()}},
-                {"how", options.detect_vertical ? "detected (floor rule)"
-                                                : tdcb.up_direction ? "given as a direction" : "given as an axis"},
-                {"estimate", {{"up", {estimate.up.x(), estimate.up.y(), estimate.up.z()}},
-                              {"nearest_axis", estimate.nearest_axis},
-                              {"angle_to_axis_deg", estimate.angle_to_axis_deg},
-                              {"floor_spread_mm", estimate.floor_spread_mm},
-                              {"ratio_opposite", estimate.ratio_opposite},
-                              {"ratio_other", estimate.ratio_other},
-                              {"confident", estimate.confident},
-                              {"frames_used", estimate.frames_used}}}};
-  }
   const Eigen::Vector3d used = tdcb.up_direction ? tdcb.up_direction->normalized() : AxisVector(tdcb.up);
-  const double angle = std::acos(std::clamp(used.dot(file_up), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
-  vertical["file_up"] = {file_up.x(), file_up.y(), file_up.z()};
-  vertical["file_up_source"] = file_source;
-  if (const auto screen = StatedScreenVertical(cap)) vertical["c3d_y_screen"] = {screen->x(), screen->y(), screen->z()};
+  const Eigen::Vector3d file_up = ConventionalVertical(cap);
+  const std::string file_source =
+      "the convention of ." + (cap.source.format.empty() ? std::string("c3d") : cap.source.format) + " files";
+  const char* how = options.detect_vertical ? "detected (floor rule)"
+                    : tdcb.up_direction     ? "given as a direction"
+                                            : "given as an axis";
+  nlohmann::json vertical = {{"up", Json(used)},
+                             {"how", how},
+                             {"estimate", {{"up", Json(estimate.up)},
+                                           {"nearest_axis", estimate.nearest_axis},
+                                           {"angle_to_axis_deg", estimate.angle_to_axis_deg},
+                                           {"floor_spread_mm", estimate.floor_spread_mm},
+                                           {"ratio_opposite", estimate.ratio_opposite},
+                                           {"ratio_other", estimate.ratio_other},
+                                           {"confident", estimate.confident},
+                                           {"frames_used", estimate.frames_used}}},
+                             {"file_up", Json(file_up)},
+                             {"file_up_source", file_source}};
+  if (const auto screen = StatedScreenVertical(cap)) vertical["c3d_y_screen"] = Json(*screen);
+  const double angle = AngleDeg(used, file_up);
   vertical["angle_to_file_up_deg"] = angle;
   r.tdcb = ComputeTdcbOrder(tdcb, t);
   InferFbmStructure(options, cap, nullptr, &r);
@@ -195,7 +201,7 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
     std::snprintf(buf, sizeof buf, "the vertical used is %.0f deg from the one %s implies", angle, file_source.c_str());
     r.model.notes.push_back(buf);
   }
-  const double to_estimate = std::acos(std::clamp(used.dot(estimate.up), -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+  const double to_estimate = AngleDeg(used, estimate.up);
   vertical["angle_to_estimate_deg"] = to_estimate;
   if (!options.detect_vertical && estimate.confident && to_estimate > 30.0) {
     char buf[240];
@@ -236,14 +242,7 @@ void InferFbmStructure(const FbmOptions& options, const Capture& cap, const Pape
   for (int m : r.tdcb.order) model.tdcb.push_back({m, r.tdcb.d_td[m], r.tdcb.d_cb[m], r.tdcb.bucket[m]});
   model.peak_marker = r.tdcb.peak_marker;
   model.static_frame = r.tdcb.static_frame;
-  model.up_axis = std::string(AxisName(options.tdcb.up));
-  if (options.tdcb.up_direction) {
-    int k = 0;
-    for (int i = 1; i < 3; ++i) {
-      if (std::abs(r.tdcb.up_used[i]) > std::abs(r.tdcb.up_used[k])) k = i;
-    }
-    model.up_axis = std::string(1, "xyz"[k]);
-  }
+  model.up_axis = NearestAxisName(r.tdcb.up_used).substr(1);  // the axis letter, as model.json records it
   if (!r.tdcb.note.empty()) model.notes.push_back(r.tdcb.note);
   model.unknown_pairs = r.ranges.unknown_pairs;
   if (!model.unknown_pairs.empty()) {

@@ -28,16 +28,16 @@ double FloorSpread(const std::vector<std::vector<Eigen::Vector3d>>& frames, cons
   return InterPercentileRange(*scratch, 10.0, 90.0);
 }
 
-std::string NearestAxis(const Eigen::Vector3d& up, double* angle_deg) {
+}  // namespace
+
+std::string NearestAxisName(const Eigen::Vector3d& d, double* angle_deg) {
   int k = 0;
   for (int i = 1; i < 3; ++i) {
-    if (std::abs(up[i]) > std::abs(up[k])) k = i;
+    if (std::abs(d[i]) > std::abs(d[k])) k = i;
   }
-  *angle_deg = std::acos(std::min(1.0, std::abs(up[k]))) * 180.0 / kPi;
-  return std::string(up[k] >= 0 ? "+" : "-") + "xyz"[k];
+  if (angle_deg) *angle_deg = std::acos(std::min(1.0, std::abs(d[k]) / std::max(d.norm(), 1e-300))) * 180.0 / kPi;
+  return std::string(d[k] >= 0 ? "+" : "-") + "xyz"[k];
 }
-
-}  // namespace
 
 VerticalEstimate EstimateVertical(const Trajectories& t) {
   VerticalEstimate r;
@@ -54,7 +54,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
   }
   r.frames_used = static_cast<int>(frames.size());
   if (frames.size() < 3) {
-    r.nearest_axis = NearestAxis(r.up, &r.angle_to_axis_deg);
+    r.nearest_axis = NearestAxisName(r.up, &r.angle_to_axis_deg);
     return r;
   }
   std::vector<double> scratch;
@@ -94,7 +94,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
   r.ratio_opposite = opposite > 0 ? s / opposite : 1.0;
   r.ratio_other = other > 0 && std::isfinite(other) ? s / other : 1.0;
   r.confident = r.ratio_opposite < 0.5 && r.ratio_other < 0.5;
-  r.nearest_axis = NearestAxis(r.up, &r.angle_to_axis_deg);
+  r.nearest_axis = NearestAxisName(r.up, &r.angle_to_axis_deg);
   return r;
 }
 Eigen::Vector3d ConventionalVertical(const Capture& capture) {

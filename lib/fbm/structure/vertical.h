@@ -41,6 +41,10 @@ struct VerticalEstimate {
 // confident.
 VerticalEstimate EstimateVertical(const Trajectories& trajectories);
 
+// The file axis nearest to a direction, with its sign ("+x", "-z", ...); the angle between them
+// in degrees to *angle_deg when given.
+std::string NearestAxisName(const Eigen::Vector3d& direction, double* angle_deg = nullptr);
+
 // The vertical of a file's format convention: TRC +y (as OpenSim writes it), C3D and TSV +z.
 Eigen::Vector3d ConventionalVertical(const Capture& capture);
 
