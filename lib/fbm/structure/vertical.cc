@@ -43,7 +43,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
   VerticalEstimate r;
   const int M = t.NumMarkers(), N = t.NumFrames();
   std::vector<std::vector<Eigen::Vector3d>> frames;
-  constexpr int kMaxFrames = 200;
+  constexpr int kMaxFrames = 300;
   const int step = std::max(1, N / kMaxFrames);
   for (int f = 0; f < N; f += step) {
     std::vector<Eigen::Vector3d> pts;
@@ -58,7 +58,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
     return r;
   }
   std::vector<double> scratch;
-  constexpr int kDirections = 1500;
+  constexpr int kDirections = 4000;
   const double golden = kPi * (3.0 - std::sqrt(5.0));
   std::vector<Eigen::Vector3d> dirs(kDirections);
   std::vector<double> spread(kDirections);

@@ -6,8 +6,8 @@
 // marker touches or nearly touches it, whichever marker that is (the stance foot, a paw, the
 // back of a subject lying down). So the height of the lowest marker, min_m n . P_m(f), is nearly
 // constant over the frames when n is the vertical. EstimateVertical takes the unit vector n that
-// minimises the robust spread (P90 - P10) of that height over at most 200 frames: a search over
-// 1 500 directions of the sphere (Fibonacci lattice), then a local refinement; the sign comes
+// minimises the robust spread (P90 - P10) of that height over at most 300 frames: a search over
+// 4 000 directions of the sphere (Fibonacci lattice), then a local refinement; the sign comes
 // with it (along -n the "lowest" marker is the highest, whose height varies with head and arm
 // motion). It needs physical floor contact: it finds the file's vertical in 6 of 7 real
 // recordings with a known vertical (README), but fbm's synthetic motions keep the root's height
