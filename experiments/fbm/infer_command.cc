@@ -15,7 +15,7 @@ namespace {
 struct InferArgs {
   std::string file, model_out, dot_out, matrices_prefix;
   std::optional<double> s, s_distance, s_coherence;
-  std::string up, root, gmm = "bic", gmm_transform = "identity", cosine = "product", quantile = "linear";
+  std::string up = "auto", root, gmm = "bic", gmm_transform = "identity", cosine = "product", quantile = "linear";
   int gmm_kmax = 6;
   int min_common_frames = 20;
   int gradient_lag = 1;
@@ -136,8 +136,9 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_option("--s-distance", a->s_distance, "s for the distance criterion R^E");
   cmd->add_option("--s-coherence", a->s_coherence, "s for the coherence criterion R^c");
   cmd->add_option("--up", a->up,
-                  "vertical axis x|y|z, or auto: estimated from the floor under the motion (default: y for .trc, z "
-                  "otherwise)");
+                  "the vertical: auto (the floor under the motion when that is clear, else the file's convention), "
+                  "floor (the floor rule's estimate, clear or not), file (y for .trc, z otherwise), or x|y|z")
+      ->capture_default_str();
   cmd->add_option("--root", a->root, "marker label to use as P0 instead of the peak marker");
   cmd->add_option("--gmm", a->gmm, "mixture selector: bic, aic, fj (Figueiredo-Jain) or fixed:K")->capture_default_str();
   cmd->add_option("--gmm-kmax", a->gmm_kmax, "largest number of components")->capture_default_str();
@@ -175,13 +176,17 @@ void AddInferCommand(CLI::App& app) {
     const double s = a->s.value_or(1.0);
     o.s_distance = a->s_distance.value_or(s);
     o.s_coherence = a->s_coherence.value_or(s);
-    if (a->up.empty()) {
+    if (a->up == "auto") {
+      o.vertical = VerticalRule::kAuto;
+    } else if (a->up == "floor") {
+      o.vertical = VerticalRule::kFloor;
+    } else if (a->up == "file") {
+      o.vertical = VerticalRule::kGiven;
       o.tdcb.up_direction = ConventionalVertical(cap);
-    } else if (a->up == "auto") {
-      o.detect_vertical = true;
     } else {
       const auto axis = ParseAxis(a->up);
-      if (!axis) throw Error("--up: expected auto, x, y or z, got '" + a->up + "'");
+      if (!axis) throw Error("--up: expected auto, floor, file, x, y or z, got '" + a->up + "'");
+      o.vertical = VerticalRule::kGiven;
       o.tdcb.up = *axis;
     }
     if (!a->root.empty()) {

@@ -1,5 +1,7 @@
 // fbm synth: a synthetic capture with ground truth.
 #include <cstdio>
+#include <map>
+#include <string>
 
 #include "experiments/fbm/commands.h"
 #include "fbm/core/error.h"
@@ -13,6 +15,15 @@ void AddSynthOptions(CLI::App* cmd, synth::SynthOptions* o, std::string* motion)
   cmd->add_option("--seconds", o->motion.seconds, "duration (s)")->capture_default_str();
   cmd->add_option("--rate", o->motion.rate_hz, "frame rate (Hz)")->capture_default_str();
   cmd->add_option("--amplitude", o->motion.amplitude_scale, "joint excursion scale in (0, 1] (a poor ROM: 0.2)")
+      ->capture_default_str();
+  static const std::map<std::string, synth::Posture> postures = {
+      {"upright", synth::Posture::kUpright}, {"supine", synth::Posture::kSupine}, {"side", synth::Posture::kSide}};
+  cmd->add_option("--posture", o->motion.posture, "upright, supine (lying on the back) or side (lying on the left side)")
+      ->transform(CLI::CheckedTransformer(postures))
+      ->default_str("upright");
+  cmd->add_flag("--no-floor-contact{false}", o->motion.floor_contact,
+                "keep the root's height instead of resting the lowest marker on the floor z = 0");
+  cmd->add_option("--floor-clearance", o->motion.floor_clearance_mm, "height of the lowest marker's centre (mm)")
       ->capture_default_str();
   cmd->add_option("--noise", o->artefacts.noise_mm, "measurement noise sigma (mm)")->capture_default_str();
   cmd->add_option("--noise-correlation", o->artefacts.noise_correlation_s, "AR(1) time constant of the noise (s); 0: white")

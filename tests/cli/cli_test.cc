@@ -131,7 +131,7 @@ TEST(CliInfer, BadInputAndOptionsExitWith2) {
   const std::string in = ChainFile("k.c3d");
   const RunResult up = RunFbm("infer " + in + " --up w");
   EXPECT_EQ(up.exit_code, 2);
-  EXPECT_EQ(up.out, "fbm: error: --up: expected auto, x, y or z, got 'w'\n");
+  EXPECT_EQ(up.out, "fbm: error: --up: expected auto, floor, file, x, y or z, got 'w'\n");
   EXPECT_EQ(RunFbm("infer " + in + " --root NOPE").exit_code, 2);
   EXPECT_EQ(RunFbm("infer " + in + " --gmm magic").exit_code, 2);
   // A still capture.

@@ -30,7 +30,9 @@ TEST(AutoInference, RecoversRigidChainsExactly) {
     c.seed = seed;
     synth::RigidChainTruth truth;
     const Capture cap = synth::GenerateRigidChain(c, &truth);
-    const FbmResult r = InferFbm(AutoMethod(), cap);
+    FbmOptions o = AutoMethod();
+    o.vertical = VerticalRule::kGiven;  // the chain hangs (structure/vertical.h)
+    const FbmResult r = InferFbm(o, cap);
     ASSERT_EQ(r.model.groups.size(), 5u) << seed;
     for (const auto& g : r.model.groups) {
       for (int m : g.markers) EXPECT_EQ(truth.marker_segment[m], truth.marker_segment[g.markers[0]]) << seed;

@@ -28,8 +28,11 @@ TEST(PaperMethod, OutputsAreThoseOfTheBuildBeforeAuto) {
     so.artefacts.sta_wobble_mm = o.value("sta_wobble_mm", 0.0);
     so.artefacts.occluded_fraction = o.at("occluded_fraction");
     so.seed = o.at("seed");
+    so.motion.floor_contact = o.value("floor_contact", false);  // the generator of f2d2673 had none
     const synth::SynthResult s = synth::Synthesize(so);
-    const FbmModel m = InferFbm(FbmOptions{}, s.capture).model;
+    FbmOptions options;
+    options.vertical = VerticalRule::kGiven;  // f2d2673's vertical: +z as given
+    const FbmModel m = InferFbm(options, s.capture).model;
     EXPECT_EQ(m.method, "paper");
     ASSERT_EQ(m.groups.size(), c.at("groups").size()) << name;
     for (std::size_t g = 0; g < m.groups.size(); ++g) {

@@ -41,7 +41,11 @@ TEST(Pipeline, RecoversARigidChainExactly) {
     synth::RigidChainTruth truth;
     const Capture c = synth::GenerateRigidChain(
         {.num_segments = 4, .markers_per_segment = 3, .amplitude_deg = 30, .noise_mm = 0.3, .seconds = 20, .seed = seed}, &truth);
-    const FbmResult r = InferFbm({}, c);
+    // The chain hangs from a moving point, which the floor rule takes for a floor on the ceiling
+    // (structure/vertical.h): its vertical is stated.
+    FbmOptions o;
+    o.vertical = VerticalRule::kGiven;
+    const FbmResult r = InferFbm(o, c);
     SCOPED_TRACE("seed " + std::to_string(seed));
     ExpectChainRecovered(r.model, truth, 3);
     EXPECT_EQ(r.model.markers, c.labels);

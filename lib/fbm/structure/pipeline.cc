@@ -63,6 +63,15 @@ void InferPaperStructure(const FbmOptions& options, const FbmResult& r, const Pa
 
 }  // namespace
 
+std::string_view VerticalRuleName(VerticalRule rule) {
+  switch (rule) {
+    case VerticalRule::kAuto: return "auto";
+    case VerticalRule::kFloor: return "floor";
+    case VerticalRule::kGiven: return "given";
+  }
+  return "?";
+}
+
 bool FbmOptions::IsValid(std::string* error) const {
   if (!ranges.IsValid(error) || !gmm.IsValid(error) || !tdcb.IsValid(error)) return false;
   if (method == FbmMethod::kAuto && !automatic.IsValid(error)) return false;
@@ -96,6 +105,7 @@ nlohmann::json FbmOptions::ToJson() const {
       {"s_distance", s_distance},
       {"s_coherence", s_coherence},
       {"up", std::string(AxisName(tdcb.up))},
+      {"vertical", std::string(VerticalRuleName(vertical))},
       {"root_marker", tdcb.root_marker},
       {"tdcb_buckets", tdcb.num_buckets},
       {"min_motion_mm", min_motion_mm},
@@ -170,14 +180,25 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
   r.ranges = ComputePairwiseRanges(options.ranges, t);
   TdcbOptions tdcb = options.tdcb;
   const VerticalEstimate estimate = EstimateVertical(t);
-  if (options.detect_vertical) tdcb.up_direction = estimate.up;
-  const Eigen::Vector3d used = tdcb.up_direction ? tdcb.up_direction->normalized() : AxisVector(tdcb.up);
   const Eigen::Vector3d file_up = ConventionalVertical(cap);
   const std::string file_source =
       "the convention of ." + (cap.source.format.empty() ? std::string("c3d") : cap.source.format) + " files";
-  const char* how = options.detect_vertical ? "detected (floor rule)"
-                    : tdcb.up_direction     ? "given as a direction"
-                                            : "given as an axis";
+  std::string how;
+  switch (options.vertical) {
+    case VerticalRule::kFloor:
+      tdcb.up_direction = estimate.up;
+      how = estimate.confident ? "detected (floor rule, confident)" : "detected (floor rule, not confident)";
+      break;
+    case VerticalRule::kAuto:
+      tdcb.up_direction = estimate.confident ? estimate.up : file_up;
+      how = estimate.confident ? "detected (floor rule, confident)"
+                               : "the file's convention (the floor rule is not confident)";
+      break;
+    case VerticalRule::kGiven:
+      how = tdcb.up_direction ? "given as a direction" : "given as an axis";
+      break;
+  }
+  const Eigen::Vector3d used = tdcb.up_direction ? tdcb.up_direction->normalized() : AxisVector(tdcb.up);
   nlohmann::json vertical = {{"up", Json(used)},
                              {"how", how},
                              {"estimate", {{"up", Json(estimate.up)},
@@ -186,6 +207,9 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
                                            {"floor_spread_mm", estimate.floor_spread_mm},
                                            {"ratio_opposite", estimate.ratio_opposite},
                                            {"ratio_other", estimate.ratio_other},
+                                           {"contact_extent_mm", estimate.contact_extent_mm},
+                                           {"top_contact_share", estimate.top_contact_share},
+                                           {"spans_floor", estimate.spans_floor},
                                            {"confident", estimate.confident},
                                            {"frames_used", estimate.frames_used}}},
                              {"file_up", Json(file_up)},
@@ -203,7 +227,7 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
   }
   const double to_estimate = AngleDeg(used, estimate.up);
   vertical["angle_to_estimate_deg"] = to_estimate;
-  if (!options.detect_vertical && estimate.confident && to_estimate > 30.0) {
+  if (estimate.confident && to_estimate > 30.0) {
     char buf[240];
     std::snprintf(buf, sizeof buf,
                   "the floor under the motion suggests %s as the vertical, %.0f deg from the one used; check --up",

@@ -24,6 +24,9 @@ namespace fbm {
 // (structure/auto_inference.h). Both share the ranges and the TDCB order.
 enum class FbmMethod { kPaper, kAuto };
 
+enum class VerticalRule { kAuto, kFloor, kGiven };
+std::string_view VerticalRuleName(VerticalRule rule);  // "auto", "floor", "given"
+
 struct FbmOptions {
   FbmMethod method = FbmMethod::kPaper;
   // The options of `--method auto`; unused by the paper's method.
@@ -36,10 +39,13 @@ struct FbmOptions {
   double s_distance = 1.0;
   double s_coherence = 1.0;
   TdcbOptions tdcb;
-  // Use the vertical estimated from the motion (structure/vertical.h, `--up auto`) instead of
-  // tdcb.up / tdcb.up_direction. Either way the estimate is recorded in FbmModel::vertical, and a
-  // note is added when a confident estimate is more than 30 degrees from the vertical used.
-  bool detect_vertical = false;
+  // Which vertical orients the TDCB order (structure/vertical.h). kAuto, the default: the floor
+  // rule's estimate when it is confident, otherwise the convention of the file's format (TRC +y,
+  // C3D and TSV +z), so that the same capture gives the same FBM whatever it is stored as.
+  // kFloor: the estimate, confident or not. kGiven: tdcb.up / tdcb.up_direction as set. Either way
+  // the estimate is recorded in FbmModel::vertical, with a note when the vertical used is more
+  // than 30 degrees from the file's convention or from a confident estimate.
+  VerticalRule vertical = VerticalRule::kAuto;
   // A capture in which no marker moves more than this (the norm of its per-axis 1-99 percentile
   // ranges) is refused as static: FBM needs motion. 20 mm; 0 disables the check.
   double min_motion_mm = 20.0;

@@ -6,9 +6,9 @@
 #include <limits>
 #include <vector>
 
-#include "fbm/stats/quantile.h"
+#include <Eigen/Eigenvalues>
 
-#include <cctype>
+#include "fbm/stats/quantile.h"
 
 
 namespace fbm {
@@ -28,6 +28,122 @@ double FloorSpread(const std::vector<std::vector<Eigen::Vector3d>>& frames, cons
   return InterPercentileRange(*scratch, 10.0, 90.0);
 }
 
+// The lowest point along n of every frame, and (when given) its index in the frame.
+std::vector<Eigen::Vector3d> ContactPoints(const std::vector<std::vector<Eigen::Vector3d>>& frames, const Eigen::Vector3d& n,
+                                           std::vector<int>* index = nullptr) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(frames.size());
+  if (index) index->clear();
+  for (const auto& f : frames) {
+    std::size_t lo = 0;
+    for (std::size_t i = 1; i < f.size(); ++i) {
+      if (n.dot(f[i]) < n.dot(f[lo])) lo = i;
+    }
+    out.push_back(f[lo]);
+    if (index) index->push_back(static_cast<int>(lo));
+  }
+  return out;
+}
+
+struct Candidate {
+  Eigen::Vector3d up;
+  double spread = 0.0;
+  double extent_mm = 0.0;  // the contact points' spread across the floor (second principal sd)
+  double top_contact_share = 1.0;  // the share of frames whose contact is the most frequent marker
+  bool spans_floor = false;
+};
+
+// A floor needs contact points spread over an area: a single point that stays lowest (a marker
+// at rest, the fixed point of a hanging body) says nothing about the floor's orientation. A point
+// that moves over an area at a constant height does define a plane, even when it is always the
+// same marker (a body that keeps one contact, or hangs from a point sliding along a ceiling: a
+// case the rule cannot tell from a floor).
+// The contacts must spread across the plane at least 10 times as far as their heights spread
+// along it (and at least 5 mm).
+constexpr double kMinExtentOverSpread = 10.0;
+constexpr double kMinContactExtentMm = 5.0;
+bool SpansFloor(double extent_mm, double spread_mm) {
+  return extent_mm >= std::max(kMinContactExtentMm, kMinExtentOverSpread * spread_mm);
+}
+
+// From a seed direction: the plane fitted to the contact points (the frames whose contact height
+// is within 3 robust sd of the median: jumps and flight phases left out), iterated while the
+// contacts change, then a pattern search on the spread itself.
+Candidate Refine(const std::vector<std::vector<Eigen::Vector3d>>& frames, const std::vector<std::vector<int>>& ids,
+                 Eigen::Vector3d n, std::vector<double>* scratch) {
+  Candidate c;
+  double s = FloorSpread(frames, n, scratch);
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    const std::vector<Eigen::Vector3d> q = ContactPoints(frames, n);
+    std::vector<double> h(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) h[i] = n.dot(q[i]);
+    std::vector<double> sorted = h;
+    const double median = Percentile(sorted, 50.0);
+    for (double& x : sorted) x = std::abs(x - median);
+    const double band = 3.0 * std::max(1.4826 * Percentile(sorted, 50.0), 0.5);
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    int kept = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      if (std::abs(h[i] - median) <= band) centre += q[i], ++kept;
+    }
+    if (kept < 10) break;
+    centre /= kept;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      if (std::abs(h[i] - median) <= band) cov += (q[i] - centre) * (q[i] - centre).transpose();
+    }
+    cov /= kept;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    c.extent_mm = std::sqrt(std::max(0.0, eig.eigenvalues()[1]));
+    if (!SpansFloor(c.extent_mm, s)) break;
+    Eigen::Vector3d normal = eig.eigenvectors().col(0);
+    if (normal.dot(n) < 0) normal = -normal;
+    const double sn = FloorSpread(frames, normal, scratch);
+    if (sn > s) break;
+    const bool settled = normal.dot(n) > std::cos(1e-7);
+    n = normal, s = sn;
+    if (settled) break;
+  }
+  for (double step_rad = 0.03; step_rad > 1e-5; step_rad *= 0.5) {
+    bool improved = true;
+    while (improved) {
+      improved = false;
+      const Eigen::Vector3d a = n.unitOrthogonal(), b = n.cross(a);
+      for (const Eigen::Vector3d& d : {a, Eigen::Vector3d(-a), b, Eigen::Vector3d(-b)}) {
+        const Eigen::Vector3d cand = (n + step_rad * d).normalized();
+        const double sc = FloorSpread(frames, cand, scratch);
+        if (sc < s) s = sc, n = cand, improved = true;
+      }
+    }
+  }
+  c.up = n;
+  c.spread = s;
+  // The extent of the final contacts.
+  std::vector<int> index;
+  const std::vector<Eigen::Vector3d> q = ContactPoints(frames, n, &index);
+  std::vector<int> count;
+  for (std::size_t f = 0; f < q.size(); ++f) {
+    const int id = ids[f][index[f]];
+    if (id >= static_cast<int>(count.size())) count.resize(id + 1, 0);
+    ++count[id];
+  }
+  c.top_contact_share = static_cast<double>(*std::max_element(count.begin(), count.end())) / static_cast<double>(q.size());
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& p : q) centre += p;
+  centre /= static_cast<double>(q.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : q) {
+    const Eigen::Vector3d d = p - centre;
+    const Eigen::Vector3d in_plane = d - d.dot(n) * n;
+    cov += in_plane * in_plane.transpose();
+  }
+  cov /= static_cast<double>(q.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  c.extent_mm = std::sqrt(std::max(0.0, eig.eigenvalues()[1]));  // [0] is ~0: along n
+  c.spans_floor = SpansFloor(c.extent_mm, s);
+  return c;
+}
+
 }  // namespace
 
 std::string NearestAxisName(const Eigen::Vector3d& d, double* angle_deg) {
@@ -43,14 +159,16 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
   VerticalEstimate r;
   const int M = t.NumMarkers(), N = t.NumFrames();
   std::vector<std::vector<Eigen::Vector3d>> frames;
+  std::vector<std::vector<int>> ids;  // the marker of each point
   constexpr int kMaxFrames = 300;
   const int step = std::max(1, N / kMaxFrames);
   for (int f = 0; f < N; f += step) {
     std::vector<Eigen::Vector3d> pts;
+    std::vector<int> id;
     for (int m = 0; m < M; ++m) {
-      if (t.IsValid(m, f)) pts.push_back(t.Position(m, f));
+      if (t.IsValid(m, f)) pts.push_back(t.Position(m, f)), id.push_back(m);
     }
-    if (2 * static_cast<int>(pts.size()) >= M && !pts.empty()) frames.push_back(std::move(pts));
+    if (2 * static_cast<int>(pts.size()) >= M && !pts.empty()) frames.push_back(std::move(pts)), ids.push_back(std::move(id));
   }
   r.frames_used = static_cast<int>(frames.size());
   if (frames.size() < 3) {
@@ -58,45 +176,62 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
     return r;
   }
   std::vector<double> scratch;
+  // 1. The lattice.
   constexpr int kDirections = 4000;
   const double golden = kPi * (3.0 - std::sqrt(5.0));
   std::vector<Eigen::Vector3d> dirs(kDirections);
   std::vector<double> spread(kDirections);
-  int best = 0;
   for (int i = 0; i < kDirections; ++i) {
     const double z = 1.0 - 2.0 * (i + 0.5) / kDirections, rho = std::sqrt(1.0 - z * z), phi = golden * i;
     dirs[i] = Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), z);
     spread[i] = FloorSpread(frames, dirs[i], &scratch);
-    if (spread[i] < spread[best]) best = i;
   }
-  Eigen::Vector3d n = dirs[best];
-  double s = spread[best];
-  for (double step_rad = 0.03; step_rad > 1e-4; step_rad *= 0.5) {
-    bool improved = true;
-    while (improved) {
-      improved = false;
-      const Eigen::Vector3d a = n.unitOrthogonal(), b = n.cross(a);
-      for (const Eigen::Vector3d& d : {a, Eigen::Vector3d(-a), b, Eigen::Vector3d(-b)}) {
-        const Eigen::Vector3d c = (n + step_rad * d).normalized();
-        const double sc = FloorSpread(frames, c, &scratch);
-        if (sc < s) s = sc, n = c, improved = true;
-      }
+  // 2. Candidates: the best lattice directions at least 15 degrees apart.
+  std::vector<int> by_spread(kDirections);
+  for (int i = 0; i < kDirections; ++i) by_spread[i] = i;
+  std::sort(by_spread.begin(), by_spread.end(), [&](int a, int b) { return spread[a] < spread[b] || (spread[a] == spread[b] && a < b); });
+  constexpr int kCandidates = 12;
+  const double cos15 = std::cos(15.0 * kPi / 180.0);
+  std::vector<Eigen::Vector3d> seeds;
+  for (int i : by_spread) {
+    if (static_cast<int>(seeds.size()) == kCandidates) break;
+    bool near = false;
+    for (const auto& c : seeds) near = near || c.dot(dirs[i]) > cos15;
+    if (!near) seeds.push_back(dirs[i]);
+  }
+  // 3. Each refined: the plane through its contact points, then a local search.
+  std::vector<Candidate> candidates;
+  for (const auto& seed : seeds) candidates.push_back(Refine(frames, ids, seed, &scratch));
+  // 4. The best candidate whose contact points span a floor; if none does, the best of all.
+  int best = -1;
+  for (int pass = 0; pass < 2 && best < 0; ++pass) {
+    for (int c = 0; c < static_cast<int>(candidates.size()); ++c) {
+      if (pass == 0 && !candidates[c].spans_floor) continue;
+      if (best < 0 || candidates[c].spread < candidates[best].spread) best = c;
     }
   }
-  r.up = n;
-  r.floor_spread_mm = s;
-  const double opposite = FloorSpread(frames, -n, &scratch);
+  const Candidate& chosen = candidates[best];
+  r.up = chosen.up;
+  r.floor_spread_mm = chosen.spread;
+  r.contact_extent_mm = chosen.extent_mm;
+  r.top_contact_share = chosen.top_contact_share;
+  r.spans_floor = chosen.spans_floor;
+  const double opposite = FloorSpread(frames, -r.up, &scratch);
   double other = std::numeric_limits<double>::infinity();
   const double cos30 = std::cos(30.0 * kPi / 180.0);
   for (int i = 0; i < kDirections; ++i) {
-    if (dirs[i].dot(n) < cos30) other = std::min(other, spread[i]);
+    if (dirs[i].dot(r.up) < cos30) other = std::min(other, spread[i]);
   }
-  r.ratio_opposite = opposite > 0 ? s / opposite : 1.0;
-  r.ratio_other = other > 0 && std::isfinite(other) ? s / other : 1.0;
-  r.confident = r.ratio_opposite < 0.5 && r.ratio_other < 0.5;
+  for (const auto& c : candidates) {
+    if (c.up.dot(r.up) < cos30 && c.spans_floor) other = std::min(other, c.spread);
+  }
+  r.ratio_opposite = opposite > 0 ? r.floor_spread_mm / opposite : 1.0;
+  r.ratio_other = other > 0 && std::isfinite(other) ? r.floor_spread_mm / other : 1.0;
+  r.confident = r.spans_floor && r.ratio_opposite < 0.5 && r.ratio_other < 0.5;
   r.nearest_axis = NearestAxisName(r.up, &r.angle_to_axis_deg);
   return r;
 }
+
 Eigen::Vector3d ConventionalVertical(const Capture& capture) {
   return capture.source.format == "trc" ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
 }

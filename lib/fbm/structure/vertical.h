@@ -5,15 +5,29 @@
 // The floor rule: a body stands, walks, crawls or lies on a floor; in every frame its lowest
 // marker touches or nearly touches it, whichever marker that is (the stance foot, a paw, the
 // back of a subject lying down). So the height of the lowest marker, min_m n . P_m(f), is nearly
-// constant over the frames when n is the vertical. EstimateVertical takes the unit vector n that
-// minimises the robust spread (P90 - P10) of that height over at most 300 frames: a search over
-// 4 000 directions of the sphere (Fibonacci lattice), then a local refinement; the sign comes
-// with it (along -n the "lowest" marker is the highest, whose height varies with head and arm
-// motion). It needs physical floor contact: it finds the file's vertical in 6 of 7 real
-// recordings with a known vertical (README), but fbm's synthetic motions keep the root's height
-// and have no foot contact, and there it comes out inverted or horizontal. A body hanging from a
-// fixed point gives the fixed point as the floor. So it is an option (`--up auto`), and the
-// pipeline uses it to warn when the file's vertical looks wrong.
+// constant over the frames when n is the vertical, and those lowest points (the contacts) lie on
+// a plane. EstimateVertical works on at most 300 frames:
+//  1. the robust spread (P90 - P10) of the contact height over 4 000 directions of the sphere
+//     (Fibonacci lattice);
+//  2. the 12 best directions at least 15 degrees apart as seeds (a walk along x makes every
+//     direction that tilts toward x look bad, so the minimum is a narrow valley that one seed
+//     can miss);
+//  3. each seed refined: the plane fitted to its contacts (least squares, frames whose contact
+//     is more than 3 robust sd above or below the median left out: flight phases, jumps),
+//     repeated while it lowers the spread, then a pattern search on the spread itself;
+//  4. the refined direction of least spread among those whose contacts spread over a floor:
+//     their second principal sd across the plane at least 10 times their height spread and at
+//     least 5 mm (a single marker that stays lowest and still, such as the fixed point of a
+//     hanging body, says nothing about the floor's tilt).
+// The sign comes with it (along -n the "lowest" marker is the highest, whose height varies with
+// head and arm motion). Confident when the contacts span a floor and the spread is under half
+// the spread along -n and under half the best spread more than 30 degrees away. It finds the
+// file's vertical with confidence in 8 of the real recordings and is not confident in the rest
+// (static trials, running with flight phases; README); on fbm's synthetic captures, which rest
+// on a floor (synth/motion.h), it is right whenever confident (tests). A subject lying down is
+// handled the same way (its back or side is on the floor). A body hanging from a point that moves
+// (the chains of synth/rigid_chain.h) looks to the rule like one standing on the ceiling: it then
+// finds the vertical inverted, with confidence; state the vertical for such captures (--up).
 
 #include <optional>
 #include <string>
@@ -31,10 +45,13 @@ struct VerticalEstimate {
   double floor_spread_mm = 0.0;                   // P90 - P10 of the lowest marker's height along up
   double ratio_opposite = 0.0;                    // spread along up / spread along -up
   double ratio_other = 0.0;                       // spread along up / best spread > 30 deg away
+  double contact_extent_mm = 0.0;                 // the contacts' second principal sd across the floor
+  double top_contact_share = 1.0;                 // share of frames whose contact is the commonest marker
+  bool spans_floor = false;                       // contact_extent_mm >= max(5, 10 x floor_spread_mm)
   int frames_used = 0;
   std::string nearest_axis;                       // "+x", "-y", ... the file axis nearest to up
   double angle_to_axis_deg = 0.0;
-  bool confident = false;                         // ratio_opposite < 0.5 and ratio_other < 0.5
+  bool confident = false;  // spans_floor, ratio_opposite < 0.5 and ratio_other < 0.5
 };
 
 // Uses frames with at least half the markers valid; fewer than 3 such frames: z-up, not

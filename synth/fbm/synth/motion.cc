@@ -160,6 +160,31 @@ std::optional<MotionType> ParseMotion(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view PostureName(Posture posture) {
+  switch (posture) {
+    case Posture::kUpright: return "upright";
+    case Posture::kSupine: return "supine";
+    case Posture::kSide: return "side";
+  }
+  return "?";
+}
+
+std::optional<Posture> ParsePosture(std::string_view name) {
+  for (auto p : {Posture::kUpright, Posture::kSupine, Posture::kSide}) {
+    if (PostureName(p) == name) return p;
+  }
+  return std::nullopt;
+}
+
+Eigen::Matrix3d PostureRotation(Posture posture) {
+  switch (posture) {
+    case Posture::kUpright: break;
+    case Posture::kSupine: return Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    case Posture::kSide: return Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  }
+  return Eigen::Matrix3d::Identity();
+}
+
 bool MotionOptions::IsValid(std::string* error) const {
   if (!(seconds > 0 && rate_hz > 0) || seconds * rate_hz > 5e7) {
     *error = "motion: seconds and rate must be positive (and at most 5e7 frames)";
@@ -167,6 +192,10 @@ bool MotionOptions::IsValid(std::string* error) const {
   }
   if (!(amplitude_scale > 0 && amplitude_scale <= 1)) {
     *error = "motion: the amplitude scale must be in (0, 1]";
+    return false;
+  }
+  if (!(floor_clearance_mm >= 0 && floor_clearance_mm < 1e4)) {
+    *error = "motion: the floor clearance must be in [0, 10 m)";
     return false;
   }
   if (!(still_seconds >= 0) || !(stride_hz > 0) || !(speed_mm_per_s >= 0)) {

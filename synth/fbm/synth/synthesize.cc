@@ -1,7 +1,9 @@
 #include "fbm/synth/synthesize.h"
 
 #include <cmath>
+#include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -66,6 +68,9 @@ nlohmann::json SynthOptions::ToJson() const {
           {"still_seconds", motion.still_seconds},
           {"stride_hz", motion.stride_hz},
           {"speed_mm_per_s", motion.speed_mm_per_s},
+          {"posture", std::string(PostureName(motion.posture))},
+          {"floor_contact", motion.floor_contact},
+          {"floor_clearance_mm", motion.floor_clearance_mm},
           {"noise_mm", a.noise_mm},
           {"noise_correlation_s", a.noise_correlation_s},
           {"breathing_mm", a.breathing_mm},
@@ -127,8 +132,15 @@ SynthResult Synthesize(const SynthOptions& o) {
   const double breathing_phase = std::uniform_real_distribution<double>(0, 2 * kPi)(breathing_rng);
 
   std::vector<std::vector<Eigen::Vector3d>> positions(nb, std::vector<Eigen::Vector3d>(nf));
+  const Eigen::Matrix3d posture = PostureRotation(o.motion.posture);
   for (int f = 0; f < nf; ++f) {
-    const auto w = ForwardKinematics(body, poses[f]);
+    auto w = ForwardKinematics(body, poses[f]);
+    for (auto& x : w) x.prerotate(posture);
+    if (o.motion.floor_contact && nb > 0) {
+      double lowest = std::numeric_limits<double>::infinity();
+      for (const Marker& mk : body.markers) lowest = std::min(lowest, (w[mk.segment] * mk.offset_in_segment_mm).z());
+      for (auto& x : w) x.pretranslate(Eigen::Vector3d(0, 0, o.motion.floor_clearance_mm - lowest));
+    }
     truth.world_from_segment[f] = w;
     for (int s = 0; s < ns; ++s) truth.joint_angle_rad[s][f] = JointAngleFromRest(body.segments[s].joint, poses[f].angles_rad[s]);
     const double t = f * dt;
