@@ -1,4 +1,4 @@
-// fbm convert IN OUT: any readable format to .c3d, .trc or .csv, chosen by OUT's extension.
+// fbm convert IN OUT: any readable format to .c3d, .trc, .tsv or .csv, chosen by OUT's extension.
 #include <cstdio>
 
 #include "experiments/fbm/commands.h"
@@ -18,15 +18,13 @@ struct ConvertArgs {
 
 void AddConvertCommand(CLI::App& app) {
   auto args = std::make_shared<ConvertArgs>();
-  CLI::App* cmd = app.add_subcommand("convert", "convert a capture to .c3d, .trc or .csv (by OUT's extension)");
+  CLI::App* cmd = app.add_subcommand("convert", "convert a capture to .c3d, .trc, .tsv or .csv (by OUT's extension)");
   cmd->add_option("IN", args->in, "input capture (.c3d, .trc, .tsv)")->required();
-  cmd->add_option("OUT", args->out, "output file (.c3d, .trc, .csv)")->required();
+  cmd->add_option("OUT", args->out, "output file (.c3d, .trc, .tsv, .csv)")->required();
   cmd->add_flag("--c3d-int", args->c3d_int, "write C3D as scaled int16 instead of float");
   AddReadOptions(cmd, &args->read);
   cmd->callback([args] {
-    if (!FormatFromExtension(args->out) || FormatFromExtension(args->out) == FileFormat::kTsv) {
-      throw Error(args->out + ": cannot write this format (fbm writes .c3d, .trc and .csv)");
-    }
+    if (!FormatFromExtension(args->out)) throw Error(args->out + ": cannot write this format (fbm writes .c3d, .trc, .tsv and .csv)");
     const Capture cap = ReadCapture(args->in, args->read);
     WriteOptions w;
     w.c3d.storage = args->c3d_int ? C3dStorage::kInt16 : C3dStorage::kFloat;

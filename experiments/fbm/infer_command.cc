@@ -61,6 +61,7 @@ void PrintModelSummary(const FbmModel& m) {
     for (int k : m.unassigned) u += " " + m.markers[k];
     std::printf("unassigned:%s\n", u.c_str());
   }
+  for (const auto& n : m.source.notes) std::printf("note: %s\n", n.c_str());
   for (const auto& n : m.notes) std::printf("note: %s\n", n.c_str());
 }
 

@@ -19,8 +19,8 @@ TEST(Csv, HeaderRowsAndEmptyCellsForGaps) {
   const auto lines = internal::Lines(text);
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0], "frame,time,A_X,A_Y,A_Z,B_X,B_Y,B_Z");
-  EXPECT_EQ(lines[1], "5,0.000000,1.000000,2.000000,3.000000,,,");
-  EXPECT_EQ(lines[2], "6,0.100000,,,,-4.000000,5.500000,6.000000");
+  EXPECT_EQ(lines[1], "5,0.000000,1,2,3,,,");
+  EXPECT_EQ(lines[2], "6,0.100000,,,,-4,5.5,6");
 }
 
 }  // namespace

@@ -8,9 +8,6 @@
 namespace fbm {
 namespace {
 
-// TRC writes 6 decimals of a float-stored coordinate; reading it back rounds to float again:
-// half an ulp of float at 4096 mm is 2.4e-4 mm.
-constexpr double kTextTolerance_mm = 5e-4;
 
 // The quirks of real files in one: CRLF, a header-value line with double tabs and padding,
 // trailing tabs, a blank line, blank cells for a gap, NaN for another.
@@ -50,9 +47,19 @@ TEST(Trc, RoundTripKeepsGapsAndNeverWritesNan) {
   for (int m = 0; m < cap.NumMarkers(); ++m) {
     for (int f = 0; f < cap.NumFrames(); ++f) {
       ASSERT_EQ(back.points.IsValid(m, f), cap.points.IsValid(m, f));
-      if (cap.points.IsValid(m, f)) {
-        ASSERT_LE((back.points.Position(m, f) - cap.points.Position(m, f)).cwiseAbs().maxCoeff(), kTextTolerance_mm);
-      }
+      if (cap.points.IsValid(m, f)) ASSERT_EQ(back.points.Position(m, f), cap.points.Position(m, f));
+    }
+  }
+}
+
+// Every stored float comes back bit for bit, whatever its magnitude.
+TEST(Trc, RoundTripKeepsEveryFloat) {
+  const Capture cap = testing::MakeAnyFloatCapture();
+  const Capture back = ParseTrc(EncodeTrc(cap, "x.trc"), "x.trc");
+  for (int m = 0; m < cap.NumMarkers(); ++m) {
+    for (int f = 0; f < cap.NumFrames(); ++f) {
+      ASSERT_EQ(back.points.IsValid(m, f), cap.points.IsValid(m, f));
+      if (cap.points.IsValid(m, f)) ASSERT_EQ(back.points.Position(m, f), cap.points.Position(m, f)) << m << " " << f;
     }
   }
 }

@@ -29,6 +29,26 @@ TEST(Tsv, ReadsPlainRowsAndZeroGaps) {
   EXPECT_TRUE(ParseTsv(t, "a.tsv", keep).points.IsValid(0, 1));
 }
 
+// What fbm writes reads back as it was: labels, rate, first frame, gaps and every float.
+TEST(Tsv, RoundTripKeepsEveryFloat) {
+  Capture cap = testing::MakeAnyFloatCapture();
+  cap.rate_hz = 148.5;
+  cap.first_frame = 17;
+  const Capture back = ParseTsv(EncodeTsv(cap), "x.tsv");
+  ASSERT_EQ(back.labels, cap.labels);
+  EXPECT_EQ(back.rate_hz, cap.rate_hz);
+  EXPECT_EQ(back.first_frame, cap.first_frame);
+  ASSERT_EQ(back.NumFrames(), cap.NumFrames());
+  for (int m = 0; m < cap.NumMarkers(); ++m) {
+    for (int f = 0; f < cap.NumFrames(); ++f) {
+      ASSERT_EQ(back.points.IsValid(m, f), cap.points.IsValid(m, f));
+      if (cap.points.IsValid(m, f)) ASSERT_EQ(back.points.Position(m, f), cap.points.Position(m, f)) << m << " " << f;
+    }
+  }
+  cap.labels[0] = "a\tb";
+  EXPECT_THROW(EncodeTsv(cap), Error);
+}
+
 TEST(Tsv, ReadsFrameAndTimeColumns) {
   const std::string t = std::string(kHeader) +
                         "Frame\tTime\tHead X\tHead Y\tHead Z\tToe X\tToe Y\tToe Z\n"

@@ -27,16 +27,6 @@ TEST(Vertical, FileConvention) {
   EXPECT_FALSE(StatedScreenVertical(c).has_value());
 }
 
-Trajectories Rotated(const Trajectories& t, const Eigen::Matrix3d& R, const Eigen::Vector3d& shift) {
-  Trajectories out(t.NumMarkers(), t.NumFrames());
-  for (int m = 0; m < t.NumMarkers(); ++m) {
-    for (int f = 0; f < t.NumFrames(); ++f) {
-      if (t.IsValid(m, f)) out.SetPosition(m, f, R * t.Position(m, f) + shift);
-    }
-  }
-  return out;
-}
-
 // A body standing on a floor (a generated chain standing on its lowest segment, with the lowest
 // marker of every frame on z = 0 and the rest moving above it): the floor rule finds +z in any
 // orientation of the capture, within a degree.
@@ -57,7 +47,7 @@ TEST(Vertical, FindsTheFloorInAnyOrientation) {
   for (int trial = 0; trial < 4; ++trial) {
     const Eigen::Matrix3d R = trial == 0 ? Eigen::Matrix3d::Identity()
                                          : Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
-    const VerticalEstimate v = EstimateVertical(Rotated(t, R, Eigen::Vector3d(100, -2000, 500)));
+    const VerticalEstimate v = EstimateVertical(t.RigidlyMoved(R, Eigen::Vector3d(100, -2000, 500)));
     const double error = std::acos(std::clamp(v.up.dot(R * Eigen::Vector3d::UnitZ()), -1.0, 1.0)) * 180 / M_PI;
     EXPECT_LT(error, kMaxErrorDeg) << trial;
     EXPECT_TRUE(v.confident) << trial;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <random>
 
@@ -64,6 +65,21 @@ std::vector<int> IndicesOf(const std::vector<int>& values, int value) {
     if (values[i] == value) out.push_back(static_cast<int>(i));
   }
   return out;
+}
+
+Capture MakeAnyFloatCapture() {
+  Capture c = MakeRandomCapture({.num_markers = 5, .num_frames = 300, .gap_fraction = 0.1, .seed = 5});
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> exponent(-6, 5), sign(-1, 1);
+  for (int m = 0; m < c.NumMarkers(); ++m) {
+    for (int f = 0; f < c.NumFrames(); ++f) {
+      if (!c.points.IsValid(m, f)) continue;
+      Eigen::Vector3d p;
+      for (int k = 0; k < 3; ++k) p[k] = (sign(rng) < 0 ? -1 : 1) * std::pow(10.0, exponent(rng));
+      c.points.SetPosition(m, f, p);
+    }
+  }
+  return c;
 }
 
 }  // namespace fbm::testing

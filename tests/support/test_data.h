@@ -38,6 +38,10 @@ struct RandomCaptureOptions {
 // gaps in runs of 1-20 frames, labels M000, M001, ...
 Capture MakeRandomCapture(const RandomCaptureOptions& options);
 
+// Coordinates of every magnitude (1e-6 mm to 1e5 mm, both signs), 10 % gaps: not multiples of
+// anything, so a text round trip keeps them only if it writes every float exactly.
+Capture MakeAnyFloatCapture();
+
 // The indices i with values[i] == value (the markers of one segment of a generated body).
 std::vector<int> IndicesOf(const std::vector<int>& values, int value);
 

@@ -54,6 +54,11 @@ struct FbmModel {
     int frames = 0;
     int markers = 0;
     double rate_hz = 0.0;
+    // What the file's format implies for the vertical and how the vertical used compares (see
+    // README), and notes about the file (e.g. the vertical used disagrees with its convention):
+    // facts of the file, not of the FBM, so they live here.
+    nlohmann::json vertical_convention = nlohmann::json::object();
+    std::vector<std::string> notes;
   } source;
   std::vector<std::string> markers;  // labels in file order
   std::vector<FbmTdcbEntry> tdcb;    // in TDCB order

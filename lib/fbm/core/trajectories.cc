@@ -70,4 +70,14 @@ Trajectories Trajectories::SelectMarkers(const std::vector<int>& markers) const 
   return out;
 }
 
+Trajectories Trajectories::RigidlyMoved(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& shift_mm) const {
+  Trajectories out(num_markers_, num_frames_);
+  for (int m = 0; m < num_markers_; ++m) {
+    for (int f = 0; f < num_frames_; ++f) {
+      if (IsValid(m, f)) out.SetPosition(m, f, rotation * Position(m, f) + shift_mm);
+    }
+  }
+  return out;
+}
+
 }  // namespace fbm

@@ -49,6 +49,10 @@ class Trajectories {
   // Keeps only the listed markers, in the listed order.
   Trajectories SelectMarkers(const std::vector<int>& markers) const;
 
+  // Every valid sample p moved to rotation * p + shift_mm (gaps stay gaps): the same capture
+  // seen in other coordinates.
+  Trajectories RigidlyMoved(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& shift_mm) const;
+
  private:
   std::size_t Index(int marker, int frame) const {
     return static_cast<std::size_t>(marker) * static_cast<std::size_t>(num_frames_) +

@@ -57,10 +57,12 @@ void WriteCapture(const Capture& capture, const std::string& path, const WriteOp
     WriteC3d(capture, path, options.c3d);
   } else if (format == FileFormat::kTrc) {
     WriteTrc(capture, path);
+  } else if (format == FileFormat::kTsv) {
+    WriteTsv(capture, path);
   } else if (format == FileFormat::kCsv) {
     WriteCsv(capture, path);
   } else {
-    throw Error(path + ": cannot write this format (fbm writes .c3d, .trc and .csv)");
+    throw Error(path + ": cannot write this format (fbm writes .c3d, .trc, .tsv and .csv)");
   }
 }
 

@@ -59,7 +59,8 @@ nlohmann::json ModelToJson(const FbmModel& m) {
           {"schema_version", m.schema_version},
           {"fbm_version", m.fbm_version},
           {"source", {{"file", m.source.file}, {"format", m.source.format}, {"frames", m.source.frames},
-                      {"markers", m.source.markers}, {"rate_hz", m.source.rate_hz}}},
+                      {"markers", m.source.markers}, {"rate_hz", m.source.rate_hz},
+                      {"vertical_convention", m.source.vertical_convention}, {"notes", m.source.notes}}},
           {"markers", L},
           {"tdcb", {{"up", m.up_axis}, {"static_frame", m.static_frame}, {"peak_marker", L[m.peak_marker]}, {"order", order}}},
           {"method", m.method},
@@ -88,7 +89,8 @@ FbmModel ModelFromJson(const nlohmann::json& j, const std::string& name) {
     }
     m.fbm_version = j.value("fbm_version", "");
     const auto& s = j.at("source");
-    m.source = {s.value("file", ""), s.value("format", ""), s.value("frames", 0), s.value("markers", 0), s.value("rate_hz", 0.0)};
+    m.source = {s.value("file", ""), s.value("format", ""), s.value("frames", 0), s.value("markers", 0), s.value("rate_hz", 0.0),
+                s.value("vertical_convention", nlohmann::json::object()), s.value("notes", std::vector<std::string>{})};
     m.markers = j.at("markers").get<std::vector<std::string>>();
     auto index = [&](const std::string& label) {
       for (std::size_t i = 0; i < m.markers.size(); ++i) {

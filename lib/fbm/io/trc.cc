@@ -143,7 +143,7 @@ std::string EncodeTrc(const Capture& cap, const std::string& file_name) {
   out.reserve(static_cast<std::size_t>(nm) * nf * 36 + 4096);
   auto rate = [&] {
     std::string s;
-    internal::AppendNumber(&s, cap.rate_hz, 6);
+    internal::AppendNumber(&s, cap.rate_hz);  // shortest round trip
     return s;
   }();
   out += "PathFileType\t4\t(X/Y/Z)\t" + file_name + "\n";

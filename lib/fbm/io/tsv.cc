@@ -119,4 +119,29 @@ Capture ParseTsv(std::string_view text, const std::string& name, const ReadOptio
   return cap;
 }
 
+std::string EncodeTsv(const Capture& cap) {
+  const int nm = cap.NumMarkers(), nf = cap.NumFrames();
+  for (const auto& l : cap.labels) {
+    if (l.find_first_of("\t\r\n") != std::string::npos) throw Error("the label '" + l + "' has a tab or a line break: TSV cannot hold it");
+  }
+  std::string out;
+  out.reserve(static_cast<std::size_t>(nm) * nf * 30 + 4096);
+  std::string rate;
+  internal::AppendNumber(&rate, cap.rate_hz);
+  out += "NO_OF_FRAMES\t" + std::to_string(nf) + "\n";
+  out += "NO_OF_CAMERAS\t0\n";
+  out += "NO_OF_MARKERS\t" + std::to_string(nm) + "\n";
+  out += "FREQUENCY\t" + rate + "\n";
+  out += "NO_OF_ANALOG\t0\nANALOG_FREQUENCY\t0\nDESCRIPTION\t--\nDATA_INCLUDED\t3D\n";
+  out += "MARKER_NAMES";
+  for (const auto& l : cap.labels) out += "\t" + l;
+  out += "\nFrame\tTime";
+  for (const auto& l : cap.labels) out += "\t" + l + " X\t" + l + " Y\t" + l + " Z";
+  out += "\n";
+  for (int f = 0; f < nf; ++f) internal::AppendFrameRow(&out, cap, f, '\t');
+  return out;
+}
+
+void WriteTsv(const Capture& capture, const std::string& path) { WriteFileAtomically(path, EncodeTsv(capture)); }
+
 }  // namespace fbm

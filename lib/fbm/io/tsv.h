@@ -17,4 +17,11 @@ namespace fbm {
 Capture ReadTsv(const std::string& path, const ReadOptions& options = {});
 Capture ParseTsv(std::string_view text, const std::string& name, const ReadOptions& options = {});
 
+// The QTM 3-D export layout with Frame and Time columns; gaps as empty cells; coordinates in the
+// shortest form that reads back to the same float. A label with a tab or a line break cannot be
+// written (fbm::Error). A sample at exactly (0,0,0) reads back as a gap unless
+// ReadOptions::zero_is_missing is off (the old QTM convention).
+std::string EncodeTsv(const Capture& capture);
+void WriteTsv(const Capture& capture, const std::string& path);
+
 }  // namespace fbm

@@ -211,27 +211,26 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
                                            {"top_contact_share", estimate.top_contact_share},
                                            {"spans_floor", estimate.spans_floor},
                                            {"confident", estimate.confident},
-                                           {"frames_used", estimate.frames_used}}},
-                             {"file_up", Json(file_up)},
-                             {"file_up_source", file_source}};
-  if (const auto screen = StatedScreenVertical(cap)) vertical["c3d_y_screen"] = Json(*screen);
+                                           {"frames_used", estimate.frames_used}}}};
+  vertical["angle_to_estimate_deg"] = AngleDeg(used, estimate.up);
+  nlohmann::json convention = {{"up", Json(file_up)}, {"from", file_source}};
+  if (const auto screen = StatedScreenVertical(cap)) convention["c3d_y_screen"] = Json(*screen);
   const double angle = AngleDeg(used, file_up);
-  vertical["angle_to_file_up_deg"] = angle;
+  convention["angle_to_used_deg"] = angle;
   r.tdcb = ComputeTdcbOrder(tdcb, t);
   InferFbmStructure(options, cap, nullptr, &r);
   r.model.vertical = vertical;
+  r.model.source.vertical_convention = convention;
   if (angle > 30.0) {
     char buf[200];
     std::snprintf(buf, sizeof buf, "the vertical used is %.0f deg from the one %s implies", angle, file_source.c_str());
-    r.model.notes.push_back(buf);
+    r.model.source.notes.push_back(buf);
   }
-  const double to_estimate = AngleDeg(used, estimate.up);
-  vertical["angle_to_estimate_deg"] = to_estimate;
-  if (estimate.confident && to_estimate > 30.0) {
+  if (estimate.confident && AngleDeg(used, estimate.up) > 30.0) {
     char buf[240];
     std::snprintf(buf, sizeof buf,
                   "the floor under the motion suggests %s as the vertical, %.0f deg from the one used; check --up",
-                  estimate.nearest_axis.c_str(), to_estimate);
+                  estimate.nearest_axis.c_str(), AngleDeg(used, estimate.up));
     r.model.notes.push_back(buf);
   }
   return r;

@@ -66,40 +66,51 @@ bool SpansFloor(double extent_mm, double spread_mm) {
   return extent_mm >= std::max(kMinContactExtentMm, kMinExtentOverSpread * spread_mm);
 }
 
-// From a seed direction: the plane fitted to the contact points (the frames whose contact height
-// is within 3 robust sd of the median: jumps and flight phases left out), iterated while the
-// contacts change, then a pattern search on the spread itself.
+// The plane through points: the normal (oriented along `toward`) of a least-squares fit, refitted
+// once to the points within 3 robust sd of the first plane (a few points off the floor, from
+// flight phases or jumps, left out); its second principal sd to *extent_mm. False with fewer than
+// 10 points.
+bool FitPlane(const std::vector<Eigen::Vector3d>& q, const Eigen::Vector3d& toward, Eigen::Vector3d* normal, double* extent_mm) {
+  std::vector<char> keep(q.size(), 1);
+  for (int pass = 0; pass < 2; ++pass) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    int kept = 0;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      if (keep[i]) centre += q[i], ++kept;
+    }
+    if (kept < 10) return false;
+    centre /= kept;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      if (keep[i]) cov += (q[i] - centre) * (q[i] - centre).transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov / kept);
+    *normal = eig.eigenvectors().col(0);
+    if (normal->dot(toward) < 0) *normal = -*normal;
+    *extent_mm = std::sqrt(std::max(0.0, eig.eigenvalues()[1]));
+    std::vector<double> r(q.size()), dev;
+    for (std::size_t i = 0; i < q.size(); ++i) r[i] = normal->dot(q[i] - centre);
+    std::vector<double> sorted = r;
+    const double median = Percentile(sorted, 50.0);
+    for (double x : r) dev.push_back(std::abs(x - median));
+    const double band = 3.0 * std::max(1.4826 * Percentile(dev, 50.0), 0.5);
+    for (std::size_t i = 0; i < q.size(); ++i) keep[i] = std::abs(r[i] - median) <= band;
+  }
+  return true;
+}
+
+// From a seed direction: the plane fitted to its contact points (FitPlane), iterated while that
+// lowers the spread, then a pattern search on the spread itself.
 Candidate Refine(const std::vector<std::vector<Eigen::Vector3d>>& frames, const std::vector<std::vector<int>>& ids,
                  Eigen::Vector3d n, std::vector<double>* scratch) {
   Candidate c;
   double s = FloorSpread(frames, n, scratch);
   for (int iteration = 0; iteration < 20; ++iteration) {
-    const std::vector<Eigen::Vector3d> q = ContactPoints(frames, n);
-    std::vector<double> h(q.size());
-    for (std::size_t i = 0; i < q.size(); ++i) h[i] = n.dot(q[i]);
-    std::vector<double> sorted = h;
-    const double median = Percentile(sorted, 50.0);
-    for (double& x : sorted) x = std::abs(x - median);
-    const double band = 3.0 * std::max(1.4826 * Percentile(sorted, 50.0), 0.5);
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    int kept = 0;
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      if (std::abs(h[i] - median) <= band) centre += q[i], ++kept;
-    }
-    if (kept < 10) break;
-    centre /= kept;
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      if (std::abs(h[i] - median) <= band) cov += (q[i] - centre) * (q[i] - centre).transpose();
-    }
-    cov /= kept;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-    c.extent_mm = std::sqrt(std::max(0.0, eig.eigenvalues()[1]));
-    if (!SpansFloor(c.extent_mm, s)) break;
-    Eigen::Vector3d normal = eig.eigenvectors().col(0);
-    if (normal.dot(n) < 0) normal = -normal;
+    Eigen::Vector3d normal;
+    double extent = 0.0;
+    if (!FitPlane(ContactPoints(frames, n), n, &normal, &extent) || extent < kMinContactExtentMm) break;
     const double sn = FloorSpread(frames, normal, scratch);
-    if (sn > s) break;
+    if (sn >= s) break;
     const bool settled = normal.dot(n) > std::cos(1e-7);
     n = normal, s = sn;
     if (settled) break;

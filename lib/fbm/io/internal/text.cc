@@ -121,10 +121,16 @@ void AppendFrameRow(std::string* out, const Capture& cap, int f, char sep) {
     const float* p = cap.points.MarkerData(m) + 3 * f;
     for (int c = 0; c < 3; ++c) {
       *out += sep;
-      AppendNumber(out, p[c], 6);
+      AppendCoordinate(out, p[c]);
     }
   }
   *out += '\n';
+}
+
+void AppendCoordinate(std::string* out, float v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
+  out->append(buf, r.ptr);
 }
 
 void AppendNumber(std::string* out, double v, int decimals) {

@@ -46,5 +46,8 @@ void AppendFrameRow(std::string* out, const Capture& capture, int frame, char se
 // Appends a number in the shortest form that reads back to the same double (std::to_chars),
 // or with `decimals` fixed decimals when decimals >= 0.
 void AppendNumber(std::string* out, double v, int decimals = -1);
+// A stored coordinate in the shortest fixed-point form that reads back to the same float: a
+// capture written as text (TRC, TSV, CSV) reads back sample for sample as it was.
+void AppendCoordinate(std::string* out, float v);
 
 }  // namespace fbm::internal
