@@ -19,7 +19,13 @@
 //   noise1        human_rom with 1 mm noise;
 //   sta15         human_rom with 15 mm/rad STA;
 //   gait_only     body human, gait (no ROM), demo artefacts;
-//   swaps_ghosts  human_rom with 3 label swaps and 3 ghost markers.
+//   swaps_ghosts  human_rom with 3 label swaps and 3 ghost markers;
+//   human_rom_rotated, dog_gait_rotated
+//                 the very captures of human_rom and dog_gait (same seeds), each turned by a
+//                 random rotation and shifted up to 3 m: with the vertical from the floor rule
+//                 (the default), orientation must cost nothing; orientation.csv pairs each
+//                 rotated capture with its upright original, per method.
+// Every body rests on a floor (synth/motion.h); every method uses the default vertical rule.
 //
 // Real recordings (`--real`): the labelled files of FBM_DATA_DIR whose marker set has a label map
 // in experiments/04_method_comparison/label_maps (the truth from the labels' convention); the
@@ -31,15 +37,18 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "experiments/common/experiment_support.h"
 #include "fbm/core/internal/parallel.h"
 #include "fbm/core/data_dir.h"
+#include "fbm/core/error.h"
 #include "fbm/io/capture_io.h"
 #include "fbm/io/file.h"
 #include "fbm/io/label_map.h"
@@ -56,7 +65,25 @@ using fbm::experiments::Wilson;
 
 const std::vector<std::string> kConditions = {"human_rom", "human_dense", "dog_gait",    "chain4x3",
                                               "chain40x10", "poor_rom",   "occlusion10", "occlusion20",
-                                              "noise1",    "sta15",       "gait_only",   "swaps_ghosts"};
+                                              "noise1",    "sta15",       "gait_only",   "swaps_ghosts",
+                                              "human_rom_rotated", "dog_gait_rotated"};
+constexpr const char* kRotatedSuffix = "_rotated";
+
+bool IsRotated(const std::string& c) {
+  const std::string suffix = kRotatedSuffix;
+  return c.size() > suffix.size() && c.compare(c.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+std::string BaseCondition(const std::string& c) {
+  return IsRotated(c) ? c.substr(0, c.size() - std::string(kRotatedSuffix).size()) : c;
+}
+// A condition's captures are seeded by its base condition's place in kConditions, whichever
+// conditions are run together: a rotated condition sees its base's captures.
+std::uint64_t ConditionId(const std::string& c) {
+  for (std::size_t k = 0; k < kConditions.size(); ++k) {
+    if (kConditions[k] == BaseCondition(c)) return k;
+  }
+  throw fbm::Error("unknown condition '" + c + "'");
+}
 const std::vector<double> kSGrid = {-0.5, 0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0};
 
 struct Variant {
@@ -95,7 +122,8 @@ std::vector<Variant> AutoVariants() {
   return v;
 }
 
-fbm::synth::SynthOptions ConditionOptions(const std::string& c, std::uint64_t seed) {
+fbm::synth::SynthOptions ConditionOptions(const std::string& condition, std::uint64_t seed) {
+  const std::string c = BaseCondition(condition);
   fbm::synth::SynthOptions o;
   o.body = "human";
   o.motion.type = fbm::synth::MotionType::kRom;
@@ -203,6 +231,14 @@ int main(int argc, char** argv) {
   const std::string revision = fbm::experiments::GitRevision(FBM_SOURCE_DIR);
   std::filesystem::create_directories(out);
   if (real) return RunReal(out, revision);
+  for (const auto& c : conditions) {
+    try {
+      ConditionId(c);
+    } catch (const fbm::Error& e) {
+      std::fprintf(stderr, "fbm_exp04_method_comparison: %s\n", e.what());
+      return 2;
+    }
+  }
 
   const std::vector<Variant> autos = AutoVariants();
   std::vector<std::string> methods;
@@ -220,14 +256,23 @@ int main(int argc, char** argv) {
       "mean_rooted_accuracy,rooted_ci_low,rooted_ci_high,mean_edge_f1,f1_ci_low,f1_ci_high,mean_groups,"
       "ari_minus_best_paper,diff_ci_low,diff_ci_high,f1_minus_best_paper,f1_diff_ci_low,f1_diff_ci_high\n";
   nlohmann::json best_s = nlohmann::json::object();
+  std::map<std::string, std::vector<std::vector<Score>>> all_scores;
   for (std::size_t ci = 0; ci < conditions.size(); ++ci) {
     const std::string& condition = conditions[ci];
+    const std::uint64_t id = ConditionId(condition);
     std::vector<std::vector<Score>> scores(static_cast<std::size_t>(seeds), std::vector<Score>(nm));
     fbm::internal::ParallelFor(
         static_cast<std::size_t>(seeds),
         [&](std::size_t b, std::size_t e) {
           for (std::size_t i = b; i < e; ++i) {
-            const fbm::synth::SynthResult syn = fbm::synth::Synthesize(ConditionOptions(condition, TrialSeed(seed, ci, i)));
+            fbm::synth::SynthResult syn = fbm::synth::Synthesize(ConditionOptions(condition, TrialSeed(seed, id, i)));
+            if (IsRotated(condition)) {
+              std::mt19937_64 rng(TrialSeed(seed, 2000 + id, i));
+              std::normal_distribution<double> n;
+              std::uniform_real_distribution<double> shift(-3000, 3000);
+              const Eigen::Matrix3d R = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
+              syn.capture.points = syn.capture.points.RigidlyMoved(R, Eigen::Vector3d(shift(rng), shift(rng), shift(rng)));
+            }
             fbm::FbmOptions paper;
             paper.ranges.num_threads = 1;
             fbm::FbmResult shared = fbm::InferFbm(paper, syn.capture);  // ranges, TDCB, paper at s = 1
@@ -272,7 +317,7 @@ int main(int argc, char** argv) {
         exact += x.exact;
         char line[256];
         std::snprintf(line, sizeof line, "%s,%d,%llu,%s,%.6f,%d,%.6f,%.6f,%.0f\n", condition.c_str(), i,
-                      static_cast<unsigned long long>(TrialSeed(seed, ci, static_cast<std::uint64_t>(i))), methods[k].c_str(),
+                      static_cast<unsigned long long>(TrialSeed(seed, id, static_cast<std::uint64_t>(i))), methods[k].c_str(),
                       x.ari, x.exact ? 1 : 0, x.rooted, x.edge_f1, x.groups);
         per_capture += line;
       }
@@ -296,7 +341,40 @@ int main(int argc, char** argv) {
       }
     }
     std::fflush(stdout);
+    all_scores[condition] = std::move(scores);
   }
+  // Orientation: each rotated capture against its upright original, per method.
+  std::string orientation =
+      "condition,method,captures,mean_ari_upright,mean_ari_rotated,ari_difference,diff_ci_low,diff_ci_high,"
+      "mean_f1_upright,mean_f1_rotated,f1_difference,f1_diff_ci_low,f1_diff_ci_high,captures_scored_alike\n";
+  for (const auto& [condition, rotated] : all_scores) {
+    if (!IsRotated(condition) || !all_scores.count(BaseCondition(condition))) continue;
+    const auto& upright = all_scores.at(BaseCondition(condition));
+    for (std::size_t k = 0; k < nm; ++k) {
+      std::vector<double> au, ar, fu, fr, da, df;
+      int alike = 0;
+      for (int i = 0; i < seeds; ++i) {
+        const Score& u = upright[static_cast<std::size_t>(i)][k];
+        const Score& r = rotated[static_cast<std::size_t>(i)][k];
+        au.push_back(u.ari), ar.push_back(r.ari), fu.push_back(u.edge_f1), fr.push_back(r.edge_f1);
+        da.push_back(r.ari - u.ari), df.push_back(r.edge_f1 - u.edge_f1);
+        alike += r.ari == u.ari && r.edge_f1 == u.edge_f1 && r.rooted == u.rooted;
+      }
+      const std::uint64_t bs = TrialSeed(seed, 3000 + ConditionId(condition), k);
+      const auto [dlo, dhi] = BootstrapMeanInterval(da, bs);
+      const auto [flo, fhi] = BootstrapMeanInterval(df, bs + 1);
+      char line[512];
+      std::snprintf(line, sizeof line, "%s,%s,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d\n", condition.c_str(),
+                    methods[k].c_str(), seeds, Mean(au), Mean(ar), Mean(da), dlo, dhi, Mean(fu), Mean(fr), Mean(df), flo, fhi,
+                    alike);
+      orientation += line;
+      if (k >= np || k == 3) {
+        std::printf("orientation %-18s %-22s ARI upright %.3f rotated %.3f  diff %+.4f [%+.4f, %+.4f]  alike %d/%d\n",
+                    condition.c_str(), methods[k].c_str(), Mean(au), Mean(ar), Mean(da), dlo, dhi, alike, seeds);
+      }
+    }
+  }
+  if (orientation.find('\n') + 1 < orientation.size()) fbm::WriteFileAtomically(out + "/orientation.csv", orientation);
   fbm::WriteFileAtomically(out + "/table.csv", table);
   fbm::WriteFileAtomically(out + "/captures.csv", per_capture);
   nlohmann::json variants = nlohmann::json::object();
