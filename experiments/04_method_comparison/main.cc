@@ -117,6 +117,9 @@ std::vector<Variant> AutoVariants() {
   with("auto-single-linkage", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kSingle; });
   with("auto-refine", [](fbm::AutoOptions& a) { a.refine = true; });
   with("auto-spanning-tree", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kSpanningTree; });
+  with("auto-axis-accepted", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kAccepted; });
+  with("auto-axis-rigid", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kRigid; });
+  with("auto-axis-better", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kBetter; });
   with("auto-identity-mixture", [](fbm::AutoOptions& a) { a.gmm.transform = fbm::MixtureTransform::kIdentity; });
   with("auto-with-coherence", [](fbm::AutoOptions& a) { a.use_coherence = true; });
   return v;

@@ -27,6 +27,7 @@ struct InferArgs {
   std::string method = "paper";
   std::string auto_gmm = "bic", auto_clustering = "average", auto_parents = "votes", auto_transform = "log";
   bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false;
+  std::string auto_axis_markers = "off";
   double auto_min_rotation = 3.0;
   double auto_noise_floor = 1.25, auto_min_valid = 0.25;
   ReadOptions read;
@@ -84,6 +85,17 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   } else if (a.auto_parents != "tree") {
     throw Error("--auto-parents: expected tree or votes, got '" + a.auto_parents + "'");
   }
+  if (a.auto_axis_markers == "accepted") {
+    x.axis_markers = AxisMarkerRule::kAccepted;
+  } else if (a.auto_axis_markers == "rigid") {
+    x.axis_markers = AxisMarkerRule::kRigid;
+  } else if (a.auto_axis_markers == "better") {
+    x.axis_markers = AxisMarkerRule::kBetter;
+  } else if (a.auto_axis_markers == "off") {
+    x.axis_markers = AxisMarkerRule::kOff;
+  } else {
+    throw Error("--auto-axis-markers: expected off, accepted, rigid or better, got '" + a.auto_axis_markers + "'");
+  }
   if (a.auto_transform == "identity") {
     x.gmm.transform = MixtureTransform::kIdentity;
   } else if (a.auto_transform != "log") {
@@ -128,6 +140,9 @@ void AddInferCommand(CLI::App& app) {
                   "auto: rigid cores turning less than this (deg, or 3 noise sd) against each other are one part; 0: never")
       ->capture_default_str();
   cmd->add_flag("--auto-coherence", a->auto_coherence, "auto: judge pairs by R^c as well as R^E");
+  cmd->add_option("--auto-axis-markers", a->auto_axis_markers,
+                  "auto: markers a group's parent accepts move to it (joint-axis landmarks): off, accepted, rigid or better")
+      ->capture_default_str();
   cmd->add_flag("--auto-refine", a->auto_refine, "auto: move single markers to the cluster they fit best afterwards");
   cmd->add_option("--auto-noise-floor", a->auto_noise_floor, "auto: a pair's limit is at least F x its noise floor; 0: off")
       ->capture_default_str();

@@ -87,6 +87,9 @@ nlohmann::json AutoOptions::ToJson() const {
           {"log_linkage", log_linkage},
           {"refine", refine},
           {"parents", parents == ParentRule::kSpanningTree ? "spanning_tree" : "votes"},
+          {"axis_markers", axis_markers == AxisMarkerRule::kOff ? "off" : axis_markers == AxisMarkerRule::kAccepted ? "accepted"
+                           : axis_markers == AxisMarkerRule::kRigid  ? "rigid"
+                                                                     : "better"},
           {"min_valid_fraction", min_valid_fraction}};
 }
 
@@ -239,14 +242,17 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     model->unassigned.clear();
   }
 
-  // Ids and member order by TDCB.
+  // Ids and member order by TDCB, the root, and the parents (votes, or the spanning tree).
   std::vector<int> rank(M, 0);
   for (int k = 0; k < static_cast<int>(tdcb.order.size()); ++k) rank[tdcb.order[k]] = k;
-  for (auto& g : groups) std::sort(g.begin(), g.end(), [&](int a, int b) { return rank[a] < rank[b]; });
-  std::sort(groups.begin(), groups.end(), [&](const auto& a, const auto& b) { return rank[a[0]] < rank[b[0]]; });
-  const int G = static_cast<int>(groups.size());
   int root = 0;
-  {
+  ParentVotesResult votes;
+  std::vector<int> parent;
+  auto build_tree = [&] {
+    for (auto& g : groups) std::sort(g.begin(), g.end(), [&](int a, int b) { return rank[a] < rank[b]; });
+    std::sort(groups.begin(), groups.end(), [&](const auto& a, const auto& b) { return rank[a[0]] < rank[b[0]]; });
+    const int G = static_cast<int>(groups.size());
+    root = 0;
     int best_rank = std::numeric_limits<int>::max();
     for (int g = 0; g < G; ++g) {
       for (int m : groups[g]) {
@@ -255,24 +261,58 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       }
       if (best_rank < 0) break;
     }
-  }
-
-  // 5. Parents. The paper's votes are computed either way and recorded.
-  const ParentVotesResult votes = ComputeParentVotes(groups, RE, root);
-  std::vector<int> parent = votes.parent;
-  if (options.parents == ParentRule::kSpanningTree && G > 1) {
-    Eigen::MatrixXd w = Eigen::MatrixXd::Constant(G, G, std::numeric_limits<double>::infinity());
-    for (int g = 0; g < G; ++g) {
-      for (int h = g + 1; h < G; ++h) {
-        for (int a : groups[g]) {
-          for (int b : groups[h]) {
-            if (!std::isnan(RE(a, b))) w(g, h) = w(h, g) = std::min(w(g, h), RE(a, b));
+    votes = ComputeParentVotes(groups, RE, root);
+    parent = votes.parent;
+    if (options.parents == ParentRule::kSpanningTree && G > 1) {
+      Eigen::MatrixXd w = Eigen::MatrixXd::Constant(G, G, std::numeric_limits<double>::infinity());
+      for (int g = 0; g < G; ++g) {
+        for (int h = g + 1; h < G; ++h) {
+          for (int a : groups[g]) {
+            for (int b : groups[h]) {
+              if (!std::isnan(RE(a, b))) w(g, h) = w(h, g) = std::min(w(g, h), RE(a, b));
+            }
           }
         }
       }
+      parent = SpanningTreeParents(w, root);
     }
-    parent = SpanningTreeParents(w, root);
+  };
+  build_tree();
+
+  // 6. Markers on a joint's axis go to the proximal part (the parent).
+  int axis_moves = 0;
+  if (options.axis_markers != AxisMarkerRule::kOff) {
+    const Eigen::MatrixXd& d = options.axis_markers == AxisMarkerRule::kRigid ? z_rigid : z;
+    std::vector<std::vector<int>> moved = groups;
+    for (int g = 0; g < static_cast<int>(groups.size()); ++g) {
+      const int p = parent[g];
+      if (p < 0 || groups[g].size() < 2) continue;
+      for (int m : groups[g]) {
+        double sum = 0;
+        int n = 0;
+        for (int b : groups[p]) {
+          if (!std::isnan(d(m, b))) sum += d(m, b), ++n;
+        }
+        double own = 0;
+        int n_own = 0;
+        for (int b : groups[g]) {
+          if (b != m && !std::isnan(d(m, b))) own += d(m, b), ++n_own;
+        }
+        const bool better = options.axis_markers != AxisMarkerRule::kBetter || (n_own > 0 && sum / n <= own / n_own);
+        // The group keeps at least one marker.
+        if (n > 0 && sum / n <= cut && better && moved[g].size() > 1) {
+          moved[g].erase(std::find(moved[g].begin(), moved[g].end(), m));
+          moved[p].push_back(m);
+          ++axis_moves;
+        }
+      }
+    }
+    if (axis_moves > 0) {
+      groups = std::move(moved);
+      build_tree();
+    }
   }
+  const int G = static_cast<int>(groups.size());
   model->groups.clear();
   for (int g = 0; g < G; ++g) model->groups.push_back({g, groups[g], groups[g].front(), parent[g], votes.votes[g]});
   model->root_group = root;
@@ -290,6 +330,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
                       {"rigid_cores", num_cores},
                       {"cores_joined_without_rotation", cores_unified},
                       {"refinement_moves", moves},
+                      {"axis_markers_to_parent", axis_moves},
                       {"clusters", clusters.size()},
                       {"options", options.ToJson()}};
 }

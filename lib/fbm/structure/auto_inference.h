@@ -45,6 +45,16 @@ namespace fbm {
 
 enum class AutoClustering { kLinkage, kScan };  // kScan: the paper's first-marker scan
 enum class ParentRule { kSpanningTree, kVotes };
+// Markers on a joint's axis (an epicondyle, a malleolus) keep their distance to both parts the
+// joint links, so they are rigid with both and the clustering's choice between the two is noise.
+// kOff: left as clustered. kAccepted: a marker of a group whose parent group would accept it
+// (its mean dissimilarity to the parent's markers, allowance included, at most the cut) moves to
+// the parent. kRigid: the same with the strict rigid limit (no allowance). kBetter: accepted,
+// and fitting the parent at least as well as its own group (mean dissimilarity). Anatomical joint
+// landmarks are prominences of the proximal bone's distal end (femoral and humeral epicondyles,
+// malleoli, styloid processes), and marker-set conventions (Plug-in-Gait) count them with the
+// proximal segment, which in an FBM rooted at the head is the parent.
+enum class AxisMarkerRule { kOff, kAccepted, kRigid, kBetter };
 
 struct AutoOptions {
   MarkerNoiseOptions noise;
@@ -88,6 +98,7 @@ struct AutoOptions {
   // Votes by default: experiment 04 gives them the higher rooted accuracy and edge F1 on 8 of 10
   // conditions; the spanning tree wins on quadrupeds.
   ParentRule parents = ParentRule::kVotes;
+  AxisMarkerRule axis_markers = AxisMarkerRule::kOff;
   // A marker alone in its cluster and valid in fewer than this share of the frames is
   // unassigned; [0, 1]. 0.25: a ghost or an unlabelled fragment is seen for moments; a body part
   // is not claimed on a quarter of a capture by one marker.
