@@ -15,11 +15,18 @@ install_missing() {
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if [ ${#missing[@]} -gt 0 ]; then
-    echo "fbm.sh: installing ${missing[*]}"
+    mkdir -p build
+    local log=build/apt.log
+    echo "fbm.sh: installing with apt (Debian packages): ${missing[*]}"
+    echo "fbm.sh: apt's output goes to $log"
     local sudo=""
     [ "$(id -u)" -ne 0 ] && sudo="sudo"
-    $sudo apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}"
+    if ! { $sudo apt-get update && DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y "${missing[@]}"; } > "$log" 2>&1; then
+      echo "fbm.sh: apt failed; the end of $log:" >&2
+      tail -n 20 "$log" >&2
+      exit 1
+    fi
+    echo "fbm.sh: installed"
   fi
 }
 
