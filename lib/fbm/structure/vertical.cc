@@ -197,9 +197,42 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
     dirs[i] = Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), z);
     spread[i] = FloorSpread(frames, dirs[i], &scratch);
   }
-  // 2. Candidates: the best lattice directions at least 15 degrees apart.
-  std::vector<int> by_spread(kDirections);
-  for (int i = 0; i < kDirections; ++i) by_spread[i] = i;
+  // 1b. A body that travels travels over the floor: the vertical is perpendicular to the path.
+  //     Over a long walk the directions of small spread are a valley too narrow for the lattice
+  //     (0.1 degree of tilt over 70 m of travel is 120 mm), so the great circle perpendicular to
+  //     the path's principal direction joins it at 0.5 degree steps, and the normal of the path's
+  //     plane when the path turns.
+  {
+    std::vector<Eigen::Vector3d> path;
+    for (const auto& f : frames) {
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const auto& p : f) c += p;
+      path.push_back(c / static_cast<double>(f.size()));
+    }
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& c : path) mean += c;
+    mean /= static_cast<double>(path.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& c : path) cov += (c - mean) * (c - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov / static_cast<double>(path.size()));
+    constexpr double kTravelMm = 100.0;
+    auto add = [&](const Eigen::Vector3d& d) {
+      dirs.push_back(d.normalized());
+      spread.push_back(FloorSpread(frames, dirs.back(), &scratch));
+    };
+    if (std::sqrt(std::max(0.0, eig.eigenvalues()[2])) > kTravelMm) {
+      const Eigen::Vector3d a = eig.eigenvectors().col(0), b = eig.eigenvectors().col(1);
+      for (int k = 0; k < 720; ++k) add(std::cos(k * kPi / 360.0) * a + std::sin(k * kPi / 360.0) * b);
+    }
+    if (std::sqrt(std::max(0.0, eig.eigenvalues()[1])) > kTravelMm) {
+      add(eig.eigenvectors().col(0));
+      add(-eig.eigenvectors().col(0));
+    }
+  }
+  const int num_directions = static_cast<int>(dirs.size());
+  // 2. Candidates: the best directions at least 15 degrees apart.
+  std::vector<int> by_spread(num_directions);
+  for (int i = 0; i < num_directions; ++i) by_spread[i] = i;
   std::sort(by_spread.begin(), by_spread.end(), [&](int a, int b) { return spread[a] < spread[b] || (spread[a] == spread[b] && a < b); });
   constexpr int kCandidates = 12;
   const double cos15 = std::cos(15.0 * kPi / 180.0);
@@ -230,7 +263,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
   const double opposite = FloorSpread(frames, -r.up, &scratch);
   double other = std::numeric_limits<double>::infinity();
   const double cos30 = std::cos(30.0 * kPi / 180.0);
-  for (int i = 0; i < kDirections; ++i) {
+  for (int i = 0; i < num_directions; ++i) {
     if (dirs[i].dot(r.up) < cos30) other = std::min(other, spread[i]);
   }
   for (const auto& c : candidates) {
