@@ -10,6 +10,7 @@ if(FBM_BUILD_TESTS)
   fbm_add_test(io_test
     SOURCES io/binary_test.cc io/c3d_roundtrip_test.cc io/c3d_real_files_test.cc io/c3d_malformed_test.cc
             io/trc_test.cc io/tsv_test.cc io/csv_test.cc io/file_test.cc io/model_io_test.cc io/label_map_test.cc
+            io/hostile_input_test.cc
     DEPS fbm_io)
   fbm_add_test(stats_test
     SOURCES stats/quantile_test.cc stats/pairwise_ranges_test.cc stats/partition_metrics_test.cc stats/marker_noise_test.cc stats/rigid_fit_test.cc

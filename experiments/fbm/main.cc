@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "fbm: error: out of memory\n");
     return 2;
+  } catch (const std::exception& e) {
+    // Anything else is fbm's own failure, not the input's: one line and exit 1, never an abort.
+    std::fprintf(stderr, "fbm: internal error: %s\n", e.what());
+    return 1;
   }
   return 0;
 }

@@ -110,6 +110,18 @@ TEST(CliInfer, PrintsGroupsAndThresholds) {
   EXPECT_NE(r.out.find("parent G1"), std::string::npos) << r.out;
 }
 
+// A C3D label in Latin-1 (as Windows acquisition software writes it) is read as UTF-8, so
+// model.json can be written (it used to abort in the JSON writer).
+TEST(CliInfer, Latin1LabelsReachModelJson) {
+  Capture c = synth::GenerateRigidChain({.num_segments = 3, .amplitude_deg = 30, .noise_mm = 0.3, .seconds = 10});
+  c.labels[0] = "\xC9paule";
+  const std::string in = testing::TempPath("latin1_chain.c3d"), model = testing::TempPath("latin1_model.json");
+  WriteCapture(c, in);
+  const RunResult r = RunFbm("infer " + in + " -o " + model);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(ReadModelJson(model).markers[0], "\xC3\x89paule");
+}
+
 TEST(CliInfer, WritesModelDotAndMatrices) {
   const std::string in = ChainFile("j.trc");
   const std::string model = testing::TempPath("model.json"), dot = testing::TempPath("tree.dot");

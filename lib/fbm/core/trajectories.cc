@@ -30,8 +30,7 @@ Eigen::Vector3d Trajectories::Position(int marker, int frame) const {
 
 void Trajectories::SetPosition(int marker, int frame, const Eigen::Vector3d& position_mm) {
   FBM_CHECK(marker >= 0 && marker < num_markers_ && frame >= 0 && frame < num_frames_);
-  FBM_CHECK(position_mm.allFinite());
-  FBM_CHECK(position_mm.cwiseAbs().maxCoeff() < 3e38);  // representable as float
+  FBM_CHECK(Storable(position_mm));
   const std::size_t i = Index(marker, frame);
   xyz_mm_[3 * i + 0] = static_cast<float>(position_mm.x());
   xyz_mm_[3 * i + 1] = static_cast<float>(position_mm.y());

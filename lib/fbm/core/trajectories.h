@@ -32,7 +32,13 @@ class Trajectories {
   // The position of a valid sample, in mm. Aborts (FBM_CHECK) on a missing sample.
   Eigen::Vector3d Position(int marker, int frame) const;
 
-  // Stores a valid sample. Aborts on a non-finite coordinate: readers turn those into gaps.
+  // Whether SetPosition can store the position: finite, and every coordinate within float range
+  // (below 3e38 mm in magnitude). Readers turn other samples into gaps.
+  static bool Storable(const Eigen::Vector3d& position_mm) {
+    return position_mm.allFinite() && position_mm.cwiseAbs().maxCoeff() < 3e38;
+  }
+
+  // Stores a valid sample. Aborts on a position that is not Storable: readers turn those into gaps.
   void SetPosition(int marker, int frame, const Eigen::Vector3d& position_mm);
   void SetMissing(int marker, int frame);
 

@@ -1,5 +1,7 @@
 #include "fbm/io/c3d_reader.h"
 
+#include <atomic>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -420,6 +422,7 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   // reads of a tile stay in cache while each marker's samples are written contiguously.
   constexpr int kTile = 256;
   // Markers are shared out over threads (each writes only its own markers' samples).
+  std::atomic<long> beyond_float{0};
   internal::ParallelFor(static_cast<std::size_t>(nm), [&](std::size_t k_begin, std::size_t k_end) {
   for (int f0 = 0; f0 < nf; f0 += kTile) {
     const int f1 = std::min(nf, f0 + kTile);
@@ -446,7 +449,12 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
             (zero && options.zero_is_missing)) {
           continue;  // stays missing
         }
-        cap.points.SetPosition(k, f, Eigen::Vector3d(x, y, z) * coord_scale);
+        const Eigen::Vector3d p = Eigen::Vector3d(x, y, z) * coord_scale;
+        if (!Trajectories::Storable(p)) {
+          beyond_float.fetch_add(1, std::memory_order_relaxed);
+          continue;  // stays missing
+        }
+        cap.points.SetPosition(k, f, p);
         const std::size_t i = static_cast<std::size_t>(k) * nf + f;
         cap.residual_steps[i] = static_cast<std::uint8_t>(residual_word & 0xFF);
         cap.camera_masks[i] = static_cast<std::uint8_t>((residual_word >> 8) & 0x7F);
@@ -454,6 +462,10 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
     }
   }
   }, static_cast<std::size_t>(std::max(1, (1 << 20) / std::max(1, nf))));
+  if (beyond_float > 0) {
+    cap.source.warnings.push_back(std::to_string(beyond_float.load()) +
+                                  " samples with coordinates beyond float range (3e38 mm) were read as gaps");
+  }
   return cap;
 }
 

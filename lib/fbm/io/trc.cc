@@ -86,6 +86,7 @@ Capture ParseTrc(std::string_view text, const std::string& name, const ReadOptio
   if (rows.size() > 0x7FFFFFFF || nm > 0x7FFFFFFF) fail("absurd size");
   cap.points = Trajectories(static_cast<int>(nm), static_cast<int>(rows.size()));
   std::vector<double> times;
+  long beyond_float = 0;
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const auto fields = rows[r].find('\t') != std::string_view::npos
                             ? internal::SplitKeepEmpty(rows[r], '\t')
@@ -105,7 +106,7 @@ Capture ParseTrc(std::string_view text, const std::string& name, const ReadOptio
     };
     bool gap = false;
     if (r == 0) {
-      if (auto frame = cell(0, &gap)) cap.first_frame = static_cast<std::int64_t>(*frame);
+      if (auto frame = cell(0, &gap); frame && std::abs(*frame) < 9e15) cap.first_frame = static_cast<std::int64_t>(*frame);
     }
     if (auto t = cell(1, &gap); t) times.push_back(*t);
     for (std::size_t m = 0; m < nm; ++m) {
@@ -121,9 +122,17 @@ Capture ParseTrc(std::string_view text, const std::string& name, const ReadOptio
       }
       if (missing) continue;
       if (options.zero_is_missing && xyz[0] == 0 && xyz[1] == 0 && xyz[2] == 0) continue;
-      cap.points.SetPosition(static_cast<int>(m), static_cast<int>(r),
-                             Eigen::Vector3d(xyz[0], xyz[1], xyz[2]) * unit_scale);
+      const Eigen::Vector3d p = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]) * unit_scale;
+      if (!Trajectories::Storable(p)) {
+        ++beyond_float;
+        continue;
+      }
+      cap.points.SetPosition(static_cast<int>(m), static_cast<int>(r), p);
     }
+  }
+  if (beyond_float > 0) {
+    cap.source.warnings.push_back(std::to_string(beyond_float) +
+                                  " samples with coordinates beyond float range (3e38 mm) were read as gaps");
   }
   if (auto rate = number("DataRate"); rate && *rate > 0) {
     cap.rate_hz = *rate;

@@ -84,11 +84,12 @@ Capture ParseTsv(std::string_view text, const std::string& name, const ReadOptio
   const std::size_t skip = frame_time_columns ? 2 : 0;
   if (rows.size() > 0x7FFFFFFF) fail("absurd size");
   cap.points = Trajectories(static_cast<int>(nm), static_cast<int>(rows.size()));
+  long beyond_float = 0;
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const auto fields = internal::SplitKeepEmpty(rows[r], '\t');
     if (r == 0 && skip == 2) {
       bool gap;
-      if (auto fr = internal::ParseNumber(fields[0], &gap)) cap.first_frame = static_cast<std::int64_t>(*fr);
+      if (auto fr = internal::ParseNumber(fields[0], &gap); fr && std::abs(*fr) < 9e15) cap.first_frame = static_cast<std::int64_t>(*fr);
     }
     for (std::size_t m = 0; m < nm; ++m) {
       double xyz[3] = {0, 0, 0};
@@ -113,8 +114,17 @@ Capture ParseTsv(std::string_view text, const std::string& name, const ReadOptio
       }
       if (missing) continue;
       if (options.zero_is_missing && xyz[0] == 0 && xyz[1] == 0 && xyz[2] == 0) continue;
-      cap.points.SetPosition(static_cast<int>(m), static_cast<int>(r), {xyz[0], xyz[1], xyz[2]});
+      const Eigen::Vector3d p(xyz[0], xyz[1], xyz[2]);
+      if (!Trajectories::Storable(p)) {
+        ++beyond_float;
+        continue;
+      }
+      cap.points.SetPosition(static_cast<int>(m), static_cast<int>(r), p);
     }
+  }
+  if (beyond_float > 0) {
+    cap.source.warnings.push_back(std::to_string(beyond_float) +
+                                  " samples with coordinates beyond float range (3e38 mm) were read as gaps");
   }
   return cap;
 }

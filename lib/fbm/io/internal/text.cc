@@ -1,6 +1,7 @@
 #include "fbm/io/internal/text.h"
 
 #include <charconv>
+#include <cstdint>
 #include <map>
 #include <set>
 
@@ -27,8 +28,65 @@ std::string StripSubjectPrefix(const std::string& label) {
   return label.substr(colon + 1);
 }
 
-std::vector<std::string> MakeUnique(const std::vector<std::string>& labels,
+bool IsUtf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    int extra = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      extra = 1, cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      extra = 2, cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      extra = 3, cp = c & 0x07;
+    } else {
+      return false;
+    }
+    if (i + static_cast<std::size_t>(extra) >= s.size()) return false;
+    for (int k = 1; k <= extra; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (d & 0x3F);
+    }
+    // Overlong forms, surrogates and code points beyond U+10FFFF are not UTF-8.
+    static constexpr std::uint32_t kMin[4] = {0, 0x80, 0x800, 0x10000};
+    if (cp < kMin[extra] || (cp >= 0xD800 && cp <= 0xDFFF) || cp > 0x10FFFF) return false;
+    i += static_cast<std::size_t>(extra) + 1;
+  }
+  return true;
+}
+
+std::string Latin1ToUtf8(std::string_view s) {
+  std::string out;
+  out.reserve(s.size() * 2);
+  for (char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x80) {
+      out += ch;
+    } else {
+      out += static_cast<char>(0xC0 | (c >> 6));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    }
+  }
+  return out;
+}
+
+std::string TextAsUtf8(std::string_view s) { return IsUtf8(s) ? std::string(s) : Latin1ToUtf8(s); }
+
+std::vector<std::string> MakeUnique(const std::vector<std::string>& raw_labels,
                                     std::vector<std::string>* warnings) {
+  std::vector<std::string> labels;
+  labels.reserve(raw_labels.size());
+  int latin1 = 0;
+  for (const auto& l : raw_labels) {
+    labels.push_back(TextAsUtf8(l));
+    latin1 += labels.back() != l;
+  }
+  if (latin1 > 0) warnings->push_back(std::to_string(latin1) + " labels are not UTF-8 and were read as Latin-1");
   std::set<std::string> used(labels.begin(), labels.end());
   std::set<std::string> seen;
   std::vector<std::string> out;

@@ -23,8 +23,19 @@ std::string StripSubjectPrefix(const std::string& label);
 
 // Makes labels unique: the second "RKNE" becomes "RKNE_2", the third "RKNE_3"; each rename is
 // appended to `warnings`.
+// Labels as fbm keeps them: bytes that are not UTF-8 decoded as Latin-1 (what Windows
+// acquisition software writes: "\xC9paule" is "Épaule"), with one warning; then duplicates made
+// unique (a second "RKNE" becomes "RKNE_2", with a warning).
 std::vector<std::string> MakeUnique(const std::vector<std::string>& labels,
                                     std::vector<std::string>* warnings);
+
+// Whether the bytes are well-formed UTF-8 (no overlong forms, surrogates or code points beyond
+// U+10FFFF).
+bool IsUtf8(std::string_view bytes);
+// Each byte as the Latin-1 (ISO 8859-1) character of that code, in UTF-8.
+std::string Latin1ToUtf8(std::string_view bytes);
+// The bytes when they are UTF-8, else Latin1ToUtf8.
+std::string TextAsUtf8(std::string_view bytes);
 
 // Splits at every `sep` and keeps empty fields ("a\t\tb" -> {"a", "", "b"}).
 std::vector<std::string_view> SplitKeepEmpty(std::string_view line, char sep);
