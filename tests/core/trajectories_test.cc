@@ -45,7 +45,15 @@ TEST(TrajectoriesDeathTest, ReadingAGapAborts) {
 
 TEST(TrajectoriesDeathTest, StoringNanAborts) {
   Trajectories t(1, 2);
-  EXPECT_DEATH(t.SetPosition(0, 0, Eigen::Vector3d(NAN, 0, 0)), "allFinite");
+  EXPECT_DEATH(t.SetPosition(0, 0, Eigen::Vector3d(NAN, 0, 0)), "Storable");
+  EXPECT_DEATH(t.SetPosition(0, 0, Eigen::Vector3d(0, 1e39, 0)), "Storable");
+}
+
+TEST(Trajectories, StorableMeansFiniteAndWithinFloatRange) {
+  EXPECT_TRUE(Trajectories::Storable(Eigen::Vector3d(1, -2e38, 3)));
+  EXPECT_FALSE(Trajectories::Storable(Eigen::Vector3d(1, -4e38, 3)));
+  EXPECT_FALSE(Trajectories::Storable(Eigen::Vector3d(INFINITY, 0, 0)));
+  EXPECT_FALSE(Trajectories::Storable(Eigen::Vector3d(0, 0, NAN)));
 }
 
 TEST(Trajectories, SelectMarkersReorders) {
