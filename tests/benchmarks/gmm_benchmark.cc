@@ -39,7 +39,7 @@ void BM_BicEm1d(benchmark::State& state) {
   o.kmax = static_cast<int>(state.range(1));
   for (auto _ : state) benchmark::DoNotOptimize(fbm::FitMixture(o, v).log_likelihood);
 }
-BENCHMARK(BM_BicEm1d)->Args({1225, 6})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BicEm1d)->Args({1225, 6})->Args({8256, 6})->Args({80000, 6})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
