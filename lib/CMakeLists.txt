@@ -16,6 +16,7 @@ fbm_add_library(fbm_stats
 
 fbm_add_library(fbm_gmm
   SOURCES fbm/gmm/gaussian_mixture.cc fbm/gmm/em.cc fbm/gmm/mixture_fit.cc fbm/gmm/threshold.cc fbm/gmm/figueiredo_jain.cc
+          fbm/gmm/equal_count_bins.cc
   DEPS fbm_stats)
 
 fbm_add_library(fbm_structure

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "fbm/gmm/mixture_fit.h"
+#include "fbm/gmm/threshold.h"
 
 namespace fbm {
 namespace {
@@ -35,6 +36,48 @@ TEST(Em, RecoversTwoSeparatedComponents) {
   EXPECT_NEAR(r.mixture.components[0].weight, 0.3, 0.03);
   EXPECT_NEAR(r.mixture.components[1].sd, 3.0, 0.2);
   EXPECT_NEAR(r.log_likelihood, r.mixture.LogLikelihood(x), 1e-6 * std::abs(r.log_likelihood));
+}
+
+// Above 8 000 values EM runs on 8 000 equal-count bins. Checked against the raw-value fit, with
+// bins of 10 values as the default makes of 80 000 (4 000 bins) on 40 000 values of the mixtures R^E
+// takes (well separated; overlapping; unequal weights; a
+// lognormal rigid population with a heavy tail): the same BIC selection, the components within
+// 0.05 of their sd in mean and 5 % in sd and weight, the crossing o(g1, g2) within 0.05 sd1 (it
+// lies in the tails between the components, where the bins summarise least),
+// and the reported log-likelihood that of the raw values.
+TEST(Em, BinnedFitsMatchRawFits) {
+  const std::vector<std::vector<GaussianComponent>> cases = {
+      {{0.3, 2.0, 0.5}, {0.4, 10.0, 1.0}, {0.3, 25.0, 3.0}},
+      {{0.5, 5.0, 1.0}, {0.5, 8.0, 1.5}},
+      {{0.05, 3.0, 0.4}, {0.95, 60.0, 20.0}}};
+  for (std::size_t c = 0; c <= cases.size(); ++c) {
+    std::vector<double> x;
+    if (c < cases.size()) {
+      x = Sample(7 + c, cases[c], 40000);
+    } else {  // log R^E-like: a lognormal rigid population and a wide jointed one
+      x = Sample(11, {{0.1, std::log(2.0), 0.4}, {0.9, std::log(80.0), 0.8}}, 40000);
+    }
+    MixtureFitOptions raw_options, binned_options;
+    raw_options.em.max_support_points = 0;
+    binned_options.em.max_support_points = 4000;
+    const MixtureFit raw = FitMixture(raw_options, x), binned = FitMixture(binned_options, x);
+    SCOPED_TRACE("case " + std::to_string(c));
+    ASSERT_EQ(binned.mixture.NumComponents(), raw.mixture.NumComponents());
+    for (int j = 0; j < raw.mixture.NumComponents(); ++j) {
+      const auto &a = raw.mixture.components[j], &b = binned.mixture.components[j];
+      EXPECT_NEAR(b.mean, a.mean, 0.05 * a.sd) << j;
+      EXPECT_NEAR(b.sd, a.sd, 0.05 * a.sd) << j;
+      EXPECT_NEAR(b.weight, a.weight, 0.05 * a.weight) << j;
+    }
+    if (raw.mixture.NumComponents() >= 2) {
+      const auto& g = raw.mixture.components;
+      const auto& h = binned.mixture.components;
+      bool found_h = false, found_g = false;
+      EXPECT_NEAR(WeightedDensityCrossing(h[0], h[1], &found_h), WeightedDensityCrossing(g[0], g[1], &found_g), 0.05 * g[0].sd);
+      EXPECT_EQ(found_h, found_g);
+    }
+    EXPECT_NEAR(binned.log_likelihood, binned.mixture.LogLikelihood(x), 1e-9 * std::abs(binned.log_likelihood));
+  }
 }
 
 TEST(Em, SameSeedSameFit) {

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "fbm/core/error.h"
+#include "fbm/gmm/equal_count_bins.h"
 
 namespace fbm {
 namespace {
@@ -84,11 +85,99 @@ EmResult RunEm(const EmOptions& o, std::span<const double> data, std::vector<dou
   return r;
 }
 
+// The same EM on equal-count bins: bin b (count c_b, mean m_b, within-bin variance v_b) stands
+// for its values, whose expected log-density under N(m, s) is log N(m_b; m, s) - v_b / (2 s^2).
+// The log-likelihood it reports is of that summary; the caller computes the raw one.
+EmResult RunBinnedEm(const EmOptions& o, const ValueBins& bins, double n_values, std::vector<double> means,
+                     double data_sd, double sd_floor) {
+  const int k = static_cast<int>(means.size());
+  const auto B = static_cast<Eigen::Index>(bins.mean.size());
+  const Eigen::Map<const Eigen::ArrayXd> x(bins.mean.data(), B), c(bins.count.data(), B), v(bins.within.data(), B);
+  Eigen::ArrayXd mean = Eigen::Map<const Eigen::ArrayXd>(means.data(), k);
+  Eigen::ArrayXd sd = Eigen::ArrayXd::Constant(k, std::max(data_sd / k, sd_floor));
+  Eigen::ArrayXd weight = Eigen::ArrayXd::Constant(k, 1.0 / k);
+  Eigen::ArrayXXd resp(B, k);
+  Eigen::ArrayXd top(B);
+  double previous = -INFINITY;
+  EmResult r;
+  for (int it = 1; it <= o.max_iterations; ++it) {
+    for (int j = 0; j < k; ++j) {
+      const double offset = std::log(weight[j]) - std::log(sd[j]) - 0.5 * std::log(2.0 * std::numbers::pi);
+      resp.col(j) = offset - ((x - mean[j]).square() + v) * (0.5 / (sd[j] * sd[j]));
+    }
+    top = resp.rowwise().maxCoeff();
+    resp.colwise() -= top;
+    resp = resp.exp();
+    const Eigen::ArrayXd total = resp.rowwise().sum();
+    const double ll = (c * (top + total.log())).sum();
+    resp.colwise() /= total;
+    resp.colwise() *= c;  // count-weighted responsibilities
+    r.iterations = it;
+    if (std::abs(ll - previous) <= o.tolerance * n_values) {
+      r.converged = true;
+      previous = ll;
+      break;
+    }
+    previous = ll;
+    for (int j = 0; j < k; ++j) {
+      const double nk = resp.col(j).sum();
+      if (nk < 1e-12) {
+        weight[j] = 1e-300;
+        continue;
+      }
+      mean[j] = (resp.col(j) * x).sum() / nk;
+      sd[j] = std::max(std::sqrt((resp.col(j) * ((x - mean[j]).square() + v)).sum() / nk), sd_floor);
+      weight[j] = nk / n_values;
+    }
+  }
+  r.log_likelihood = previous;
+  GaussianMixture g;
+  for (int j = 0; j < k; ++j) {
+    if (weight[j] >= 1e-12) g.components.push_back({weight[j], mean[j], sd[j]});
+  }
+  double sum = 0;
+  for (const auto& comp : g.components) sum += comp.weight;
+  for (auto& comp : g.components) comp.weight /= sum;
+  g.SortByMean();
+  r.mixture = std::move(g);
+  return r;
+}
+
+// The log-likelihood of raw values under a mixture: one pass, no temporaries.
+double RawLogLikelihood(const GaussianMixture& g, std::span<const double> x) {
+  constexpr std::size_t kMaxK = 64;
+  const std::size_t k = std::min(kMaxK, g.components.size());
+  double offset[kMaxK], scale[kMaxK], mean[kMaxK], terms[kMaxK];
+  for (std::size_t j = 0; j < k; ++j) {
+    const auto& comp = g.components[j];
+    offset[j] = std::log(comp.weight) - std::log(comp.sd) - 0.5 * std::log(2.0 * std::numbers::pi);
+    scale[j] = 0.5 / (comp.sd * comp.sd);
+    mean[j] = comp.mean;
+  }
+  double ll = 0;
+  for (double xi : x) {
+    double top = -INFINITY;
+    for (std::size_t j = 0; j < k; ++j) {
+      const double d = xi - mean[j];
+      terms[j] = offset[j] - d * d * scale[j];
+      top = std::max(top, terms[j]);
+    }
+    double total = 0;
+    for (std::size_t j = 0; j < k; ++j) total += std::exp(terms[j] - top);
+    ll += top + std::log(total);
+  }
+  return ll;
+}
+
 }  // namespace
 
 bool EmOptions::IsValid(std::string* error) const {
   if (num_starts < 1 || max_iterations < 1) {
     *error = "EM needs num_starts >= 1 and max_iterations >= 1";
+    return false;
+  }
+  if (max_support_points < 0 || (max_support_points > 0 && max_support_points < 100)) {
+    *error = "EM needs max_support_points 0 (never bin) or at least 100";
     return false;
   }
   if (!(tolerance > 0) || !(min_sd_fraction >= 0) || !(min_sd_absolute > 0)) {
@@ -111,6 +200,11 @@ EmResult FitGaussianMixtureEm(const EmOptions& o, std::span<const double> x, int
   const double floor = SdFloor(o, x);
   std::vector<double> sorted(x.begin(), x.end());
   std::sort(sorted.begin(), sorted.end());
+  const bool binned = o.max_support_points > 0 && x.size() > static_cast<std::size_t>(o.max_support_points);
+  ValueBins bins;
+  if (binned) bins = EqualCountBins(sorted, o.max_support_points);
+  // The points k-means++ draws from, with their counts.
+  const std::span<const double> points = binned ? std::span<const double>(bins.mean) : x;
   std::mt19937_64 rng(o.seed);
   EmResult best;
   best.log_likelihood = -INFINITY;
@@ -122,34 +216,38 @@ EmResult FitGaussianMixtureEm(const EmOptions& o, std::span<const double> x, int
       }
     } else {
       // k-means++ seeding: each next mean drawn with probability proportional to the squared
-      // distance from the nearest chosen one.
-      std::uniform_int_distribution<std::size_t> pick(0, x.size() - 1);
-      means.push_back(x[pick(rng)]);
-      std::vector<double> d2(x.size());
+      // distance from the nearest chosen one (times the bin's count when binned).
+      std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
+      means.push_back(points[pick(rng)]);
+      std::vector<double> d2(points.size());
       while (static_cast<int>(means.size()) < k) {
         double total = 0;
-        for (std::size_t i = 0; i < x.size(); ++i) {
+        for (std::size_t i = 0; i < points.size(); ++i) {
           double d = INFINITY;
-          for (double m : means) d = std::min(d, (x[i] - m) * (x[i] - m));
+          for (double m : means) d = std::min(d, (points[i] - m) * (points[i] - m));
+          if (binned) d *= bins.count[i];
           total += (d2[i] = d);
         }
         if (total <= 0) {
-          means.push_back(x[pick(rng)]);
+          means.push_back(points[pick(rng)]);
           continue;
         }
         std::uniform_real_distribution<double> u(0.0, total);
         double target = u(rng), acc = 0;
         std::size_t i = 0;
-        for (; i + 1 < x.size(); ++i) {
+        for (; i + 1 < points.size(); ++i) {
           acc += d2[i];
           if (acc >= target) break;
         }
-        means.push_back(x[i]);
+        means.push_back(points[i]);
       }
     }
-    EmResult r = RunEm(o, x, std::move(means), mom.sd, floor);
+    EmResult r = binned ? RunBinnedEm(o, bins, static_cast<double>(x.size()), std::move(means), mom.sd, floor)
+                        : RunEm(o, x, std::move(means), mom.sd, floor);
     if (r.log_likelihood > best.log_likelihood) best = std::move(r);
   }
+  best.num_support_points = static_cast<int>(binned ? bins.mean.size() : x.size());
+  if (binned) best.log_likelihood = RawLogLikelihood(best.mixture, x);
   return best;
 }
 

@@ -25,6 +25,11 @@ struct EmOptions {
   // onto one repeated value and the likelihood diverges (duplicated or quantised data).
   double min_sd_fraction = 1e-3;
   double min_sd_absolute = 1e-9;
+  // Above this many values, EM runs on this many equal-count bins of the sorted values
+  // (equal_count_bins.h: each bin's count, mean and within-bin variance enter the E and M steps
+  // exactly for one Gaussian), as Figueiredo-Jain does; the log-likelihood returned, on which
+  // BIC and AIC select, is always that of the raw values. 0: never bin.
+  int max_support_points = 8000;
   std::uint64_t seed = 1;
 
   bool IsValid(std::string* error) const;
@@ -37,6 +42,7 @@ struct EmResult {
   double log_likelihood = 0.0;
   int iterations = 0;  // of the winning start
   bool converged = false;
+  int num_support_points = 0;  // values, or bins the EM ran on
 };
 
 // Fits `k` components (1 <= k <= data.size(), data non-empty and finite: FBM_CHECK).

@@ -9,6 +9,7 @@
 #include <Eigen/Cholesky>
 
 #include "fbm/core/error.h"
+#include "fbm/gmm/equal_count_bins.h"
 
 namespace fbm {
 namespace {
@@ -83,18 +84,11 @@ Support MakeSupport(const Eigen::MatrixXd& data, int max_support) {
   if (d == 1) {  // equal-count bins of the sorted values
     std::vector<double> v(data.data(), data.data() + n);
     std::sort(v.begin(), v.end());
-    for (int b = 0; b < max_support; ++b) {
-      const auto lo = static_cast<std::size_t>(static_cast<double>(n) * b / max_support);
-      const auto hi = static_cast<std::size_t>(static_cast<double>(n) * (b + 1) / max_support);
-      if (hi <= lo) continue;
-      double sum = 0;
-      for (std::size_t i = lo; i < hi; ++i) sum += v[i];
-      const double mean = sum / static_cast<double>(hi - lo);
-      double ss = 0;
-      for (std::size_t i = lo; i < hi; ++i) ss += (v[i] - mean) * (v[i] - mean);
-      s.x(0, used) = mean;
-      s.count[used] = static_cast<double>(hi - lo);
-      s.within(0, used) = ss / static_cast<double>(hi - lo);
+    const ValueBins bins = EqualCountBins(v, max_support);
+    for (std::size_t b = 0; b < bins.mean.size(); ++b) {
+      s.x(0, used) = bins.mean[b];
+      s.count[used] = bins.count[b];
+      s.within(0, used) = bins.within[b];
       ++used;
     }
   } else {
