@@ -55,6 +55,7 @@ nlohmann::json InfoJson(const Capture& cap) {
   const Eigen::Vector3d conv = ConventionalVertical(cap);
   nlohmann::json v = {{"convention", {conv.x(), conv.y(), conv.z()}}};
   if (const auto screen = StatedScreenVertical(cap)) v["c3d_y_screen"] = {screen->x(), screen->y(), screen->z()};
+  if (const auto x = StatedScreenAxis(cap, "X_SCREEN")) v["c3d_x_screen"] = {x->x(), x->y(), x->z()};
   if (cap.NumMarkers() > 0 && cap.NumFrames() > 0) {
     const VerticalEstimate e = EstimateVertical(cap.points);
     v["estimate"] = {{"up", {e.up.x(), e.up.y(), e.up.z()}}, {"nearest_axis", e.nearest_axis},

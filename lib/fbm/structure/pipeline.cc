@@ -215,7 +215,12 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
                                            {"frames_used", estimate.frames_used}}}};
   vertical["angle_to_estimate_deg"] = AngleDeg(used, estimate.up);
   nlohmann::json convention = {{"up", Json(file_up)}, {"from", file_source}};
-  if (const auto screen = StatedScreenVertical(cap)) convention["c3d_y_screen"] = Json(*screen);
+  if (const auto x_screen = StatedScreenAxis(cap, "X_SCREEN")) convention["c3d_x_screen"] = Json(*x_screen);
+  if (const auto screen = StatedScreenVertical(cap)) {
+    convention["c3d_y_screen"] = Json(*screen);
+    // The check of the detection against what the file shows upwards.
+    convention["y_screen_to_estimate_deg"] = AngleDeg(*screen, estimate.up);
+  }
   const double angle = AngleDeg(used, file_up);
   convention["angle_to_used_deg"] = angle;
   r.tdcb = ComputeTdcbOrder(tdcb, t);

@@ -280,8 +280,10 @@ Eigen::Vector3d ConventionalVertical(const Capture& capture) {
   return capture.source.format == "trc" ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
 }
 
-std::optional<Eigen::Vector3d> StatedScreenVertical(const Capture& capture) {
-  const Parameter* p = capture.c3d_parameters.Find("POINT", "Y_SCREEN");
+std::optional<Eigen::Vector3d> StatedScreenVertical(const Capture& capture) { return StatedScreenAxis(capture, "Y_SCREEN"); }
+
+std::optional<Eigen::Vector3d> StatedScreenAxis(const Capture& capture, const std::string& name) {
+  const Parameter* p = capture.c3d_parameters.Find("POINT", name);
   if (!p) return std::nullopt;
   const auto s = p->AsStrings();
   if (s.empty() || s[0].size() < 2) return std::nullopt;

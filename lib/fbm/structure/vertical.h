@@ -69,5 +69,7 @@ Eigen::Vector3d ConventionalVertical(const Capture& capture);
 // one. A display convention, not a statement about gravity (ezc3d's Qualisys.c3d says -Z for a
 // z-up capture), so fbm records it and compares, but does not act on it.
 std::optional<Eigen::Vector3d> StatedScreenVertical(const Capture& capture);
+// POINT:X_SCREEN or POINT:Y_SCREEN as a signed axis, when the file states it.
+std::optional<Eigen::Vector3d> StatedScreenAxis(const Capture& capture, const std::string& name);
 
 }  // namespace fbm
