@@ -26,73 +26,17 @@ Moments ComputeMoments(std::span<const double> x) {
   return {mean, std::sqrt(ss / n)};
 }
 
-// One EM run from initial means; returns the final mixture and log-likelihood. Vectorised with
-// Eigen arrays: responsibilities are an n x k column-major array.
-EmResult RunEm(const EmOptions& o, std::span<const double> data, std::vector<double> means, double data_sd,
+// One EM run from initial means on support points: values (count 1, within-bin variance 0) or
+// equal-count bins (count c_b, mean m_b, within-bin variance v_b), whose values' expected
+// log-density under N(m, s) is log N(m_b; m, s) - v_b / (2 s^2). Vectorised with Eigen arrays:
+// responsibilities are a B x k column-major array. The log-likelihood it reports is of the
+// support points (for bins, of the summary; the caller computes the raw one).
+EmResult RunEm(const EmOptions& o, std::span<const double> points, std::span<const double> counts,
+               std::span<const double> within, double n_values, std::vector<double> means, double data_sd,
                double sd_floor) {
   const int k = static_cast<int>(means.size());
-  const auto n = static_cast<Eigen::Index>(data.size());
-  const Eigen::Map<const Eigen::ArrayXd> x(data.data(), n);
-  Eigen::ArrayXd mean = Eigen::Map<const Eigen::ArrayXd>(means.data(), k);
-  Eigen::ArrayXd sd = Eigen::ArrayXd::Constant(k, std::max(data_sd / k, sd_floor));
-  Eigen::ArrayXd weight = Eigen::ArrayXd::Constant(k, 1.0 / k);
-  Eigen::ArrayXXd resp(n, k);
-  Eigen::ArrayXd top(n);
-  double previous = -INFINITY;
-  EmResult r;
-  for (int it = 1; it <= o.max_iterations; ++it) {
-    // E step in the log domain: log(w_j N(x; m_j, s_j)) = offset_j - (x - m_j)^2 / (2 s_j^2).
-    for (int j = 0; j < k; ++j) {
-      const double offset = std::log(weight[j]) - std::log(sd[j]) - 0.5 * std::log(2.0 * std::numbers::pi);
-      resp.col(j) = offset - (x - mean[j]).square() * (0.5 / (sd[j] * sd[j]));
-    }
-    top = resp.rowwise().maxCoeff();
-    resp.colwise() -= top;
-    resp = resp.exp();
-    const Eigen::ArrayXd total = resp.rowwise().sum();
-    const double ll = (top + total.log()).sum();
-    resp.colwise() /= total;
-    r.iterations = it;
-    if (std::abs(ll - previous) <= o.tolerance * static_cast<double>(n)) {
-      r.converged = true;
-      previous = ll;
-      break;
-    }
-    previous = ll;
-    // M step.
-    for (int j = 0; j < k; ++j) {
-      const double nk = resp.col(j).sum();
-      if (nk < 1e-12) {  // an empty component keeps its place with a negligible weight
-        weight[j] = 1e-300;
-        continue;
-      }
-      mean[j] = (resp.col(j) * x).sum() / nk;
-      sd[j] = std::max(std::sqrt((resp.col(j) * (x - mean[j]).square()).sum() / nk), sd_floor);
-      weight[j] = nk / static_cast<double>(n);
-    }
-  }
-  r.log_likelihood = previous;
-  GaussianMixture g;
-  for (int j = 0; j < k; ++j) {
-    // A component that lost all support carries no information: drop it.
-    if (weight[j] >= 1e-12) g.components.push_back({weight[j], mean[j], sd[j]});
-  }
-  double sum = 0;
-  for (const auto& c : g.components) sum += c.weight;
-  for (auto& c : g.components) c.weight /= sum;
-  g.SortByMean();
-  r.mixture = std::move(g);
-  return r;
-}
-
-// The same EM on equal-count bins: bin b (count c_b, mean m_b, within-bin variance v_b) stands
-// for its values, whose expected log-density under N(m, s) is log N(m_b; m, s) - v_b / (2 s^2).
-// The log-likelihood it reports is of that summary; the caller computes the raw one.
-EmResult RunBinnedEm(const EmOptions& o, const ValueBins& bins, double n_values, std::vector<double> means,
-                     double data_sd, double sd_floor) {
-  const int k = static_cast<int>(means.size());
-  const auto B = static_cast<Eigen::Index>(bins.mean.size());
-  const Eigen::Map<const Eigen::ArrayXd> x(bins.mean.data(), B), c(bins.count.data(), B), v(bins.within.data(), B);
+  const auto B = static_cast<Eigen::Index>(points.size());
+  const Eigen::Map<const Eigen::ArrayXd> x(points.data(), B), c(counts.data(), B), v(within.data(), B);
   Eigen::ArrayXd mean = Eigen::Map<const Eigen::ArrayXd>(means.data(), k);
   Eigen::ArrayXd sd = Eigen::ArrayXd::Constant(k, std::max(data_sd / k, sd_floor));
   Eigen::ArrayXd weight = Eigen::ArrayXd::Constant(k, 1.0 / k);
@@ -119,9 +63,10 @@ EmResult RunBinnedEm(const EmOptions& o, const ValueBins& bins, double n_values,
       break;
     }
     previous = ll;
+    // M step.
     for (int j = 0; j < k; ++j) {
       const double nk = resp.col(j).sum();
-      if (nk < 1e-12) {
+      if (nk < 1e-12) {  // an empty component keeps its place with a negligible weight
         weight[j] = 1e-300;
         continue;
       }
@@ -133,6 +78,7 @@ EmResult RunBinnedEm(const EmOptions& o, const ValueBins& bins, double n_values,
   r.log_likelihood = previous;
   GaussianMixture g;
   for (int j = 0; j < k; ++j) {
+    // A component that lost all support carries no information: drop it.
     if (weight[j] >= 1e-12) g.components.push_back({weight[j], mean[j], sd[j]});
   }
   double sum = 0;
@@ -141,32 +87,6 @@ EmResult RunBinnedEm(const EmOptions& o, const ValueBins& bins, double n_values,
   g.SortByMean();
   r.mixture = std::move(g);
   return r;
-}
-
-// The log-likelihood of raw values under a mixture: one pass, no temporaries.
-double RawLogLikelihood(const GaussianMixture& g, std::span<const double> x) {
-  constexpr std::size_t kMaxK = 64;
-  const std::size_t k = std::min(kMaxK, g.components.size());
-  double offset[kMaxK], scale[kMaxK], mean[kMaxK], terms[kMaxK];
-  for (std::size_t j = 0; j < k; ++j) {
-    const auto& comp = g.components[j];
-    offset[j] = std::log(comp.weight) - std::log(comp.sd) - 0.5 * std::log(2.0 * std::numbers::pi);
-    scale[j] = 0.5 / (comp.sd * comp.sd);
-    mean[j] = comp.mean;
-  }
-  double ll = 0;
-  for (double xi : x) {
-    double top = -INFINITY;
-    for (std::size_t j = 0; j < k; ++j) {
-      const double d = xi - mean[j];
-      terms[j] = offset[j] - d * d * scale[j];
-      top = std::max(top, terms[j]);
-    }
-    double total = 0;
-    for (std::size_t j = 0; j < k; ++j) total += std::exp(terms[j] - top);
-    ll += top + std::log(total);
-  }
-  return ll;
 }
 
 }  // namespace
@@ -205,6 +125,9 @@ EmResult FitGaussianMixtureEm(const EmOptions& o, std::span<const double> x, int
   if (binned) bins = EqualCountBins(sorted, o.max_support_points);
   // The points k-means++ draws from, with their counts.
   const std::span<const double> points = binned ? std::span<const double>(bins.mean) : x;
+  const double n = static_cast<double>(x.size());
+  std::vector<double> ones, zeros;
+  if (!binned) ones.assign(x.size(), 1.0), zeros.assign(x.size(), 0.0);
   std::mt19937_64 rng(o.seed);
   EmResult best;
   best.log_likelihood = -INFINITY;
@@ -242,12 +165,12 @@ EmResult FitGaussianMixtureEm(const EmOptions& o, std::span<const double> x, int
         means.push_back(points[i]);
       }
     }
-    EmResult r = binned ? RunBinnedEm(o, bins, static_cast<double>(x.size()), std::move(means), mom.sd, floor)
-                        : RunEm(o, x, std::move(means), mom.sd, floor);
+    EmResult r = binned ? RunEm(o, bins.mean, bins.count, bins.within, n, std::move(means), mom.sd, floor)
+                        : RunEm(o, x, ones, zeros, n, std::move(means), mom.sd, floor);
     if (r.log_likelihood > best.log_likelihood) best = std::move(r);
   }
   best.num_support_points = static_cast<int>(binned ? bins.mean.size() : x.size());
-  if (binned) best.log_likelihood = RawLogLikelihood(best.mixture, x);
+  if (binned) best.log_likelihood = best.mixture.LogLikelihood(x);
   return best;
 }
 

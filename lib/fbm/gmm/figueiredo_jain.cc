@@ -237,30 +237,14 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
     if (s == data.cols()) return log_likelihood(x);
     const double z = std::accumulate(x.alpha.begin(), x.alpha.end(), 0.0);
     if (d == 1) {  // one pass, no temporaries: binned fits of large inputs end up here
-      std::vector<double> mean, inv2v, offset;
+      std::vector<double> weight, mean, var;
       for (int m = 0; m < k; ++m) {
         if (x.alpha[m] <= 0) continue;
-        const double v = x.cov[m](0, 0);
+        weight.push_back(x.alpha[m] / z);
         mean.push_back(x.mean[m][0]);
-        inv2v.push_back(0.5 / v);
-        offset.push_back(std::log(x.alpha[m] / z) - 0.5 * std::log(2 * std::numbers::pi * v));
+        var.push_back(x.cov[m](0, 0));
       }
-      const std::size_t kk = mean.size();
-      double total_ll = 0;
-      double terms[128];
-      for (Eigen::Index i = 0; i < data.cols(); ++i) {
-        const double xi = data(0, i);
-        double top = -INFINITY;
-        for (std::size_t m = 0; m < kk; ++m) {
-          const double dx = xi - mean[m];
-          terms[m] = offset[m] - dx * dx * inv2v[m];
-          top = std::max(top, terms[m]);
-        }
-        double sum = 0;
-        for (std::size_t m = 0; m < kk; ++m) sum += std::exp(terms[m] - top);
-        total_ll += top + std::log(sum);
-      }
-      return total_ll;
+      return MixtureLogLikelihood1d(weight, mean, var, std::span<const double>(data.data(), static_cast<std::size_t>(data.cols())));
     }
     Support raw;
     raw.x = data;

@@ -17,12 +17,17 @@ struct GaussianMixture {
   // Weighted density of component k at x: w_k N(x; mu_k, sd_k^2).
   double WeightedDensity(int k, double x) const;
   double Density(double x) const;
-  double LogLikelihood(std::span<const double> data) const;
+  double LogLikelihood(std::span<const double> data) const;  // MixtureLogLikelihood1d
   // Sorts the components by mean (ties by weight, descending).
   void SortByMean();
 };
 
 // log N(x; mean, sd^2).
 double LogNormalDensity(double x, double mean, double sd);
+
+// sum_i log sum_j w_j N(x_i; mean_j, var_j) in one pass without temporaries (log-sum-exp per
+// value); at most 128 components.
+double MixtureLogLikelihood1d(std::span<const double> weights, std::span<const double> means,
+                              std::span<const double> variances, std::span<const double> x);
 
 }  // namespace fbm

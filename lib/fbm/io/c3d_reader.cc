@@ -1,8 +1,7 @@
 #include "fbm/io/c3d_reader.h"
 
-#include <atomic>
-
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -462,10 +461,7 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
     }
   }
   }, static_cast<std::size_t>(std::max(1, (1 << 20) / std::max(1, nf))));
-  if (beyond_float > 0) {
-    cap.source.warnings.push_back(std::to_string(beyond_float.load()) +
-                                  " samples with coordinates beyond float range (3e38 mm) were read as gaps");
-  }
+  internal::NoteBeyondFloat(beyond_float.load(), &cap);
   return cap;
 }
 

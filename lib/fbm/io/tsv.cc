@@ -113,19 +113,11 @@ Capture ParseTsv(std::string_view text, const std::string& name, const ReadOptio
         }
       }
       if (missing) continue;
-      if (options.zero_is_missing && xyz[0] == 0 && xyz[1] == 0 && xyz[2] == 0) continue;
-      const Eigen::Vector3d p(xyz[0], xyz[1], xyz[2]);
-      if (!Trajectories::Storable(p)) {
-        ++beyond_float;
-        continue;
-      }
-      cap.points.SetPosition(static_cast<int>(m), static_cast<int>(r), p);
+      internal::StoreTextSample(&cap, static_cast<int>(m), static_cast<int>(r), Eigen::Vector3d(xyz[0], xyz[1], xyz[2]),
+                                options.zero_is_missing, &beyond_float);
     }
   }
-  if (beyond_float > 0) {
-    cap.source.warnings.push_back(std::to_string(beyond_float) +
-                                  " samples with coordinates beyond float range (3e38 mm) were read as gaps");
-  }
+  internal::NoteBeyondFloat(beyond_float, &cap);
   return cap;
 }
 

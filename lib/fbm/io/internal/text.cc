@@ -28,6 +28,22 @@ std::string StripSubjectPrefix(const std::string& label) {
   return label.substr(colon + 1);
 }
 
+void StoreTextSample(Capture* cap, int marker, int frame, const Eigen::Vector3d& p, bool zero_is_missing, long* beyond_float) {
+  if (zero_is_missing && p.x() == 0 && p.y() == 0 && p.z() == 0) return;
+  if (!Trajectories::Storable(p)) {
+    ++*beyond_float;
+    return;
+  }
+  cap->points.SetPosition(marker, frame, p);
+}
+
+void NoteBeyondFloat(long beyond_float, Capture* cap) {
+  if (beyond_float > 0) {
+    cap->source.warnings.push_back(std::to_string(beyond_float) +
+                                   " samples with coordinates beyond float range (3e38 mm) were read as gaps");
+  }
+}
+
 bool IsUtf8(std::string_view s) {
   std::size_t i = 0;
   while (i < s.size()) {

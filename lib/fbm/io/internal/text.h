@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include <Eigen/Core>
+
 namespace fbm {
 struct Capture;
 }
@@ -28,6 +30,13 @@ std::string StripSubjectPrefix(const std::string& label);
 // unique (a second "RKNE" becomes "RKNE_2", with a warning).
 std::vector<std::string> MakeUnique(const std::vector<std::string>& labels,
                                     std::vector<std::string>* warnings);
+
+// Stores a sample a text reader parsed (mm): a gap when it is exactly (0,0,0) and
+// zero_is_missing, a gap counted in *beyond_float when not Trajectories::Storable.
+void StoreTextSample(Capture* capture, int marker, int frame, const Eigen::Vector3d& position_mm, bool zero_is_missing,
+                     long* beyond_float);
+// The reader's warning for samples beyond float range, when there were any.
+void NoteBeyondFloat(long beyond_float, Capture* capture);
 
 // Whether the bytes are well-formed UTF-8 (no overlong forms, surrogates or code points beyond
 // U+10FFFF).
