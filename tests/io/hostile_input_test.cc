@@ -2,7 +2,10 @@
 // Windows acquisition software) and coordinates beyond float range.
 #include <gtest/gtest.h>
 
+#include "fbm/core/error.h"
 #include "fbm/io/c3d_reader.h"
+#include "fbm/io/csv_writer.h"
+#include "fbm/io/model_io.h"
 #include "fbm/io/c3d_writer.h"
 #include "fbm/io/internal/text.h"
 #include "fbm/io/trc.h"
@@ -71,6 +74,24 @@ TEST(HostileInput, CoordinatesBeyondFloatRangeAreGaps) {
   EXPECT_TRUE(q.points.IsValid(0, 0));
   EXPECT_FALSE(q.points.IsValid(0, 1));
   EXPECT_TRUE(HasWarning(q, "beyond float range"));
+}
+
+// Labels with commas, quotes or line breaks are quoted in CSV headers (RFC 4180); TRC and TSV,
+// tab-separated, refuse a label with a tab or a line break instead of writing a broken file.
+TEST(HostileInput, LabelsAreEscapedOrRefused) {
+  EXPECT_EQ(internal::CsvField("RKNE"), "RKNE");
+  EXPECT_EQ(internal::CsvField("a,b"), "\"a,b\"");
+  EXPECT_EQ(internal::CsvField("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(internal::CsvField("two\nlines"), "\"two\nlines\"");
+  Capture cap = testing::MakeRandomCapture({.num_markers = 2, .num_frames = 3, .seed = 4});
+  cap.labels = {"L,1", "R\"2"};
+  const std::string csv = EncodeCsv(cap);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "frame,time,\"L,1_X\",\"L,1_Y\",\"L,1_Z\",\"R\"\"2_X\",\"R\"\"2_Y\",\"R\"\"2_Z\"");
+  const std::string matrix = EncodeLabelledMatrixCsv(cap.labels, Eigen::MatrixXd::Zero(2, 2));
+  EXPECT_EQ(matrix.substr(0, matrix.find('\n')), ",\"L,1\",\"R\"\"2\"");
+  cap.labels = {"ok", "tab\there"};
+  EXPECT_THROW(EncodeTrc(cap, "x.trc"), Error);
+  EXPECT_THROW(EncodeTsv(cap), Error);
 }
 
 }  // namespace

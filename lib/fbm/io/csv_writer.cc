@@ -8,7 +8,9 @@ namespace fbm {
 std::string EncodeCsv(const Capture& cap) {
   const int nf = cap.NumFrames();
   std::string out = "frame,time";
-  for (const auto& l : cap.labels) out += "," + l + "_X," + l + "_Y," + l + "_Z";
+  for (const auto& l : cap.labels) {
+    for (const char* axis : {"_X", "_Y", "_Z"}) out += "," + internal::CsvField(l + axis);
+  }
   out += '\n';
   for (int f = 0; f < nf; ++f) internal::AppendFrameRow(&out, cap, f, ',');
   return out;

@@ -190,10 +190,10 @@ std::string ModelToDot(const FbmModel& m) {
 
 std::string EncodeLabelledMatrixCsv(const std::vector<std::string>& labels, const Eigen::MatrixXd& x) {
   std::string out;
-  for (const auto& l : labels) out += "," + l;
+  for (const auto& l : labels) out += "," + internal::CsvField(l);
   out += '\n';
   for (int r = 0; r < x.rows(); ++r) {
-    out += labels[r];
+    out += internal::CsvField(labels[r]);
     for (int c = 0; c < x.cols(); ++c) {
       out += ',';
       if (std::isfinite(x(r, c))) internal::AppendNumber(&out, x(r, c));

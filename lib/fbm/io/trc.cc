@@ -138,6 +138,7 @@ Capture ParseTrc(std::string_view text, const std::string& name, const ReadOptio
 }
 
 std::string EncodeTrc(const Capture& cap, const std::string& file_name) {
+  internal::RequireTabSafeLabels(cap.labels, "TRC");
   const int nm = cap.NumMarkers();
   const int nf = cap.NumFrames();
   std::string out;

@@ -123,9 +123,7 @@ Capture ParseTsv(std::string_view text, const std::string& name, const ReadOptio
 
 std::string EncodeTsv(const Capture& cap) {
   const int nm = cap.NumMarkers(), nf = cap.NumFrames();
-  for (const auto& l : cap.labels) {
-    if (l.find_first_of("\t\r\n") != std::string::npos) throw Error("the label '" + l + "' has a tab or a line break: TSV cannot hold it");
-  }
+  internal::RequireTabSafeLabels(cap.labels, "TSV");
   std::string out;
   out.reserve(static_cast<std::size_t>(nm) * nf * 30 + 4096);
   std::string rate;

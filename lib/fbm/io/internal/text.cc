@@ -44,6 +44,24 @@ void NoteBeyondFloat(long beyond_float, Capture* cap) {
   }
 }
 
+void RequireTabSafeLabels(const std::vector<std::string>& labels, const std::string& format) {
+  for (const auto& l : labels) {
+    if (l.find_first_of("\t\r\n") != std::string::npos) {
+      throw Error("the label '" + l + "' has a tab or a line break: " + format + " cannot hold it");
+    }
+  }
+}
+
+std::string CsvField(std::string_view f) {
+  if (f.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(f);
+  std::string out = "\"";
+  for (char c : f) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
 bool IsUtf8(std::string_view s) {
   std::size_t i = 0;
   while (i < s.size()) {

@@ -38,6 +38,14 @@ void StoreTextSample(Capture* capture, int marker, int frame, const Eigen::Vecto
 // The reader's warning for samples beyond float range, when there were any.
 void NoteBeyondFloat(long beyond_float, Capture* capture);
 
+// fbm::Error naming the first label with a tab or a line break, which a tab-separated format
+// (TRC, TSV) cannot hold.
+void RequireTabSafeLabels(const std::vector<std::string>& labels, const std::string& format);
+
+// A CSV field as RFC 4180 writes it: in double quotes, inner quotes doubled, when it holds a
+// comma, a quote or a line break; otherwise as it is.
+std::string CsvField(std::string_view field);
+
 // Whether the bytes are well-formed UTF-8 (no overlong forms, surrogates or code points beyond
 // U+10FFFF).
 bool IsUtf8(std::string_view bytes);
