@@ -25,6 +25,9 @@ TEST(Vertical, FileConvention) {
   EXPECT_EQ(*StatedScreenVertical(c), -Eigen::Vector3d::UnitX());
   c.c3d_parameters.Group("POINT").Set(Parameter::Strings("Y_SCREEN", {"Z"}));
   EXPECT_FALSE(StatedScreenVertical(c).has_value());
+  EXPECT_FALSE(StatedScreenAxis(c, "X_SCREEN").has_value());
+  c.c3d_parameters.Group("POINT").Set(Parameter::Strings("X_SCREEN", {"+y"}));
+  EXPECT_EQ(*StatedScreenAxis(c, "X_SCREEN"), Eigen::Vector3d::UnitY());
 }
 
 // A body standing on a floor (a generated chain standing on its lowest segment, with the lowest
