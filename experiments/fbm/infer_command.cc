@@ -85,16 +85,12 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   } else if (a.auto_parents != "tree") {
     throw Error("--auto-parents: expected tree or votes, got '" + a.auto_parents + "'");
   }
-  if (a.auto_axis_markers == "accepted") {
-    x.axis_markers = AxisMarkerRule::kAccepted;
-  } else if (a.auto_axis_markers == "rigid") {
-    x.axis_markers = AxisMarkerRule::kRigid;
-  } else if (a.auto_axis_markers == "better") {
-    x.axis_markers = AxisMarkerRule::kBetter;
-  } else if (a.auto_axis_markers == "off") {
-    x.axis_markers = AxisMarkerRule::kOff;
-  } else {
-    throw Error("--auto-axis-markers: expected off, accepted, rigid or better, got '" + a.auto_axis_markers + "'");
+  {
+    bool known = false;
+    for (auto rule : {AxisMarkerRule::kOff, AxisMarkerRule::kAccepted, AxisMarkerRule::kRigid, AxisMarkerRule::kBetter}) {
+      if (a.auto_axis_markers == AxisMarkerRuleName(rule)) x.axis_markers = rule, known = true;
+    }
+    if (!known) throw Error("--auto-axis-markers: expected off, accepted, rigid or better, got '" + a.auto_axis_markers + "'");
   }
   if (a.auto_transform == "identity") {
     x.gmm.transform = MixtureTransform::kIdentity;

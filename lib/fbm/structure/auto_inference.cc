@@ -51,6 +51,16 @@ std::vector<int> SpanningTreeParents(const Eigen::MatrixXd& weight, int root) {
 
 }  // namespace
 
+std::string_view AxisMarkerRuleName(AxisMarkerRule rule) {
+  switch (rule) {
+    case AxisMarkerRule::kOff: return "off";
+    case AxisMarkerRule::kAccepted: return "accepted";
+    case AxisMarkerRule::kRigid: return "rigid";
+    case AxisMarkerRule::kBetter: return "better";
+  }
+  return "?";
+}
+
 bool AutoOptions::IsValid(std::string* error) const {
   if (!noise.IsValid(error) || !gmm.IsValid(error)) return false;
   if (!(noise_floor_factor >= 0) || !std::isfinite(noise_floor_factor)) {
@@ -87,9 +97,7 @@ nlohmann::json AutoOptions::ToJson() const {
           {"log_linkage", log_linkage},
           {"refine", refine},
           {"parents", parents == ParentRule::kSpanningTree ? "spanning_tree" : "votes"},
-          {"axis_markers", axis_markers == AxisMarkerRule::kOff ? "off" : axis_markers == AxisMarkerRule::kAccepted ? "accepted"
-                           : axis_markers == AxisMarkerRule::kRigid  ? "rigid"
-                                                                     : "better"},
+          {"axis_markers", std::string(AxisMarkerRuleName(axis_markers))},
           {"min_valid_fraction", min_valid_fraction}};
 }
 
@@ -288,19 +296,19 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       const int p = parent[g];
       if (p < 0 || groups[g].size() < 2) continue;
       for (int m : groups[g]) {
-        double sum = 0;
-        int n = 0;
-        for (int b : groups[p]) {
-          if (!std::isnan(d(m, b))) sum += d(m, b), ++n;
-        }
-        double own = 0;
-        int n_own = 0;
-        for (int b : groups[g]) {
-          if (b != m && !std::isnan(d(m, b))) own += d(m, b), ++n_own;
-        }
-        const bool better = options.axis_markers != AxisMarkerRule::kBetter || (n_own > 0 && sum / n <= own / n_own);
+        // The mean known dissimilarity of m to the other members of a group; NaN: none known.
+        auto mean_to = [&](const std::vector<int>& members) {
+          double sum = 0;
+          int n = 0;
+          for (int b : members) {
+            if (b != m && !std::isnan(d(m, b))) sum += d(m, b), ++n;
+          }
+          return n > 0 ? sum / n : NAN;
+        };
+        const double to_parent = mean_to(groups[p]);
+        const bool better = options.axis_markers != AxisMarkerRule::kBetter || to_parent <= mean_to(groups[g]);
         // The group keeps at least one marker.
-        if (n > 0 && sum / n <= cut && better && moved[g].size() > 1) {
+        if (to_parent <= cut && better && moved[g].size() > 1) {
           moved[g].erase(std::find(moved[g].begin(), moved[g].end(), m));
           moved[p].push_back(m);
           ++axis_moves;

@@ -29,6 +29,7 @@
 // a group in TDCB order, so ids and orientation mean what they mean for the paper's method.
 
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -55,6 +56,7 @@ enum class ParentRule { kSpanningTree, kVotes };
 // malleoli, styloid processes), and marker-set conventions (Plug-in-Gait) count them with the
 // proximal segment, which in an FBM rooted at the head is the parent.
 enum class AxisMarkerRule { kOff, kAccepted, kRigid, kBetter };
+std::string_view AxisMarkerRuleName(AxisMarkerRule rule);  // "off", "accepted", "rigid", "better"
 
 struct AutoOptions {
   MarkerNoiseOptions noise;

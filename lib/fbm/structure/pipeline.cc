@@ -209,11 +209,11 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
                                            {"ratio_opposite", estimate.ratio_opposite},
                                            {"ratio_other", estimate.ratio_other},
                                            {"contact_extent_mm", estimate.contact_extent_mm},
-                                           {"top_contact_share", estimate.top_contact_share},
                                            {"spans_floor", estimate.spans_floor},
                                            {"confident", estimate.confident},
                                            {"frames_used", estimate.frames_used}}}};
-  vertical["angle_to_estimate_deg"] = AngleDeg(used, estimate.up);
+  const double to_estimate = AngleDeg(used, estimate.up);
+  vertical["angle_to_estimate_deg"] = to_estimate;
   nlohmann::json convention = {{"up", Json(file_up)}, {"from", file_source}};
   if (const auto x_screen = StatedScreenAxis(cap, "X_SCREEN")) convention["c3d_x_screen"] = Json(*x_screen);
   if (const auto screen = StatedScreenVertical(cap)) {
@@ -232,11 +232,11 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
     std::snprintf(buf, sizeof buf, "the vertical used is %.0f deg from the one %s implies", angle, file_source.c_str());
     r.model.source.notes.push_back(buf);
   }
-  if (estimate.confident && AngleDeg(used, estimate.up) > 30.0) {
+  if (estimate.confident && to_estimate > 30.0) {
     char buf[240];
     std::snprintf(buf, sizeof buf,
                   "the floor under the motion suggests %s as the vertical, %.0f deg from the one used; check --up",
-                  estimate.nearest_axis.c_str(), AngleDeg(used, estimate.up));
+                  estimate.nearest_axis.c_str(), to_estimate);
     r.model.notes.push_back(buf);
   }
   return r;

@@ -28,28 +28,42 @@ double FloorSpread(const std::vector<std::vector<Eigen::Vector3d>>& frames, cons
   return InterPercentileRange(*scratch, 10.0, 90.0);
 }
 
-// The lowest point along n of every frame, and (when given) its index in the frame.
-std::vector<Eigen::Vector3d> ContactPoints(const std::vector<std::vector<Eigen::Vector3d>>& frames, const Eigen::Vector3d& n,
-                                           std::vector<int>* index = nullptr) {
+// The lowest point along n of every frame.
+std::vector<Eigen::Vector3d> ContactPoints(const std::vector<std::vector<Eigen::Vector3d>>& frames, const Eigen::Vector3d& n) {
   std::vector<Eigen::Vector3d> out;
   out.reserve(frames.size());
-  if (index) index->clear();
   for (const auto& f : frames) {
     std::size_t lo = 0;
     for (std::size_t i = 1; i < f.size(); ++i) {
       if (n.dot(f[i]) < n.dot(f[lo])) lo = i;
     }
     out.push_back(f[lo]);
-    if (index) index->push_back(static_cast<int>(lo));
   }
   return out;
+}
+
+// The covariance of the points about their mean (only those with keep[i] when `keep` is given;
+// their number to *kept).
+Eigen::Matrix3d Covariance(const std::vector<Eigen::Vector3d>& q, const std::vector<char>* keep = nullptr, int* kept = nullptr) {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    if (!keep || (*keep)[i]) centre += q[i], ++n;
+  }
+  if (kept) *kept = n;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  if (n == 0) return cov;
+  centre /= n;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    if (!keep || (*keep)[i]) cov += (q[i] - centre) * (q[i] - centre).transpose();
+  }
+  return cov / n;
 }
 
 struct Candidate {
   Eigen::Vector3d up;
   double spread = 0.0;
   double extent_mm = 0.0;  // the contact points' spread across the floor (second principal sd)
-  double top_contact_share = 1.0;  // the share of frames whose contact is the most frequent marker
   bool spans_floor = false;
 };
 
@@ -73,23 +87,16 @@ bool SpansFloor(double extent_mm, double spread_mm) {
 bool FitPlane(const std::vector<Eigen::Vector3d>& q, const Eigen::Vector3d& toward, Eigen::Vector3d* normal, double* extent_mm) {
   std::vector<char> keep(q.size(), 1);
   for (int pass = 0; pass < 2; ++pass) {
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     int kept = 0;
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      if (keep[i]) centre += q[i], ++kept;
-    }
+    const Eigen::Matrix3d cov = Covariance(q, &keep, &kept);
     if (kept < 10) return false;
-    centre /= kept;
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      if (keep[i]) cov += (q[i] - centre) * (q[i] - centre).transpose();
-    }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov / kept);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
     *normal = eig.eigenvectors().col(0);
     if (normal->dot(toward) < 0) *normal = -*normal;
     *extent_mm = std::sqrt(std::max(0.0, eig.eigenvalues()[1]));
+    // Residuals about the plane through the origin: the median takes the offset out.
     std::vector<double> r(q.size()), dev;
-    for (std::size_t i = 0; i < q.size(); ++i) r[i] = normal->dot(q[i] - centre);
+    for (std::size_t i = 0; i < q.size(); ++i) r[i] = normal->dot(q[i]);
     std::vector<double> sorted = r;
     const double median = Percentile(sorted, 50.0);
     for (double x : r) dev.push_back(std::abs(x - median));
@@ -101,8 +108,7 @@ bool FitPlane(const std::vector<Eigen::Vector3d>& q, const Eigen::Vector3d& towa
 
 // From a seed direction: the plane fitted to its contact points (FitPlane), iterated while that
 // lowers the spread, then a pattern search on the spread itself.
-Candidate Refine(const std::vector<std::vector<Eigen::Vector3d>>& frames, const std::vector<std::vector<int>>& ids,
-                 Eigen::Vector3d n, std::vector<double>* scratch) {
+Candidate Refine(const std::vector<std::vector<Eigen::Vector3d>>& frames, Eigen::Vector3d n, std::vector<double>* scratch) {
   Candidate c;
   double s = FloorSpread(frames, n, scratch);
   for (int iteration = 0; iteration < 20; ++iteration) {
@@ -129,27 +135,9 @@ Candidate Refine(const std::vector<std::vector<Eigen::Vector3d>>& frames, const 
   }
   c.up = n;
   c.spread = s;
-  // The extent of the final contacts.
-  std::vector<int> index;
-  const std::vector<Eigen::Vector3d> q = ContactPoints(frames, n, &index);
-  std::vector<int> count;
-  for (std::size_t f = 0; f < q.size(); ++f) {
-    const int id = ids[f][index[f]];
-    if (id >= static_cast<int>(count.size())) count.resize(id + 1, 0);
-    ++count[id];
-  }
-  c.top_contact_share = static_cast<double>(*std::max_element(count.begin(), count.end())) / static_cast<double>(q.size());
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const auto& p : q) centre += p;
-  centre /= static_cast<double>(q.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& p : q) {
-    const Eigen::Vector3d d = p - centre;
-    const Eigen::Vector3d in_plane = d - d.dot(n) * n;
-    cov += in_plane * in_plane.transpose();
-  }
-  cov /= static_cast<double>(q.size());
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  // The extent of the final contacts across the plane: the covariance with n projected out.
+  const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - n * n.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(across * Covariance(ContactPoints(frames, n)) * across);
   c.extent_mm = std::sqrt(std::max(0.0, eig.eigenvalues()[1]));  // [0] is ~0: along n
   c.spans_floor = SpansFloor(c.extent_mm, s);
   return c;
@@ -170,16 +158,14 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
   VerticalEstimate r;
   const int M = t.NumMarkers(), N = t.NumFrames();
   std::vector<std::vector<Eigen::Vector3d>> frames;
-  std::vector<std::vector<int>> ids;  // the marker of each point
   constexpr int kMaxFrames = 300;
   const int step = std::max(1, N / kMaxFrames);
   for (int f = 0; f < N; f += step) {
     std::vector<Eigen::Vector3d> pts;
-    std::vector<int> id;
     for (int m = 0; m < M; ++m) {
-      if (t.IsValid(m, f)) pts.push_back(t.Position(m, f)), id.push_back(m);
+      if (t.IsValid(m, f)) pts.push_back(t.Position(m, f));
     }
-    if (2 * static_cast<int>(pts.size()) >= M && !pts.empty()) frames.push_back(std::move(pts)), ids.push_back(std::move(id));
+    if (2 * static_cast<int>(pts.size()) >= M && !pts.empty()) frames.push_back(std::move(pts));
   }
   r.frames_used = static_cast<int>(frames.size());
   if (frames.size() < 3) {
@@ -209,12 +195,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
       for (const auto& p : f) c += p;
       path.push_back(c / static_cast<double>(f.size()));
     }
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& c : path) mean += c;
-    mean /= static_cast<double>(path.size());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& c : path) cov += (c - mean) * (c - mean).transpose();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov / static_cast<double>(path.size()));
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Covariance(path));
     constexpr double kTravelMm = 100.0;
     auto add = [&](const Eigen::Vector3d& d) {
       dirs.push_back(d.normalized());
@@ -245,7 +226,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
   }
   // 3. Each refined: the plane through its contact points, then a local search.
   std::vector<Candidate> candidates;
-  for (const auto& seed : seeds) candidates.push_back(Refine(frames, ids, seed, &scratch));
+  for (const auto& seed : seeds) candidates.push_back(Refine(frames, seed, &scratch));
   // 4. The best candidate whose contact points span a floor; if none does, the best of all.
   int best = -1;
   for (int pass = 0; pass < 2 && best < 0; ++pass) {
@@ -258,7 +239,6 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
   r.up = chosen.up;
   r.floor_spread_mm = chosen.spread;
   r.contact_extent_mm = chosen.extent_mm;
-  r.top_contact_share = chosen.top_contact_share;
   r.spans_floor = chosen.spans_floor;
   const double opposite = FloorSpread(frames, -r.up, &scratch);
   double other = std::numeric_limits<double>::infinity();

@@ -46,7 +46,6 @@ struct VerticalEstimate {
   double ratio_opposite = 0.0;                    // spread along up / spread along -up
   double ratio_other = 0.0;                       // spread along up / best spread > 30 deg away
   double contact_extent_mm = 0.0;                 // the contacts' second principal sd across the floor
-  double top_contact_share = 1.0;                 // share of frames whose contact is the commonest marker
   bool spans_floor = false;                       // contact_extent_mm >= max(5, 10 x floor_spread_mm)
   int frames_used = 0;
   std::string nearest_axis;                       // "+x", "-y", ... the file axis nearest to up
