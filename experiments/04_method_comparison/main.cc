@@ -115,6 +115,10 @@ std::vector<Variant> AutoVariants() {
   with("auto-no-noise-floor", [](fbm::AutoOptions& a) { a.noise_floor_factor = 0; });
   with("auto-scan", [](fbm::AutoOptions& a) { a.clustering = fbm::AutoClustering::kScan; });
   with("auto-single-linkage", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kSingle; });
+  with("auto-veto-0.25", [](fbm::AutoOptions& a) { a.max_share_above = 0.25; });
+  with("auto-rejoin", [](fbm::AutoOptions& a) { a.rejoin_pieces = true; });
+  with("auto-complete-rejoin", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kComplete, a.rejoin_pieces = true; });
+  with("auto-complete-linkage", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kComplete; });
   with("auto-refine", [](fbm::AutoOptions& a) { a.refine = true; });
   with("auto-spanning-tree", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kSpanningTree; });
   with("auto-axis-accepted", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kAccepted; });
@@ -194,7 +198,7 @@ int RunReal(const std::string& out, const std::string& revision) {
                     std::isnan(s) ? "" : std::to_string(s).c_str(), sc.partition.adjusted_rand_index, sc.rooted_accuracy,
                     sc.edge_f1, shared.model.groups.size(), sc.num_segments, sc.markers_scored, sc.markers_unassigned);
       csv += line;
-      std::printf("%-42s %-6s s %5s  ARI %.3f  rooted %.3f  F1 %.3f  groups %zu for %d segments\n", file.c_str(),
+      std::printf("%-42s %-20s s %5s  ARI %.3f  rooted %.3f  F1 %.3f  groups %zu for %d segments\n", file.c_str(),
                   method.c_str(), std::isnan(s) ? "-" : std::to_string(s).substr(0, 4).c_str(), sc.partition.adjusted_rand_index,
                   sc.rooted_accuracy, sc.edge_f1, shared.model.groups.size(), sc.num_segments);
     };
@@ -203,10 +207,14 @@ int RunReal(const std::string& out, const std::string& revision) {
       fbm::InferFbmStructure(paper, cap, &mixtures, &shared);
       add("paper", s);
     }
-    fbm::FbmOptions automatic;
-    automatic.method = fbm::FbmMethod::kAuto;
-    fbm::InferFbmStructure(automatic, cap, nullptr, &shared);
-    add("auto", NAN);
+    // auto with its defaults, and the clustering variants of the ablation.
+    for (const Variant& v : AutoVariants()) {
+      if (v.name != "auto" && v.name != "auto-complete-linkage" && v.name != "auto-complete-rejoin" &&
+          v.name != "auto-veto-0.25")
+        continue;
+      fbm::InferFbmStructure(v.options, cap, nullptr, &shared);
+      add(v.name, NAN);
+    }
   }
   fbm::WriteFileAtomically(out + "/real.csv", csv);
   const nlohmann::json run = {{"experiment", "04_method_comparison --real"}, {"s_grid", kSGrid}, {"git_revision", revision}};

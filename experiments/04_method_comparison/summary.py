@@ -50,3 +50,11 @@ if os.path.exists(real):
         a = [r for r in d if r['method'] == 'auto'][0]
         print('| %s | %s | %.3f | %.2g (%.3f) | %.3f | %.3f | %s / %s |' % (fname, d[0]['label_map'], float(p1['ari']), float(pb['s']),
               float(pb['ari']), float(a['ari']), float(a['edge_f1']), a['groups'], a['segments']))
+    others = [m for m in dict.fromkeys(r['method'] for r in rr) if m.startswith('auto-')]
+    if others:
+        print()
+        print('| file (ARI) | auto | ' + ' | '.join(v.replace('auto-', '') for v in others) + ' |')
+        print('|---|---|' + '---|' * len(others))
+        for fname in dict.fromkeys(r['file'] for r in rr):
+            d = {r['method']: r for r in rr if r['file'] == fname}
+            print('| %s | %.3f | ' % (fname, float(d['auto']['ari'])) + ' | '.join('%.3f' % float(d[v]['ari']) for v in others) + ' |')

@@ -26,7 +26,8 @@ struct InferArgs {
   bool drop_unseen = false, strict = false;
   std::string method = "paper";
   std::string auto_gmm = "bic", auto_clustering = "average", auto_parents = "votes", auto_transform = "log";
-  bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false;
+  bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false, auto_rejoin = false;
+  double auto_veto = 1.0;
   std::string auto_axis_markers = "off";
   double auto_min_rotation = 3.0;
   double auto_noise_floor = 1.25, auto_min_valid = 0.25;
@@ -102,6 +103,8 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   x.gmm.transform = transform;
   x.use_coherence = a.auto_coherence;
   x.refine = a.auto_refine;
+  x.rejoin_pieces = a.auto_rejoin;
+  x.max_share_above = a.auto_veto;
   x.noise_floor_factor = a.auto_noise_floor;
   x.min_valid_fraction = a.auto_min_valid;
   x.deformation_allowance = a.auto_allowance;
@@ -139,6 +142,12 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_option("--auto-axis-markers", a->auto_axis_markers,
                   "auto: markers a group's parent accepts move to it (joint-axis landmarks): off, accepted, rigid or better")
       ->capture_default_str();
+  cmd->add_flag("--auto-rejoin", a->auto_rejoin,
+                "auto: join clusters that are close on average and turn against each other no more than the allowance explains");
+  cmd->add_option("--auto-veto", a->auto_veto,
+                  "auto: two clusters do not merge when more than this share of their pairs is above its limit; 1: off")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_flag("--auto-refine", a->auto_refine, "auto: move single markers to the cluster they fit best afterwards");
   cmd->add_option("--auto-noise-floor", a->auto_noise_floor, "auto: a pair's limit is at least F x its noise floor; 0: off")
       ->capture_default_str();

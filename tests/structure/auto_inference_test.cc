@@ -99,11 +99,44 @@ TEST(AutoInference, ScoringPenalisesUnassignedBodyMarkers) {
   EXPECT_LT(s.partition.adjusted_rand_index, 1.0);
 }
 
+// Complete linkage splits a body part with many skin markers into pieces (soft tissue moves each
+// marker on its own, so some pair of a large part exceeds any limit); the pieces are close on
+// average and do not turn against each other, so `rejoin_pieces` joins them again. The dense
+// human of `fbm synth --body human-dense --noise 0.5 --breathing 5 --sta 10 --sta-wobble 2
+// --occlusion 0.02 --seed 5` (measured: ARI 0.910 -> 0.989, 4 pieces joined).
+TEST(AutoInference, RejoinsPiecesOfOneBodyPart) {
+  synth::SynthOptions so;
+  so.body = "human-dense";
+  so.artefacts.noise_mm = 0.5;
+  so.artefacts.breathing_mm = 5;
+  so.artefacts.sta_mm_per_rad = 10;
+  so.artefacts.sta_wobble_mm = 2;
+  so.artefacts.occluded_fraction = 0.02;
+  so.seed = 5;
+  const synth::SynthResult s = synth::Synthesize(so);
+  FbmOptions o = AutoMethod();
+  o.automatic.linkage = Linkage::kComplete;
+  FbmResult split = InferFbm(o, s.capture);
+  o.automatic.rejoin_pieces = true;
+  FbmResult joined = split;
+  InferFbmStructure(o, s.capture, nullptr, &joined);
+  const double ari_split = ScoreStructure(split.model, s.truth.structure).partition.adjusted_rand_index;
+  const double ari_joined = ScoreStructure(joined.model, s.truth.structure).partition.adjusted_rand_index;
+  EXPECT_GT(joined.model.decisions["pieces_rejoined"].get<int>(), 0);
+  EXPECT_LT(joined.model.groups.size(), split.model.groups.size());
+  EXPECT_GT(ari_joined, ari_split + 0.03);
+  EXPECT_GT(ari_joined, 0.95);
+  EXPECT_EQ(split.model.decisions["pieces_rejoined"].get<int>(), 0);
+}
+
 TEST(AutoInference, RejectsInvalidOptions) {
   FbmOptions o = AutoMethod();
   o.automatic.min_valid_fraction = 2;
   std::string error;
   EXPECT_FALSE(o.IsValid(&error));
+  FbmOptions v = AutoMethod();
+  v.automatic.max_share_above = -0.1;
+  EXPECT_FALSE(v.IsValid(&error));
   synth::RigidChainOptions c;
   EXPECT_THROW(InferFbm(o, synth::GenerateRigidChain(c, nullptr)), Error);
 }

@@ -10,7 +10,9 @@ namespace fbm {
 namespace {
 
 // Brute-force average linkage: recompute every cluster pair's mean from the matrix at each step.
-std::vector<std::vector<int>> BruteForceAverage(const Eigen::MatrixXd& d, double threshold) {
+// With `max_share_above` < 1 a pair of clusters is skipped when more than that share of its known
+// pairs is above the threshold.
+std::vector<std::vector<int>> BruteForceAverage(const Eigen::MatrixXd& d, double threshold, double max_share_above = 1.0) {
   std::vector<std::vector<int>> c;
   for (int m = 0; m < d.rows(); ++m) c.push_back({m});
   while (true) {
@@ -19,13 +21,14 @@ std::vector<std::vector<int>> BruteForceAverage(const Eigen::MatrixXd& d, double
     for (std::size_t i = 0; i < c.size(); ++i) {
       for (std::size_t j = i + 1; j < c.size(); ++j) {
         double s = 0;
-        int n = 0;
+        int n = 0, above = 0;
         for (int a : c[i]) {
           for (int b : c[j]) {
-            if (!std::isnan(d(a, b))) s += d(a, b), ++n;
+            if (!std::isnan(d(a, b))) s += d(a, b), ++n, above += d(a, b) > threshold;
           }
         }
         if (n == 0 || n < 0.5 * static_cast<double>(c[i].size() * c[j].size())) continue;
+        if (above > max_share_above * n) continue;
         if (s / n < best) best = s / n, bi = static_cast<int>(i), bj = static_cast<int>(j);
       }
     }
@@ -59,6 +62,39 @@ TEST(LinkageClusters, AverageLinkageMatchesBruteForce) {
       EXPECT_EQ(got, BruteForceAverage(d, threshold)) << "seed " << seed << " threshold " << threshold;
     }
   }
+}
+
+TEST(LinkageClusters, VetoMatchesBruteForce) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Eigen::MatrixXd d = RandomDissimilarity(14, seed, seed % 2 ? 0.0 : 0.15);
+    for (double share : {0.0, 0.25, 0.5}) {
+      LinkageOptions o;
+      o.threshold = 0.5;
+      o.max_share_above = share;
+      auto got = ComputeLinkageClusters(o, d).clusters;
+      std::sort(got.begin(), got.end());
+      EXPECT_EQ(got, BruteForceAverage(d, 0.5, share)) << "seed " << seed << " share " << share;
+    }
+  }
+}
+
+// A marker near a joint (2) is rigid with both sides; 3 is rigid with 2 but not with 0: average
+// linkage takes 3 into {0, 1, 2} on the mean, the veto (no pair above the cut) keeps it out.
+TEST(LinkageClusters, VetoKeepsAMarkerOutThatOnePairRejects) {
+  Eigen::MatrixXd d = Eigen::MatrixXd::Constant(4, 4, 0.2);
+  auto set = [&](int a, int b, double v) { d(a, b) = d(b, a) = v; };
+  set(0, 3, 1.4);
+  set(1, 3, 0.7);
+  LinkageOptions o;
+  o.threshold = 1.0;
+  EXPECT_EQ(ComputeLinkageClusters(o, d).clusters.size(), 1u);
+  o.max_share_above = 0.0;
+  const auto r = ComputeLinkageClusters(o, d).clusters;
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0], (std::vector<int>{0, 1, 2}));
+  o.max_share_above = 1.5;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
 }
 
 // Two tight blocks far apart: every linkage finds them; a threshold below the block spread

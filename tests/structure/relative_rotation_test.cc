@@ -53,6 +53,21 @@ TEST(RelativeRotation, NoiseSdFromTheClustersSize) {
   ASSERT_TRUE(r.ok);
   EXPECT_GT(r.noise_sd_deg, 0.5);  // sqrt(2) (1/r_A + 1/r_B) rad with r ~ 40 mm: ~ 3 deg
   EXPECT_LT(r.noise_sd_deg, 10.0);
+  // The radii in the order of the arguments, whichever cluster the fit starts from.
+  auto rms = [](std::initializer_list<Eigen::Vector3d> p) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& x : p) c += x / static_cast<double>(p.size());
+    double s = 0;
+    for (const auto& x : p) s += (x - c).squaredNorm() / static_cast<double>(p.size());
+    return std::sqrt(s);
+  };
+  const double ra = rms({{0, 0, 0}, {80, 0, 0}, {0, 60, 0}, {0, 0, 70}});
+  const double rb = rms({{0, 0, -150}, {50, 0, -200}, {0, 40, -230}});
+  EXPECT_NEAR(r.radius_a_mm, ra, 1e-3);
+  EXPECT_NEAR(r.radius_b_mm, rb, 1e-3);
+  const RelativeRotation swapped = ComputeRelativeRotation(Scene(false, 3), {4, 5, 6}, {0, 1, 2, 3}, 1.0);
+  EXPECT_NEAR(swapped.radius_a_mm, rb, 1e-3);
+  EXPECT_NEAR(swapped.radius_b_mm, ra, 1e-3);
 }
 
 }  // namespace

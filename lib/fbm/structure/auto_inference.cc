@@ -75,6 +75,10 @@ bool AutoOptions::IsValid(std::string* error) const {
     *error = "auto: deformation_allowance must be in [0, 1)";
     return false;
   }
+  if (!(max_share_above >= 0 && max_share_above <= 1)) {
+    *error = "auto: max_share_above must be in [0, 1]";
+    return false;
+  }
   if (!(min_valid_fraction >= 0 && min_valid_fraction <= 1)) {
     *error = "auto: min_valid_fraction must be in [0, 1]";
     return false;
@@ -95,6 +99,8 @@ nlohmann::json AutoOptions::ToJson() const {
           {"clustering", clustering == AutoClustering::kLinkage ? "linkage" : "scan"},
           {"linkage", LinkageName(linkage)},
           {"log_linkage", log_linkage},
+          {"max_share_above", max_share_above},
+          {"rejoin_pieces", rejoin_pieces},
           {"refine", refine},
           {"parents", parents == ParentRule::kSpanningTree ? "spanning_tree" : "votes"},
           {"axis_markers", std::string(AxisMarkerRuleName(axis_markers))},
@@ -165,11 +171,60 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   int moves = 0;
   std::vector<double> merge_heights;
   std::vector<int> core(M, -1);
-  int num_cores = 0, cores_unified = 0;
+  int num_cores = 0, cores_unified = 0, pieces_rejoined = 0;
+  // Clusters that the linkage accepts on average (mean dissimilarity <= cut) and that do not
+  // turn against each other beyond what the allowance lets a cluster of their size turn
+  // (allowance / (r_a + r_b) rad, r the RMS radii) are pieces of one body part: joined.
+  auto RejoinPieces = [&](std::vector<std::vector<int>>* cs) {
+    const int C = static_cast<int>(cs->size());
+    std::vector<int> root(C);
+    std::iota(root.begin(), root.end(), 0);
+    auto find = [&](int x) {
+      while (root[x] != x) x = root[x] = root[root[x]];
+      return x;
+    };
+    int joined = 0;
+    for (int i = 0; i < C; ++i) {
+      for (int j = i + 1; j < C; ++j) {
+        const auto& a = (*cs)[i];
+        const auto& b = (*cs)[j];
+        if (std::min(a.size(), b.size()) < 3 || find(i) == find(j)) continue;
+        double sum = 0;
+        int n = 0;
+        for (int x : a) {
+          for (int y : b) {
+            if (!std::isnan(z(x, y))) sum += z(x, y), ++n;
+          }
+        }
+        if (n == 0 || sum / n > cut) continue;
+        double sigma_ab = 0;
+        for (int m : a) sigma_ab = std::max(sigma_ab, sigma(m));
+        for (int m : b) sigma_ab = std::max(sigma_ab, sigma(m));
+        const RelativeRotation rot = ComputeRelativeRotation(t, a, b, sigma_ab, tdcb.static_frame);
+        if (!rot.ok) continue;
+        const double bound = std::max({options.min_rotation_deg, 3.0 * rot.noise_sd_deg,
+                                       2.0 * allowance / (rot.radius_a_mm + rot.radius_b_mm) * 180.0 / 3.14159265358979323846});
+        if (rot.p99_deg <= bound) root[find(j)] = find(i), ++joined;
+      }
+    }
+    std::vector<std::vector<int>> out(C);
+    for (int i = 0; i < C; ++i) {
+      const int r = find(i);
+      out[r].insert(out[r].end(), (*cs)[i].begin(), (*cs)[i].end());
+    }
+    cs->clear();
+    for (auto& c : out) {
+      if (c.empty()) continue;
+      std::sort(c.begin(), c.end());
+      cs->push_back(std::move(c));
+    }
+    return joined;
+  };
   if (options.clustering == AutoClustering::kLinkage) {
     LinkageOptions lo;
     lo.linkage = options.linkage;
     lo.threshold = cut;
+    lo.max_share_above = options.max_share_above;
     if (options.rigid_cores) {
       for (const auto& c : ComputeLinkageClusters(lo, z_rigid).clusters) {
         if (c.size() < 2) continue;
@@ -220,6 +275,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     LinkageClusters lc = ComputeLinkageClusters(lo, z, core);
     clusters = std::move(lc.clusters);
     merge_heights = std::move(lc.merge_heights);
+    if (options.rejoin_pieces) pieces_rejoined = RejoinPieces(&clusters);
   } else {
     // The paper's scan on the ratios (a ratio <= 1 on both criteria is the paper's "both below").
     Eigen::MatrixXd ratio = options.log_linkage ? Eigen::MatrixXd(z.array().exp()) : z;
@@ -337,6 +393,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
                       {"merges", merge_heights.size()},
                       {"rigid_cores", num_cores},
                       {"cores_joined_without_rotation", cores_unified},
+                      {"pieces_rejoined", pieces_rejoined},
                       {"refinement_moves", moves},
                       {"axis_markers_to_parent", axis_moves},
                       {"clusters", clusters.size()},

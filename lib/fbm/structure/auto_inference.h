@@ -94,6 +94,12 @@ struct AutoOptions {
   Linkage linkage = Linkage::kAverage;
   // Link on log ratios (geometric mean of the ratios) or on the ratios themselves.
   bool log_linkage = true;
+  // Two clusters do not merge when more than this share of the pairs between them is above its
+  // limit (structure/linkage_clusters.h); 1: average linkage alone decides.
+  double max_share_above = 1.0;
+  // Clusters the linkage left apart but that are close on average and do not turn against each
+  // other beyond what the deformation allowance explains are joined (pieces of one body part).
+  bool rejoin_pieces = false;
   // Off by default: in experiment 04 moving single markers to the cluster they fit best on
   // average lowered the ARI on Plug-in-Gait-like bodies (markers on joint axes fit both sides).
   bool refine = false;

@@ -32,6 +32,10 @@ bool LinkageOptions::IsValid(std::string* error) const {
     *error = "linkage: threshold must be finite";
     return false;
   }
+  if (!(max_share_above >= 0 && max_share_above <= 1)) {
+    *error = "linkage: max_share_above must be in [0, 1]";
+    return false;
+  }
   if (!(min_known_fraction > 0 && min_known_fraction <= 1)) {
     *error = "linkage: min_known_fraction must be in (0, 1]";
     return false;
@@ -49,7 +53,7 @@ LinkageClusters ComputeLinkageClusters(const LinkageOptions& options, const Eige
   // known pair dissimilarities (the Lance-Williams updates of all three linkages are sums,
   // minima and maxima of these).
   Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(M, M), lo(M, M), hi(M, M);
-  Eigen::MatrixXi known = Eigen::MatrixXi::Zero(M, M);
+  Eigen::MatrixXi known = Eigen::MatrixXi::Zero(M, M), over = known;
   lo.setConstant(std::numeric_limits<double>::infinity());
   hi.setConstant(-std::numeric_limits<double>::infinity());
   for (int a = 0; a < M; ++a) {
@@ -57,6 +61,7 @@ LinkageClusters ComputeLinkageClusters(const LinkageOptions& options, const Eige
       if (a == b || std::isnan(d(a, b))) continue;
       sum(a, b) = d(a, b);
       known(a, b) = 1;
+      over(a, b) = d(a, b) > options.threshold ? 1 : 0;
       lo(a, b) = hi(a, b) = d(a, b);
     }
   }
@@ -85,6 +90,7 @@ LinkageClusters ComputeLinkageClusters(const LinkageOptions& options, const Eige
         if (label[i] >= 0 && label[j] >= 0 && label[i] != label[j]) continue;
         const double pairs = static_cast<double>(members[i].size() * members[j].size());
         if (known(i, j) < options.min_known_fraction * pairs) continue;
+        if (over(i, j) > options.max_share_above * known(i, j)) continue;
         const double l = link(i, j);
         if (l < best) best = l, bi = i, bj = j;  // strict: the first (lowest) pair wins ties
       }
@@ -96,6 +102,7 @@ LinkageClusters ComputeLinkageClusters(const LinkageOptions& options, const Eige
       if (!active[k] || k == bi || k == bj) continue;
       sum(bi, k) = sum(k, bi) = sum(bi, k) + sum(bj, k);
       known(bi, k) = known(k, bi) = known(bi, k) + known(bj, k);
+      over(bi, k) = over(k, bi) = over(bi, k) + over(bj, k);
       lo(bi, k) = lo(k, bi) = std::min(lo(bi, k), lo(bj, k));
       hi(bi, k) = hi(k, bi) = std::max(hi(bi, k), hi(bj, k));
     }

@@ -32,6 +32,10 @@ struct LinkageOptions {
   Linkage linkage = Linkage::kAverage;
   // Clusters merge while their linkage is at or below this, in the dissimilarity's units.
   double threshold = 1.0;
+  // Two clusters do not merge when more than this share of their known pairs is above
+  // `threshold` on its own, whatever the linkage says; [0, 1]. 1: no such veto; 0: every pair
+  // must be at or below the threshold (as complete linkage, in the order of the linkage).
+  double max_share_above = 1.0;
   // Share of the pairs between two clusters that must be known for them to merge; (0, 1].
   double min_known_fraction = 0.5;
 

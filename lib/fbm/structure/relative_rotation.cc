@@ -72,6 +72,8 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& t, const std::vecto
   if (angles.size() < 20) return r;
   r.p99_deg = Percentile(angles, 99.0);
   r.noise_sd_deg = std::sqrt(2.0) * sigma * (1.0 / ra + 1.0 / rb) * kDeg;
+  r.radius_a_mm = swap ? rb : ra;
+  r.radius_b_mm = swap ? ra : rb;
   r.ok = true;
   return r;
 }
