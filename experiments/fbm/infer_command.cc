@@ -63,6 +63,11 @@ void PrintModelSummary(const FbmModel& m) {
     for (int k : m.unassigned) u += " " + m.markers[k];
     std::printf("unassigned:%s\n", u.c_str());
   }
+  if (!m.computed.empty()) {
+    std::string u;
+    for (int k : m.computed) u += " " + m.markers[k];
+    std::printf("computed (left out):%s\n", u.c_str());
+  }
   for (const auto& n : m.source.notes) std::printf("note: %s\n", n.c_str());
   for (const auto& n : m.notes) std::printf("note: %s\n", n.c_str());
 }

@@ -51,6 +51,36 @@ std::vector<int> SpanningTreeParents(const Eigen::MatrixXd& weight, int root) {
 
 }  // namespace
 
+std::vector<int> FindComputedPoints(const AutoOptions& options, const Eigen::MatrixXd& RE) {
+  const int M = static_cast<int>(RE.rows());
+  std::vector<int> follows(M, -1);
+  if (!(options.computed_max_range_mm > 0)) return follows;
+  // Components of the graph of exact pairs; each keeps its first point in file order.
+  std::vector<int> root(M);
+  std::iota(root.begin(), root.end(), 0);
+  auto find = [&](int x) {
+    while (root[x] != x) x = root[x] = root[root[x]];
+    return x;
+  };
+  for (int a = 0; a < M; ++a) {
+    for (int b = a + 1; b < M; ++b) {
+      if (RE(a, b) <= options.computed_max_range_mm) {  // NaN (unknown): never
+        const int ra = find(a), rb = find(b);
+        if (ra != rb) root[std::max(ra, rb)] = std::min(ra, rb);  // the root is the lowest index
+      }
+    }
+  }
+  int computed = 0, exact = 0;
+  for (int m = 0; m < M; ++m) {
+    const int r = find(m);
+    if (r != m) follows[m] = r, ++computed;
+  }
+  for (int m = 0; m < M; ++m) exact += follows[m] >= 0 || std::count(follows.begin(), follows.end(), m) > 0;
+  // Mostly exact distances: a noise-free (synthetic) capture, not model outputs among markers.
+  if (M - exact < std::max(3.0, 0.1 * M)) std::fill(follows.begin(), follows.end(), -1);
+  return follows;
+}
+
 std::string_view AxisMarkerRuleName(AxisMarkerRule rule) {
   switch (rule) {
     case AxisMarkerRule::kOff: return "off";
@@ -79,6 +109,10 @@ bool AutoOptions::IsValid(std::string* error) const {
     *error = "auto: max_share_above must be in [0, 1]";
     return false;
   }
+  if (!(computed_max_range_mm >= 0) || !std::isfinite(computed_max_range_mm)) {
+    *error = "auto: computed_max_range_mm must be finite and >= 0";
+    return false;
+  }
   if (!(min_valid_fraction >= 0 && min_valid_fraction <= 1)) {
     *error = "auto: min_valid_fraction must be in [0, 1]";
     return false;
@@ -104,7 +138,8 @@ nlohmann::json AutoOptions::ToJson() const {
           {"refine", refine},
           {"parents", parents == ParentRule::kSpanningTree ? "spanning_tree" : "votes"},
           {"axis_markers", std::string(AxisMarkerRuleName(axis_markers))},
-          {"min_valid_fraction", min_valid_fraction}};
+          {"min_valid_fraction", min_valid_fraction},
+          {"computed_max_range_mm", computed_max_range_mm}};
 }
 
 void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& range_options, const Trajectories& t,
@@ -113,7 +148,6 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   std::string error;
   if (!options.IsValid(&error)) throw Error(error);
   const int M = t.NumMarkers();
-  const Eigen::MatrixXd& RE = ranges.distance_range;
   const Eigen::MatrixXd& RC = ranges.coherence_range;
 
   // 1. Noise and the noise floor of each pair's R^E. The percentile levels are those of R^E;
@@ -123,6 +157,20 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   const double range_factor =
       NormalRangeFactor(range_options.distance_low_percent, range_options.distance_high_percent);
   auto sigma = [&](int m) { return std::isfinite(noise.sigma_mm[m]) ? noise.sigma_mm[m] : noise.median_sigma_mm; };
+
+  // 0. Computed points: pairs far more rigid than their own noise allows.
+  const std::vector<int> follows = FindComputedPoints(options, ranges.distance_range);
+  model->computed.clear();
+  for (int m = 0; m < M; ++m) {
+    if (follows[m] >= 0) model->computed.push_back(m);
+  }
+  Eigen::MatrixXd without_computed;
+  if (!model->computed.empty()) {
+    without_computed = ranges.distance_range;
+    for (int m : model->computed) without_computed.row(m).setConstant(NAN), without_computed.col(m).setConstant(NAN);
+    distance_mixture = nullptr;  // fitted with the computed points: refit without them
+  }
+  const Eigen::MatrixXd& RE = model->computed.empty() ? ranges.distance_range : without_computed;
 
   // 2. Thresholds.
   {
@@ -207,6 +255,37 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
         if (rot.p99_deg <= bound) root[find(j)] = find(i), ++joined;
       }
     }
+    // A piece of one or two markers joins the large cluster (three or more, after the joins
+    // above) it is closest to on average when each of its markers moves in that cluster's frame
+    // by no more than the allowance.
+    std::vector<std::vector<int>> large(C);
+    for (int i = 0; i < C; ++i) {
+      if ((*cs)[i].size() >= 3) large[find(i)].insert(large[find(i)].end(), (*cs)[i].begin(), (*cs)[i].end());
+    }
+    for (int i = 0; i < C; ++i) {
+      const auto& a = (*cs)[i];
+      if (a.size() >= 3) continue;
+      int best = -1;
+      double best_mean = cut;
+      for (int r = 0; r < C; ++r) {
+        if (large[r].empty()) continue;
+        double sum = 0;
+        int n = 0;
+        for (int x : a) {
+          for (int y : large[r]) {
+            if (!std::isnan(z(x, y))) sum += z(x, y), ++n;
+          }
+        }
+        if (n == 0 || sum / n > best_mean) continue;
+        bool rides = true;
+        for (int x : a) {
+          const double moved = ComputeRelativeDisplacement(t, large[r], x, tdcb.static_frame);
+          rides = rides && moved <= allowance;  // NaN: not shown, no join
+        }
+        if (rides) best = r, best_mean = sum / n;
+      }
+      if (best >= 0) root[i] = best, ++joined;  // i is a root: it was in no join above
+    }
     std::vector<std::vector<int>> out(C);
     for (int i = 0; i < C; ++i) {
       const int r = find(i);
@@ -288,6 +367,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   std::vector<std::vector<int>> groups;
   model->unassigned.clear();
   for (auto& c : clusters) {
+    if (c.size() == 1 && std::binary_search(model->computed.begin(), model->computed.end(), c[0])) continue;
     if (c.size() == 1) {
       const int m = c[0];
       bool any_known = false;
@@ -379,8 +459,30 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   const int G = static_cast<int>(groups.size());
   model->groups.clear();
   for (int g = 0; g < G; ++g) model->groups.push_back({g, groups[g], groups[g].front(), parent[g], votes.votes[g]});
+  // Computed points ride with the point they keep their distance to, after the group's own
+  // markers (they decide nothing: not the initial marker, not the parents).
+  {
+    std::vector<int> group_of(M, -1);
+    for (int g = 0; g < G; ++g) {
+      for (int m : groups[g]) group_of[m] = g;
+    }
+    for (int m : model->computed) {
+      if (group_of[follows[m]] >= 0) {
+        model->groups[group_of[follows[m]]].markers.push_back(m);
+      } else {
+        model->unassigned.push_back(m);
+      }
+    }
+    std::sort(model->unassigned.begin(), model->unassigned.end());
+  }
   model->root_group = root;
   model->notes.insert(model->notes.end(), votes.notes.begin(), votes.notes.end());
+  if (!model->computed.empty()) {
+    model->notes.push_back(std::to_string(model->computed.size()) +
+                           " points are computed, not measured (model outputs such as segment origins or joint centres: "
+                           "their distance to an earlier point of the file stays within a hundredth of a millimetre); "
+                           "they take that point's group and decide nothing");
+  }
   if (!model->unassigned.empty()) {
     model->notes.push_back(std::to_string(model->unassigned.size()) +
                            " markers belong to no body part (alone, and seen in few frames or with no known pair)");
@@ -388,6 +490,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   model->decisions = {{"marker_noise_median_mm", std::isfinite(noise.median_sigma_mm) ? nlohmann::json(noise.median_sigma_mm)
                                                                                       : nlohmann::json(nullptr)},
                       {"noise_range_factor", range_factor},
+                      {"computed_points", model->computed.size()},
                       {"deformation_allowance_mm", allowance},
                       {"pairs_limited_by_noise_floor", floor_wins},
                       {"merges", merge_heights.size()},

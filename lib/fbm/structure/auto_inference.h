@@ -111,10 +111,25 @@ struct AutoOptions {
   // unassigned; [0, 1]. 0.25: a ghost or an unlabelled fragment is seen for moments; a body part
   // is not claimed on a quarter of a capture by one marker.
   double min_valid_fraction = 0.25;
+  // Computed points: two points whose distance stays within `computed_max_range_mm` over the
+  // capture (R^E) are not both measured: a camera system's noise (0.02-0.5 mm sd) moves any
+  // measured pair by more. Such pairs are model outputs written as points (Plug-in-Gait's segment
+  // origins and axes HEDO, PELA, ..., joint centres at a fixed offset from a marker, kept to the
+  // file's float precision). Of each set of points linked by such pairs, the first in file
+  // order stays (acquisition software writes the measured markers before its model outputs);
+  // the others are listed in the model's `computed`, left out of the thresholds, the clustering
+  // and the parents, and then join the group of the point they follow. A capture in which
+  // fewer than max(3, 10 %) of the points are outside such pairs is noise-free (synthetic):
+  // nothing is computed. 0: off.
+  double computed_max_range_mm = 0.01;  // mm
 
   bool IsValid(std::string* error) const;
   nlohmann::json ToJson() const;
 };
+
+// Per point of `RE`, the point a computed point follows (see AutoOptions::computed_max_range_mm),
+// -1 for a point that is not computed.
+std::vector<int> FindComputedPoints(const AutoOptions& options, const Eigen::MatrixXd& RE);
 
 // Fills model->groups, root_group, distance_threshold, coherence_threshold, unassigned,
 // marker_noise_mm and decisions from the ranges and the TDCB order of `trajectories`.

@@ -78,4 +78,30 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& t, const std::vecto
   return r;
 }
 
+double ComputeRelativeDisplacement(const Trajectories& t, const std::vector<int>& cluster, int marker, int reference_frame,
+                                   int max_frames) {
+  if (cluster.size() < 3) return NAN;
+  std::vector<int> all = cluster;
+  all.push_back(marker);
+  const int N = t.NumFrames();
+  int ref = -1;
+  for (int k = 0; k < N && ref < 0; ++k) {
+    const int f = (std::max(0, reference_frame) + k) % N;
+    if (AllValid(t, all, f)) ref = f;
+  }
+  if (ref < 0) return NAN;
+  const Eigen::Matrix3Xd c_ref = Positions(t, cluster, ref);
+  const Eigen::Vector3d m_ref = t.Position(marker, ref);
+  const int step = std::max(1, N / std::max(1, max_frames));
+  std::vector<double> moved;
+  for (int f = 0; f < N; f += step) {
+    if (!AllValid(t, all, f)) continue;
+    const RigidFit fit = FitRigidTransform(c_ref, Positions(t, cluster, f));
+    if (!fit.ok) continue;
+    moved.push_back((fit.b_from_a.inverse() * Eigen::Vector3d(t.Position(marker, f)) - m_ref).norm());
+  }
+  if (moved.size() < 20) return NAN;
+  return Percentile(moved, 99.0);
+}
+
 }  // namespace fbm

@@ -32,4 +32,15 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& trajectories, const
                                          const std::vector<int>& b, double noise_sigma_mm, int reference_frame = 0,
                                          int max_frames = 1000);
 
+// How far a single `marker` moves in the frame of `cluster` (three or more markers): in the
+// reference frame (the first from `reference_frame` on with all of them valid) the marker has a
+// position relative to the cluster's reference shape; in every usable frame (at most
+// `max_frames`) the cluster's pose is fitted (Kabsch) and the marker mapped back into the
+// reference frame. The result is the 99th percentile of its distance from its reference position
+// (mm); NaN when the cluster has fewer than 3 markers or fewer than 20 frames are usable. A
+// marker on the cluster's body part moves by its soft-tissue artefact; one across a joint by its
+// distance from the joint times the joint's rotation.
+double ComputeRelativeDisplacement(const Trajectories& trajectories, const std::vector<int>& cluster, int marker,
+                                   int reference_frame = 0, int max_frames = 1000);
+
 }  // namespace fbm
