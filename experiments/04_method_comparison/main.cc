@@ -115,10 +115,12 @@ std::vector<Variant> AutoVariants() {
   with("auto-no-noise-floor", [](fbm::AutoOptions& a) { a.noise_floor_factor = 0; });
   with("auto-scan", [](fbm::AutoOptions& a) { a.clustering = fbm::AutoClustering::kScan; });
   with("auto-single-linkage", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kSingle; });
-  with("auto-veto-0.25", [](fbm::AutoOptions& a) { a.max_share_above = 0.25; });
-  with("auto-rejoin", [](fbm::AutoOptions& a) { a.rejoin_pieces = true; });
-  with("auto-complete-rejoin", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kComplete, a.rejoin_pieces = true; });
-  with("auto-complete-linkage", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kComplete; });
+  with("auto-no-rejoin", [](fbm::AutoOptions& a) { a.rejoin_pieces = false; });
+  // The default before complete linkage and rejoining, with and without the veto.
+  with("auto-average-linkage", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kAverage, a.rejoin_pieces = false; });
+  with("auto-average-veto-0.25",
+       [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kAverage, a.rejoin_pieces = false, a.max_share_above = 0.25; });
+  with("auto-no-computed", [](fbm::AutoOptions& a) { a.computed_max_range_mm = 0; });
   with("auto-refine", [](fbm::AutoOptions& a) { a.refine = true; });
   with("auto-spanning-tree", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kSpanningTree; });
   with("auto-axis-accepted", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kAccepted; });
@@ -209,8 +211,8 @@ int RunReal(const std::string& out, const std::string& revision) {
     }
     // auto with its defaults, and the clustering variants of the ablation.
     for (const Variant& v : AutoVariants()) {
-      if (v.name != "auto" && v.name != "auto-complete-linkage" && v.name != "auto-complete-rejoin" &&
-          v.name != "auto-veto-0.25")
+      if (v.name != "auto" && v.name != "auto-no-rejoin" && v.name != "auto-average-linkage" &&
+          v.name != "auto-average-veto-0.25" && v.name != "auto-no-computed")
         continue;
       fbm::InferFbmStructure(v.options, cap, nullptr, &shared);
       add(v.name, NAN);

@@ -25,8 +25,8 @@ struct InferArgs {
   std::uint64_t seed = 1;
   bool drop_unseen = false, strict = false;
   std::string method = "paper";
-  std::string auto_gmm = "bic", auto_clustering = "average", auto_parents = "votes", auto_transform = "log";
-  bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false, auto_rejoin = false;
+  std::string auto_gmm = "bic", auto_clustering = "complete", auto_parents = "votes", auto_transform = "log";
+  bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false, auto_no_rejoin = false;
   double auto_veto = 1.0;
   std::string auto_axis_markers = "off";
   double auto_min_rotation = 3.0;
@@ -108,7 +108,7 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   x.gmm.transform = transform;
   x.use_coherence = a.auto_coherence;
   x.refine = a.auto_refine;
-  x.rejoin_pieces = a.auto_rejoin;
+  x.rejoin_pieces = !a.auto_no_rejoin;
   x.max_share_above = a.auto_veto;
   x.noise_floor_factor = a.auto_noise_floor;
   x.min_valid_fraction = a.auto_min_valid;
@@ -130,7 +130,7 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_option("--method", a->method, "paper (the seed paper's method, as published) or auto (tuning-free)")
       ->capture_default_str();
   cmd->add_option("--auto-clustering", a->auto_clustering,
-                  "auto: average|single|complete linkage, or scan (the paper's first-marker scan)")
+                  "auto: complete|average|single linkage, or scan (the paper's first-marker scan)")
       ->capture_default_str();
   cmd->add_option("--auto-parents", a->auto_parents, "auto: votes (the paper's) or tree (minimum spanning tree)")
       ->capture_default_str();
@@ -147,8 +147,8 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_option("--auto-axis-markers", a->auto_axis_markers,
                   "auto: markers a group's parent accepts move to it (joint-axis landmarks): off, accepted, rigid or better")
       ->capture_default_str();
-  cmd->add_flag("--auto-rejoin", a->auto_rejoin,
-                "auto: join clusters that are close on average and turn against each other no more than the allowance explains");
+  cmd->add_flag("--auto-no-rejoin", a->auto_no_rejoin,
+                "auto: do not join pieces of one body part (clusters that turn or move against each other no more than the allowance explains)");
   cmd->add_option("--auto-veto", a->auto_veto,
                   "auto: two clusters do not merge when more than this share of their pairs is above its limit; 1: off")
       ->capture_default_str()

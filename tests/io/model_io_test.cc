@@ -23,6 +23,7 @@ FbmModel HandModel() {
   m.distance_threshold = {"distance", 7.5, 1.0, 4.0, 7.5, {{0.5, 4, 1}, {0.5, 11, 1}}, "bic", "log", {10, 5}, 3, ""};
   m.coherence_threshold = {"coherence", NAN, 1.0, NAN, NAN, {}, "bic", "identity", {}, 0, "no values"};
   m.unknown_pairs = {{1, 2}};
+  m.computed = {1};
   m.options = {{"s_distance", 1.0}};
   return m;
 }
@@ -45,6 +46,8 @@ TEST(ModelIo, JsonRoundTrip) {
   EXPECT_EQ(back.distance_threshold.transform, "log");
   EXPECT_TRUE(std::isnan(back.coherence_threshold.value));
   EXPECT_EQ(back.unknown_pairs, m.unknown_pairs);
+  EXPECT_EQ(j["computed"][0], "B");
+  EXPECT_EQ(back.computed, m.computed);
   EXPECT_EQ(back.GroupOf(2), 1);
 }
 

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <set>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -116,6 +117,7 @@ TEST(AutoInference, RejoinsPiecesOfOneBodyPart) {
   const synth::SynthResult s = synth::Synthesize(so);
   FbmOptions o = AutoMethod();
   o.automatic.linkage = Linkage::kComplete;
+  o.automatic.rejoin_pieces = false;
   FbmResult split = InferFbm(o, s.capture);
   o.automatic.rejoin_pieces = true;
   FbmResult joined = split;
@@ -127,6 +129,99 @@ TEST(AutoInference, RejoinsPiecesOfOneBodyPart) {
   EXPECT_GT(ari_joined, ari_split + 0.03);
   EXPECT_GT(ari_joined, 0.95);
   EXPECT_EQ(split.model.decisions["pieces_rejoined"].get<int>(), 0);
+}
+
+// A copy of `cap` with model outputs appended as points, as Plug-in-Gait writes them: the head's
+// origin and three axis points (a frame built from the head markers, 100 mm axes) and a "joint
+// centre" 40 mm from LKNE towards LTHI. Every point is computed from the noisy markers in every
+// frame where its inputs are valid.
+Capture WithComputedPoints(const Capture& cap) {
+  const int M = cap.NumMarkers(), N = cap.NumFrames();
+  const int lf = cap.FindMarker("LFHD"), rf = cap.FindMarker("RFHD"), lb = cap.FindMarker("LBHD"), rb = cap.FindMarker("RBHD");
+  const int knee = cap.FindMarker("LKNE"), thigh = cap.FindMarker("LTHI");
+  Capture out = cap;
+  out.points = Trajectories(M + 5, N);
+  for (int m = 0; m < M; ++m) {
+    for (int f = 0; f < N; ++f) {
+      if (cap.points.IsValid(m, f)) out.points.SetPosition(m, f, cap.points.Position(m, f));
+    }
+  }
+  for (const char* l : {"HEDO", "HEDA", "HEDL", "HEDP", "LKJC"}) out.labels.push_back(l);
+  out.descriptions.clear();
+  out.residual_steps.clear();
+  out.camera_masks.clear();
+  const auto& p = cap.points;
+  for (int f = 0; f < N; ++f) {
+    if (p.IsValid(lf, f) && p.IsValid(rf, f) && p.IsValid(lb, f) && p.IsValid(rb, f)) {
+      const Eigen::Vector3d o = (p.Position(lf, f) + p.Position(rf, f) + p.Position(lb, f) + p.Position(rb, f)) / 4;
+      const Eigen::Vector3d front = (p.Position(lf, f) + p.Position(rf, f) - p.Position(lb, f) - p.Position(rb, f)).normalized();
+      const Eigen::Vector3d left0 = p.Position(lf, f) + p.Position(lb, f) - p.Position(rf, f) - p.Position(rb, f);
+      const Eigen::Vector3d left = (left0 - left0.dot(front) * front).normalized();
+      const Eigen::Vector3d up = front.cross(left);
+      out.points.SetPosition(M, f, o);
+      out.points.SetPosition(M + 1, f, o + 100 * front);
+      out.points.SetPosition(M + 2, f, o + 100 * left);
+      out.points.SetPosition(M + 3, f, o + 100 * up);
+    }
+    if (p.IsValid(knee, f) && p.IsValid(thigh, f)) {
+      out.points.SetPosition(M + 4, f, p.Position(knee, f) + 40 * (p.Position(thigh, f) - p.Position(knee, f)).normalized());
+    }
+  }
+  return out;
+}
+
+// Model outputs written as points are recognised (their distances stay within float precision)
+// and change nothing: the measured markers are grouped as in the capture without them; each
+// computed point joins the group of the earlier point it keeps its distance to.
+TEST(AutoInference, ComputedPointsChangeNothing) {
+  synth::SynthOptions so;
+  so.body = "human";
+  so.artefacts.noise_mm = 0.5;
+  so.artefacts.sta_mm_per_rad = 10;
+  so.artefacts.occluded_fraction = 0.02;
+  so.seed = 3;
+  const synth::SynthResult s = synth::Synthesize(so);
+  const Capture with = WithComputedPoints(s.capture);
+  const FbmResult a = InferFbm(AutoMethod(), s.capture), b = InferFbm(AutoMethod(), with);
+  const int M = s.capture.NumMarkers();
+  EXPECT_EQ(b.model.computed, (std::vector<int>{M + 1, M + 2, M + 3, M + 4}));  // HEDO stays, as the first
+  EXPECT_TRUE(a.model.computed.empty());
+  // The groups of the measured markers, as sets of labels.
+  auto partition = [&](const FbmModel& m) {
+    std::set<std::set<std::string>> p;
+    for (const auto& g : m.groups) {
+      std::set<std::string> labels;
+      for (int k : g.markers) {
+        if (k < M) labels.insert(m.markers[k]);
+      }
+      if (!labels.empty()) p.insert(labels);
+    }
+    return p;
+  };
+  EXPECT_EQ(partition(a.model), partition(b.model));
+  auto group_of = [&](const FbmModel& m, const std::string& label) {
+    for (const auto& g : m.groups) {
+      for (int k : g.markers) {
+        if (m.markers[k] == label) return g.id;
+      }
+    }
+    return -1;
+  };
+  EXPECT_EQ(group_of(b.model, "HEDA"), group_of(b.model, "HEDO"));
+  EXPECT_EQ(group_of(b.model, "LKJC"), group_of(b.model, "LKNE"));
+  EXPECT_GE(group_of(b.model, "HEDO"), 0);
+  for (const auto& g : b.model.groups) EXPECT_LT(g.initial, M + 1) << "a computed point is no group's initial marker";
+}
+
+// A noise-free capture keeps every distance exactly: that is not a capture of model outputs.
+TEST(AutoInference, NoiseFreeCapturesHaveNoComputedPoints) {
+  synth::RigidChainOptions c;
+  c.noise_mm = 0.0;
+  FbmOptions o = AutoMethod();
+  o.vertical = VerticalRule::kGiven;
+  const FbmResult r = InferFbm(o, synth::GenerateRigidChain(c, nullptr));
+  EXPECT_TRUE(r.model.computed.empty());
+  EXPECT_GT(r.model.groups.size(), 1u);
 }
 
 TEST(AutoInference, RejectsInvalidOptions) {

@@ -70,5 +70,16 @@ TEST(RelativeRotation, NoiseSdFromTheClustersSize) {
   EXPECT_NEAR(swapped.radius_b_mm, ra, 1e-3);
 }
 
+// A marker fixed in A's frame does not move in it; one turning with B about the joint (the
+// origin of A's frame, axis y) by 0-30 deg moves along a chord of 2 r sin(theta / 2), r its
+// distance from the axis: at the P99 angle 29.7 deg.
+TEST(RelativeDisplacement, ZeroOnTheClusterAndAChordAcrossAJoint) {
+  const Trajectories joint = Scene(true, 3);
+  const double r = std::hypot(0.0, -150.0);  // marker 4 at (0, 0, -150): distance from the y axis
+  EXPECT_NEAR(ComputeRelativeDisplacement(joint, {0, 1, 2, 3}, 4), 2 * r * std::sin(29.7 / 2 * M_PI / 180), 0.3);
+  EXPECT_LT(ComputeRelativeDisplacement(joint, {0, 1, 2}, 3), 1e-3);  // marker 3 rides on A
+  EXPECT_TRUE(std::isnan(ComputeRelativeDisplacement(joint, {0, 1}, 4)));  // two markers give no frame
+}
+
 }  // namespace
 }  // namespace fbm

@@ -49,6 +49,29 @@ std::vector<int> SpanningTreeParents(const Eigen::MatrixXd& weight, int root) {
   return parent;
 }
 
+// Union-find over n items; each set is named by its root.
+struct DisjointSets {
+  explicit DisjointSets(int n) : root(static_cast<std::size_t>(n)) { std::iota(root.begin(), root.end(), 0); }
+  int Find(int x) {
+    while (root[x] != x) x = root[x] = root[root[x]];
+    return x;
+  }
+  void Join(int keep, int other) { root[Find(other)] = Find(keep); }
+  std::vector<int> root;
+};
+
+// The mean of the known d(x, y), x in a, y in b, x != y; NaN when none is known.
+double MeanBetween(const Eigen::MatrixXd& d, const std::vector<int>& a, const std::vector<int>& b) {
+  double sum = 0;
+  int n = 0;
+  for (int x : a) {
+    for (int y : b) {
+      if (x != y && !std::isnan(d(x, y))) sum += d(x, y), ++n;
+    }
+  }
+  return n > 0 ? sum / n : NAN;
+}
+
 }  // namespace
 
 std::vector<int> FindComputedPoints(const AutoOptions& options, const Eigen::MatrixXd& RE) {
@@ -56,24 +79,15 @@ std::vector<int> FindComputedPoints(const AutoOptions& options, const Eigen::Mat
   std::vector<int> follows(M, -1);
   if (!(options.computed_max_range_mm > 0)) return follows;
   // Components of the graph of exact pairs; each keeps its first point in file order.
-  std::vector<int> root(M);
-  std::iota(root.begin(), root.end(), 0);
-  auto find = [&](int x) {
-    while (root[x] != x) x = root[x] = root[root[x]];
-    return x;
-  };
+  DisjointSets sets(M);
   for (int a = 0; a < M; ++a) {
     for (int b = a + 1; b < M; ++b) {
-      if (RE(a, b) <= options.computed_max_range_mm) {  // NaN (unknown): never
-        const int ra = find(a), rb = find(b);
-        if (ra != rb) root[std::max(ra, rb)] = std::min(ra, rb);  // the root is the lowest index
-      }
+      if (RE(a, b) <= options.computed_max_range_mm) sets.Join(std::min(sets.Find(a), sets.Find(b)), b);  // NaN: never
     }
   }
-  int computed = 0, exact = 0;
+  int exact = 0;
   for (int m = 0; m < M; ++m) {
-    const int r = find(m);
-    if (r != m) follows[m] = r, ++computed;
+    if (sets.Find(m) != m) follows[m] = sets.Find(m);
   }
   for (int m = 0; m < M; ++m) exact += follows[m] >= 0 || std::count(follows.begin(), follows.end(), m) > 0;
   // Mostly exact distances: a noise-free (synthetic) capture, not model outputs among markers.
@@ -220,47 +234,40 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   std::vector<double> merge_heights;
   std::vector<int> core(M, -1);
   int num_cores = 0, cores_unified = 0, pieces_rejoined = 0;
-  // Clusters that the linkage accepts on average (mean dissimilarity <= cut) and that do not
-  // turn against each other beyond what the allowance lets a cluster of their size turn
-  // (allowance / (r_a + r_b) rad, r the RMS radii) are pieces of one body part: joined.
+  // Whether clusters a and b (one of three or more markers) are close on average (mean
+  // dissimilarity <= cut) and turn against each other by no more than max(min_rotation_deg,
+  // 3 noise sd) and, `with_allowance`, the rotation the allowance lets clusters of their
+  // size make: allowance / mean(r_a, r_b) rad, r the RMS radii.
+  auto turn_together = [&](const std::vector<int>& a, const std::vector<int>& b, bool with_allowance) {
+    if (!(MeanBetween(z, a, b) <= cut)) return false;
+    double sigma_ab = 0;
+    for (int m : a) sigma_ab = std::max(sigma_ab, sigma(m));
+    for (int m : b) sigma_ab = std::max(sigma_ab, sigma(m));
+    const RelativeRotation rot = ComputeRelativeRotation(t, a, b, sigma_ab, tdcb.static_frame);
+    if (!rot.ok) return false;
+    double bound = std::max(options.min_rotation_deg, 3.0 * rot.noise_sd_deg);
+    if (with_allowance) bound = std::max(bound, 2.0 * allowance / (rot.radius_a_mm + rot.radius_b_mm) * 180.0 / M_PI);
+    return rot.p99_deg <= bound;
+  };
+  // Pieces of one body part that the linkage left apart: large clusters (three or more
+  // markers) that turn together within the allowance are joined; then a piece of one or two
+  // markers joins the large cluster it is closest to on average when each of its markers moves in
+  // that cluster's frame by no more than the allowance.
   auto RejoinPieces = [&](std::vector<std::vector<int>>* cs) {
     const int C = static_cast<int>(cs->size());
-    std::vector<int> root(C);
-    std::iota(root.begin(), root.end(), 0);
-    auto find = [&](int x) {
-      while (root[x] != x) x = root[x] = root[root[x]];
-      return x;
-    };
+    DisjointSets sets(C);
     int joined = 0;
     for (int i = 0; i < C; ++i) {
       for (int j = i + 1; j < C; ++j) {
         const auto& a = (*cs)[i];
         const auto& b = (*cs)[j];
-        if (std::min(a.size(), b.size()) < 3 || find(i) == find(j)) continue;
-        double sum = 0;
-        int n = 0;
-        for (int x : a) {
-          for (int y : b) {
-            if (!std::isnan(z(x, y))) sum += z(x, y), ++n;
-          }
-        }
-        if (n == 0 || sum / n > cut) continue;
-        double sigma_ab = 0;
-        for (int m : a) sigma_ab = std::max(sigma_ab, sigma(m));
-        for (int m : b) sigma_ab = std::max(sigma_ab, sigma(m));
-        const RelativeRotation rot = ComputeRelativeRotation(t, a, b, sigma_ab, tdcb.static_frame);
-        if (!rot.ok) continue;
-        const double bound = std::max({options.min_rotation_deg, 3.0 * rot.noise_sd_deg,
-                                       2.0 * allowance / (rot.radius_a_mm + rot.radius_b_mm) * 180.0 / 3.14159265358979323846});
-        if (rot.p99_deg <= bound) root[find(j)] = find(i), ++joined;
+        if (std::min(a.size(), b.size()) < 3 || sets.Find(i) == sets.Find(j)) continue;
+        if (turn_together(a, b, true)) sets.Join(i, j), ++joined;
       }
     }
-    // A piece of one or two markers joins the large cluster (three or more, after the joins
-    // above) it is closest to on average when each of its markers moves in that cluster's frame
-    // by no more than the allowance.
     std::vector<std::vector<int>> large(C);
     for (int i = 0; i < C; ++i) {
-      if ((*cs)[i].size() >= 3) large[find(i)].insert(large[find(i)].end(), (*cs)[i].begin(), (*cs)[i].end());
+      if ((*cs)[i].size() >= 3) large[sets.Find(i)].insert(large[sets.Find(i)].end(), (*cs)[i].begin(), (*cs)[i].end());
     }
     for (int i = 0; i < C; ++i) {
       const auto& a = (*cs)[i];
@@ -268,27 +275,17 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       int best = -1;
       double best_mean = cut;
       for (int r = 0; r < C; ++r) {
-        if (large[r].empty()) continue;
-        double sum = 0;
-        int n = 0;
-        for (int x : a) {
-          for (int y : large[r]) {
-            if (!std::isnan(z(x, y))) sum += z(x, y), ++n;
-          }
-        }
-        if (n == 0 || sum / n > best_mean) continue;
+        const double mean = large[r].empty() ? NAN : MeanBetween(z, a, large[r]);
+        if (!(mean <= best_mean)) continue;
         bool rides = true;
-        for (int x : a) {
-          const double moved = ComputeRelativeDisplacement(t, large[r], x, tdcb.static_frame);
-          rides = rides && moved <= allowance;  // NaN: not shown, no join
-        }
-        if (rides) best = r, best_mean = sum / n;
+        for (int x : a) rides = rides && ComputeRelativeDisplacement(t, large[r], x, tdcb.static_frame) <= allowance;  // NaN: no
+        if (rides) best = r, best_mean = mean;
       }
-      if (best >= 0) root[i] = best, ++joined;  // i is a root: it was in no join above
+      if (best >= 0) sets.Join(best, i), ++joined;
     }
     std::vector<std::vector<int>> out(C);
     for (int i = 0; i < C; ++i) {
-      const int r = find(i);
+      const int r = sets.Find(i);
       out[r].insert(out[r].end(), (*cs)[i].begin(), (*cs)[i].end());
     }
     cs->clear();
@@ -320,34 +317,14 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       for (int m = 0; m < M; ++m) {
         if (core[m] >= 0) members[core[m]].push_back(m);
       }
-      std::vector<int> root(num_cores);
-      std::iota(root.begin(), root.end(), 0);
-      auto find = [&](int x) {
-        while (root[x] != x) x = root[x] = root[root[x]];
-        return x;
-      };
+      DisjointSets sets(num_cores);
       for (int i = 0; i < num_cores; ++i) {
         for (int j = i + 1; j < num_cores; ++j) {
-          double sum = 0;
-          int n = 0;
-          for (int a : members[i]) {
-            for (int b : members[j]) {
-              if (!std::isnan(z(a, b))) sum += z(a, b), ++n;
-            }
-          }
-          if (n == 0 || sum / n > cut || find(i) == find(j)) continue;
-          double sigma_ij = 0;
-          for (int m : members[i]) sigma_ij = std::max(sigma_ij, sigma(m));
-          for (int m : members[j]) sigma_ij = std::max(sigma_ij, sigma(m));
-          const RelativeRotation rot = ComputeRelativeRotation(t, members[i], members[j], sigma_ij, tdcb.static_frame);
-          if (rot.ok && rot.p99_deg <= std::max(options.min_rotation_deg, 3.0 * rot.noise_sd_deg)) {
-            root[find(j)] = find(i);
-            ++unified;
-          }
+          if (sets.Find(i) != sets.Find(j) && turn_together(members[i], members[j], false)) sets.Join(i, j), ++unified;
         }
       }
       for (int m = 0; m < M; ++m) {
-        if (core[m] >= 0) core[m] = find(core[m]);
+        if (core[m] >= 0) core[m] = sets.Find(core[m]);
       }
     }
     cores_unified = unified;
@@ -433,14 +410,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       if (p < 0 || groups[g].size() < 2) continue;
       for (int m : groups[g]) {
         // The mean known dissimilarity of m to the other members of a group; NaN: none known.
-        auto mean_to = [&](const std::vector<int>& members) {
-          double sum = 0;
-          int n = 0;
-          for (int b : members) {
-            if (b != m && !std::isnan(d(m, b))) sum += d(m, b), ++n;
-          }
-          return n > 0 ? sum / n : NAN;
-        };
+        auto mean_to = [&](const std::vector<int>& members) { return MeanBetween(d, {m}, members); };
         const double to_parent = mean_to(groups[p]);
         const bool better = options.axis_markers != AxisMarkerRule::kBetter || to_parent <= mean_to(groups[g]);
         // The group keeps at least one marker.

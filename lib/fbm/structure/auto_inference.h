@@ -14,10 +14,11 @@
 //     that threshold and `noise_floor_factor` times its noise floor, so a noisy marker is not
 //     split off its body part. The same for R^c when `use_coherence`.
 //  3. Clustering: the dissimilarity of a pair is its R^E over its limit (with R^c: the larger
-//     of the two ratios), in the log domain; average-linkage agglomeration merges clusters while
-//     the mean log ratio between them is <= 0 (the geometric mean of the ratios <= 1), then each
-//     marker moves to the cluster it fits best (structure/linkage_clusters.h). Every pair between
-//     two clusters votes, instead of each marker against the first marker of its group only.
+//     of the two ratios), in the log domain; complete-linkage agglomeration merges clusters while
+//     every log ratio between them is <= 0 (structure/linkage_clusters.h; average linkage, the
+//     mean log ratio, is an option), then pieces of one body part are joined by how they turn
+//     and move against each other (`rejoin_pieces`). Every pair between two clusters counts,
+//     instead of each marker against the first marker of its group only.
 //  4. Unassigned: a marker alone in its cluster that is seen in fewer than
 //     `min_valid_fraction` of the frames, or has no known pair, claims no body part: it goes to
 //     the model's `unassigned` list (ghosts, unlabelled fragments).
@@ -91,15 +92,23 @@ struct AutoOptions {
   // a joint does. 0: never merge cores.
   double min_rotation_deg = 3.0;
   AutoClustering clustering = AutoClustering::kLinkage;
-  Linkage linkage = Linkage::kAverage;
+  // Complete linkage by default: a marker joins a cluster only when it is within its limit of
+  // every member (a marker near a joint is rigid with both sides, the others on its side are
+  // not with the far side); experiment 04: paired +0.013 to +0.041 ARI and up to +0.064 edge F1
+  // over average linkage on 8 of 13 conditions, -0.024 on the dense human.
+  Linkage linkage = Linkage::kComplete;
   // Link on log ratios (geometric mean of the ratios) or on the ratios themselves.
   bool log_linkage = true;
   // Two clusters do not merge when more than this share of the pairs between them is above its
   // limit (structure/linkage_clusters.h); 1: average linkage alone decides.
   double max_share_above = 1.0;
-  // Clusters the linkage left apart but that are close on average and do not turn against each
-  // other beyond what the deformation allowance explains are joined (pieces of one body part).
-  bool rejoin_pieces = false;
+  // Pieces of one body part that the linkage left apart are joined: clusters of three or more
+  // markers that are close on average and do not turn against each other beyond what the
+  // deformation allowance explains (allowance / mean RMS radius), and pieces of one or two
+  // markers that move in such a cluster's frame by no more than the allowance
+  // (structure/relative_rotation.h). Complete linkage splits body parts with many skin markers
+  // (each moves on its own, so some pair of a large part exceeds any limit); this joins them.
+  bool rejoin_pieces = true;
   // Off by default: in experiment 04 moving single markers to the cluster they fit best on
   // average lowered the ARI on Plug-in-Gait-like bodies (markers on joint axes fit both sides).
   bool refine = false;
