@@ -33,6 +33,7 @@
 //
 //   fbm_exp04_method_comparison [--out DIR] [--seeds N] [--seed S] [--threads N] [--conditions ...]
 //   fbm_exp04_method_comparison --real [--out DIR]
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -174,8 +175,52 @@ const std::vector<std::pair<std::string, std::string>> kRealFiles = {
     {"c3d-org-samples/sample_01/Eb015pi.c3d", "segment_clusters_lower_body.json"},
     {"btkdata/mocap36.c3d", "skeleton_segment_names.json"}};
 
+// Whether the data show each joint of the truth: per pair of adjacent segments, the R^E of the
+// marker pairs across it (median, minimum) against the largest R^E within either segment. A
+// joint whose cross pairs change their distance no more than the pairs within its segments is
+// not shown by distances: no method reading R^E can separate those segments.
+std::string JointEvidence(const std::string& file, const fbm::Capture& cap, const fbm::ReferenceStructure& truth,
+                          const Eigen::MatrixXd& RE) {
+  const int S = static_cast<int>(truth.segment_names.size());
+  std::vector<std::vector<int>> members(S);
+  for (int m = 0; m < cap.NumMarkers(); ++m) {
+    const int k = truth.FindMarker(cap.labels[m]);
+    if (k >= 0 && truth.marker_segment[k] >= 0) members[truth.marker_segment[k]].push_back(m);
+  }
+  auto within_max = [&](int seg) {
+    double v = NAN;
+    for (int a : members[seg]) {
+      for (int b : members[seg]) {
+        if (a < b && !std::isnan(RE(a, b))) v = std::isnan(v) ? RE(a, b) : std::max(v, RE(a, b));
+      }
+    }
+    return v;
+  };
+  std::string out;
+  for (int seg = 0; seg < S; ++seg) {
+    const int p = truth.segment_parent[seg];
+    if (p < 0 || members[seg].empty() || members[p].empty()) continue;
+    std::vector<double> cross;
+    for (int a : members[seg]) {
+      for (int b : members[p]) {
+        if (!std::isnan(RE(a, b))) cross.push_back(RE(a, b));
+      }
+    }
+    if (cross.empty()) continue;
+    std::sort(cross.begin(), cross.end());
+    const double median = cross[cross.size() / 2], within = std::max(within_max(seg), within_max(p));
+    char line[512];
+    std::snprintf(line, sizeof line, "%s,%s,%s,%zu,%.2f,%.2f,%.2f,%d\n", file.c_str(), truth.segment_names[p].c_str(),
+                  truth.segment_names[seg].c_str(), cross.size(), cross.front(), median, within,
+                  std::isnan(within) ? -1 : (median > within ? 1 : 0));
+    out += line;
+  }
+  return out;
+}
+
 int RunReal(const std::string& out, const std::string& revision) {
   std::string csv = "file,label_map,method,s,ari,rooted_accuracy,edge_f1,groups,segments,markers_scored,markers_unassigned\n";
+  std::string evidence = "file,parent_segment,segment,cross_pairs,cross_min_mm,cross_median_mm,within_max_mm,shown\n";
   for (const auto& [file, map] : kRealFiles) {
     const std::string path = fbm::DataDir() + "/" + file;
     if (!std::filesystem::exists(path)) {
@@ -192,6 +237,7 @@ int RunReal(const std::string& out, const std::string& revision) {
         fbm::ReferenceFromLabelMap(nlohmann::json::parse(mf.text()), cap.labels, map_path);
     fbm::FbmOptions paper;
     fbm::FbmResult shared = fbm::InferFbm(paper, cap);
+    evidence += JointEvidence(file, cap, truth, shared.ranges.distance_range);
     const fbm::PaperMixtures mixtures = fbm::FitPaperMixtures(paper, shared.ranges);
     auto add = [&](const std::string& method, double s) {
       const fbm::StructureScore sc = fbm::ScoreStructure(shared.model, truth);
@@ -219,6 +265,7 @@ int RunReal(const std::string& out, const std::string& revision) {
     }
   }
   fbm::WriteFileAtomically(out + "/real.csv", csv);
+  fbm::WriteFileAtomically(out + "/real_joint_evidence.csv", evidence);
   const nlohmann::json run = {{"experiment", "04_method_comparison --real"}, {"s_grid", kSGrid}, {"git_revision", revision}};
   fbm::WriteFileAtomically(out + "/real_run.json", run.dump(2) + "\n");
   std::printf("wrote %s/real.csv\n", out.c_str());
