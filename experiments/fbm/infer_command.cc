@@ -93,10 +93,11 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   }
   {
     bool known = false;
-    for (auto rule : {AxisMarkerRule::kOff, AxisMarkerRule::kAccepted, AxisMarkerRule::kRigid, AxisMarkerRule::kBetter}) {
+    for (auto rule : {AxisMarkerRule::kOff, AxisMarkerRule::kAccepted, AxisMarkerRule::kRigid, AxisMarkerRule::kBetter,
+                      AxisMarkerRule::kEvery}) {
       if (a.auto_axis_markers == AxisMarkerRuleName(rule)) x.axis_markers = rule, known = true;
     }
-    if (!known) throw Error("--auto-axis-markers: expected off, accepted, rigid or better, got '" + a.auto_axis_markers + "'");
+    if (!known) throw Error("--auto-axis-markers: expected off, accepted, rigid, better or every, got '" + a.auto_axis_markers + "'");
   }
   if (a.auto_transform == "identity") {
     x.gmm.transform = MixtureTransform::kIdentity;
@@ -145,7 +146,7 @@ void AddInferCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--auto-coherence", a->auto_coherence, "auto: judge pairs by R^c as well as R^E");
   cmd->add_option("--auto-axis-markers", a->auto_axis_markers,
-                  "auto: markers a group's parent accepts move to it (joint-axis landmarks): off, accepted, rigid or better")
+                  "auto: markers a group's parent accepts move to it (joint-axis landmarks): off, accepted, rigid, better or every")
       ->capture_default_str();
   cmd->add_flag("--auto-no-rejoin", a->auto_no_rejoin,
                 "auto: do not join pieces of one body part (clusters that turn or move against each other no more than the allowance explains)");

@@ -101,6 +101,7 @@ std::string_view AxisMarkerRuleName(AxisMarkerRule rule) {
     case AxisMarkerRule::kAccepted: return "accepted";
     case AxisMarkerRule::kRigid: return "rigid";
     case AxisMarkerRule::kBetter: return "better";
+    case AxisMarkerRule::kEvery: return "every";
   }
   return "?";
 }
@@ -411,7 +412,12 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       for (int m : groups[g]) {
         // The mean known dissimilarity of m to the other members of a group; NaN: none known.
         auto mean_to = [&](const std::vector<int>& members) { return MeanBetween(d, {m}, members); };
-        const double to_parent = mean_to(groups[p]);
+        double to_parent = mean_to(groups[p]);
+        if (options.axis_markers == AxisMarkerRule::kEvery) {  // the largest, as complete linkage judges
+          for (int b : groups[p]) {
+            if (!std::isnan(d(m, b))) to_parent = std::max(to_parent, d(m, b));
+          }
+        }
         const bool better = options.axis_markers != AxisMarkerRule::kBetter || to_parent <= mean_to(groups[g]);
         // The group keeps at least one marker.
         if (to_parent <= cut && better && moved[g].size() > 1) {

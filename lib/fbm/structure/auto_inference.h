@@ -56,8 +56,9 @@ enum class ParentRule { kSpanningTree, kVotes };
 // landmarks are prominences of the proximal bone's distal end (femoral and humeral epicondyles,
 // malleoli, styloid processes), and marker-set conventions (Plug-in-Gait) count them with the
 // proximal segment, which in an FBM rooted at the head is the parent.
-enum class AxisMarkerRule { kOff, kAccepted, kRigid, kBetter };
-std::string_view AxisMarkerRuleName(AxisMarkerRule rule);  // "off", "accepted", "rigid", "better"
+// kEvery: the parent accepts it as complete linkage would, within its limit of every marker.
+enum class AxisMarkerRule { kOff, kAccepted, kRigid, kBetter, kEvery };
+std::string_view AxisMarkerRuleName(AxisMarkerRule rule);  // "off", "accepted", "rigid", "better", "every"
 
 struct AutoOptions {
   MarkerNoiseOptions noise;
