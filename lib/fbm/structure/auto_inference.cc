@@ -258,12 +258,32 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     const int C = static_cast<int>(cs->size());
     DisjointSets sets(C);
     int joined = 0;
+    // The rigid core a cluster holds (-1: none); two different cores are separate rigid bodies
+    // (the strict rotation test has already joined those that do not turn), never joined here.
+    auto core_of = [&](const std::vector<int>& c) {
+      for (int m : c) {
+        if (!core.empty() && core[m] >= 0) return core[m];
+      }
+      return -1;
+    };
+    std::vector<int> cluster_core(C);
+    for (int i = 0; i < C; ++i) cluster_core[i] = core_of((*cs)[i]);
+    auto cores_differ = [&](int i, int j) {
+      const int a = cluster_core[sets.Find(i)], b = cluster_core[sets.Find(j)];
+      return a >= 0 && b >= 0 && a != b;
+    };
+    auto join = [&](int keep, int other) {
+      const int c = cluster_core[sets.Find(keep)] >= 0 ? cluster_core[sets.Find(keep)] : cluster_core[sets.Find(other)];
+      sets.Join(keep, other);
+      cluster_core[sets.Find(keep)] = c;
+      ++joined;
+    };
     for (int i = 0; i < C; ++i) {
       for (int j = i + 1; j < C; ++j) {
         const auto& a = (*cs)[i];
         const auto& b = (*cs)[j];
-        if (std::min(a.size(), b.size()) < 3 || sets.Find(i) == sets.Find(j)) continue;
-        if (turn_together(a, b, true)) sets.Join(i, j), ++joined;
+        if (std::min(a.size(), b.size()) < 3 || sets.Find(i) == sets.Find(j) || cores_differ(i, j)) continue;
+        if (turn_together(a, b, true)) join(i, j);
       }
     }
     std::vector<std::vector<int>> large(C);
@@ -276,13 +296,13 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       int best = -1;
       double best_mean = cut;
       for (int r = 0; r < C; ++r) {
-        const double mean = large[r].empty() ? NAN : MeanBetween(z, a, large[r]);
+        const double mean = large[r].empty() || cores_differ(r, i) ? NAN : MeanBetween(z, a, large[r]);
         if (!(mean <= best_mean)) continue;
         bool rides = true;
         for (int x : a) rides = rides && ComputeRelativeDisplacement(t, large[r], x, tdcb.static_frame) <= allowance;  // NaN: no
         if (rides) best = r, best_mean = mean;
       }
-      if (best >= 0) sets.Join(best, i), ++joined;
+      if (best >= 0) join(best, i);
     }
     std::vector<std::vector<int>> out(C);
     for (int i = 0; i < C; ++i) {
