@@ -1,5 +1,6 @@
 #include <cmath>
 #include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -100,21 +101,26 @@ TEST(AutoInference, ScoringPenalisesUnassignedBodyMarkers) {
   EXPECT_LT(s.partition.adjusted_rand_index, 1.0);
 }
 
+// `fbm synth` with the demo's artefacts (as experiment 04's conditions).
+synth::SynthOptions DemoArtefacts(const std::string& body, std::uint64_t seed) {
+  synth::SynthOptions so;
+  so.body = body;
+  so.artefacts.noise_mm = 0.5;
+  so.artefacts.breathing_mm = 5;
+  so.artefacts.sta_mm_per_rad = 10;
+  so.artefacts.sta_wobble_mm = 2;
+  so.artefacts.occluded_fraction = 0.02;
+  so.seed = seed;
+  return so;
+}
+
 // Complete linkage splits a body part with many skin markers into pieces (soft tissue moves each
 // marker on its own, so some pair of a large part exceeds any limit); the pieces are close on
 // average and do not turn against each other, so `rejoin_pieces` joins them again. The dense
 // human of `fbm synth --body human-dense --noise 0.5 --breathing 5 --sta 10 --sta-wobble 2
 // --occlusion 0.02 --seed 5` (measured: ARI 0.910 -> 0.989, 4 pieces joined).
 TEST(AutoInference, RejoinsPiecesOfOneBodyPart) {
-  synth::SynthOptions so;
-  so.body = "human-dense";
-  so.artefacts.noise_mm = 0.5;
-  so.artefacts.breathing_mm = 5;
-  so.artefacts.sta_mm_per_rad = 10;
-  so.artefacts.sta_wobble_mm = 2;
-  so.artefacts.occluded_fraction = 0.02;
-  so.seed = 5;
-  const synth::SynthResult s = synth::Synthesize(so);
+  const synth::SynthResult s = synth::Synthesize(DemoArtefacts("human-dense", 5));
   FbmOptions o = AutoMethod();
   o.automatic.linkage = Linkage::kComplete;
   o.automatic.rejoin_pieces = false;
@@ -174,13 +180,7 @@ Capture WithComputedPoints(const Capture& cap) {
 // and change nothing: the measured markers are grouped as in the capture without them; each
 // computed point joins the group of the earlier point it keeps its distance to.
 TEST(AutoInference, ComputedPointsChangeNothing) {
-  synth::SynthOptions so;
-  so.body = "human";
-  so.artefacts.noise_mm = 0.5;
-  so.artefacts.sta_mm_per_rad = 10;
-  so.artefacts.occluded_fraction = 0.02;
-  so.seed = 3;
-  const synth::SynthResult s = synth::Synthesize(so);
+  const synth::SynthResult s = synth::Synthesize(DemoArtefacts("human", 3));
   const Capture with = WithComputedPoints(s.capture);
   const FbmResult a = InferFbm(AutoMethod(), s.capture), b = InferFbm(AutoMethod(), with);
   const int M = s.capture.NumMarkers();

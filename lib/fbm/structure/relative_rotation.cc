@@ -24,6 +24,16 @@ bool AllValid(const Trajectories& t, const std::vector<int>& markers, int f) {
   return true;
 }
 
+// The first frame from `reference_frame` on (wrapping around) with every marker valid; -1: none.
+int ReferenceFrame(const Trajectories& t, const std::vector<int>& markers, int reference_frame) {
+  const int N = t.NumFrames();
+  for (int k = 0; k < N; ++k) {
+    const int f = (std::max(0, reference_frame) + k) % N;
+    if (AllValid(t, markers, f)) return f;
+  }
+  return -1;
+}
+
 double RmsRadius(const Eigen::Matrix3Xd& p) {
   const Eigen::Vector3d c = p.rowwise().mean();
   return std::sqrt((p.colwise() - c).squaredNorm() / static_cast<double>(p.cols()));
@@ -41,11 +51,7 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& t, const std::vecto
   std::vector<int> both = a;
   both.insert(both.end(), b.begin(), b.end());
   const int N = t.NumFrames();
-  int ref = -1;
-  for (int k = 0; k < N && ref < 0; ++k) {
-    const int f = (std::max(0, reference_frame) + k) % N;
-    if (AllValid(t, both, f)) ref = f;
-  }
+  const int ref = ReferenceFrame(t, both, reference_frame);
   if (ref < 0) return r;
   const Eigen::Matrix3Xd a_ref = Positions(t, a, ref), b_ref = Positions(t, b, ref);
   const double ra = RmsRadius(a_ref), rb = RmsRadius(b_ref);
@@ -84,11 +90,7 @@ double ComputeRelativeDisplacement(const Trajectories& t, const std::vector<int>
   std::vector<int> all = cluster;
   all.push_back(marker);
   const int N = t.NumFrames();
-  int ref = -1;
-  for (int k = 0; k < N && ref < 0; ++k) {
-    const int f = (std::max(0, reference_frame) + k) % N;
-    if (AllValid(t, all, f)) ref = f;
-  }
+  const int ref = ReferenceFrame(t, all, reference_frame);
   if (ref < 0) return NAN;
   const Eigen::Matrix3Xd c_ref = Positions(t, cluster, ref);
   const Eigen::Vector3d m_ref = t.Position(marker, ref);
