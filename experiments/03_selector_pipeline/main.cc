@@ -70,11 +70,7 @@ Capture Make(const std::string& condition, std::uint64_t seed) {
   o.body = condition == "human_dense" ? "human-dense" : condition == "dog_gait" ? "dog" : "human";
   o.motion.type = condition == "dog_gait" ? fbm::synth::MotionType::kGait : fbm::synth::MotionType::kRom;
   o.motion.seconds = 60;
-  o.artefacts.noise_mm = 0.5;
-  o.artefacts.breathing_mm = 5;
-  o.artefacts.sta_mm_per_rad = 10;
-  o.artefacts.sta_wobble_mm = 2;
-  o.artefacts.occluded_fraction = 0.02;
+  o.artefacts = fbm::synth::DemoArtefacts();
   o.seed = seed;
   fbm::synth::SynthResult r = fbm::synth::Synthesize(o);
   c.capture = std::move(r.capture);

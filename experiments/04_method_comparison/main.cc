@@ -139,11 +139,7 @@ fbm::synth::SynthOptions ConditionOptions(const std::string& condition, std::uin
   o.body = "human";
   o.motion.type = fbm::synth::MotionType::kRom;
   o.motion.seconds = 60;
-  o.artefacts.noise_mm = 0.5;
-  o.artefacts.breathing_mm = 5;
-  o.artefacts.sta_mm_per_rad = 10;
-  o.artefacts.sta_wobble_mm = 2;
-  o.artefacts.occluded_fraction = 0.02;
+  o.artefacts = fbm::synth::DemoArtefacts();
   o.seed = seed;
   if (c == "human_dense") o.body = "human-dense";
   if (c == "dog_gait") o.body = "dog", o.motion.type = fbm::synth::MotionType::kGait;

@@ -28,11 +28,7 @@ void AddDemoCommand(CLI::App& app) {
   // Realistic defaults: 60 s of ROM at 100 Hz, 0.5 mm noise, 5 mm breathing, 10 mm/rad STA
   // with 2 mm wobble, 2 % occlusion in gaps of 20 frames.
   a->o.motion.seconds = 60;
-  a->o.artefacts.noise_mm = 0.5;
-  a->o.artefacts.breathing_mm = 5;
-  a->o.artefacts.sta_mm_per_rad = 10;
-  a->o.artefacts.sta_wobble_mm = 2;
-  a->o.artefacts.occluded_fraction = 0.02;
+  a->o.artefacts = synth::DemoArtefacts();
   a->o.seed = 7;
   CLI::App* cmd = app.add_subcommand("demo", "synthesize a human ROM, infer its FBM, score it against the truth");
   cmd->add_option("-o,--out", a->out_dir, "folder to write into")->capture_default_str();

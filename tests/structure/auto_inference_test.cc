@@ -105,11 +105,7 @@ TEST(AutoInference, ScoringPenalisesUnassignedBodyMarkers) {
 synth::SynthOptions DemoArtefacts(const std::string& body, std::uint64_t seed) {
   synth::SynthOptions so;
   so.body = body;
-  so.artefacts.noise_mm = 0.5;
-  so.artefacts.breathing_mm = 5;
-  so.artefacts.sta_mm_per_rad = 10;
-  so.artefacts.sta_wobble_mm = 2;
-  so.artefacts.occluded_fraction = 0.02;
+  so.artefacts = synth::DemoArtefacts();
   so.seed = seed;
   return so;
 }

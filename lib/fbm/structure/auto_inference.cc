@@ -85,13 +85,14 @@ std::vector<int> FindComputedPoints(const AutoOptions& options, const Eigen::Mat
       if (RE(a, b) <= options.computed_max_range_mm) sets.Join(std::min(sets.Find(a), sets.Find(b)), b);  // NaN: never
     }
   }
-  int exact = 0;
+  // A point is in an exact pair when it follows another or another follows it.
+  std::vector<char> exact(M, 0);
   for (int m = 0; m < M; ++m) {
-    if (sets.Find(m) != m) follows[m] = sets.Find(m);
+    if (sets.Find(m) != m) follows[m] = sets.Find(m), exact[m] = exact[follows[m]] = 1;
   }
-  for (int m = 0; m < M; ++m) exact += follows[m] >= 0 || std::count(follows.begin(), follows.end(), m) > 0;
+  const int measured = static_cast<int>(std::count(exact.begin(), exact.end(), 0));
   // Mostly exact distances: a noise-free (synthetic) capture, not model outputs among markers.
-  if (M - exact < std::max(3.0, 0.1 * M)) std::fill(follows.begin(), follows.end(), -1);
+  if (measured < std::max(3.0, 0.1 * M)) std::fill(follows.begin(), follows.end(), -1);
   return follows;
 }
 
@@ -165,15 +166,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   const int M = t.NumMarkers();
   const Eigen::MatrixXd& RC = ranges.coherence_range;
 
-  // 1. Noise and the noise floor of each pair's R^E. The percentile levels are those of R^E;
-  //    the pipeline's defaults are the paper's 0.5 and 99.5.
-  const MarkerNoise noise = EstimateMarkerNoise(options.noise, t);
-  model->marker_noise_mm = noise.sigma_mm;
-  const double range_factor =
-      NormalRangeFactor(range_options.distance_low_percent, range_options.distance_high_percent);
-  auto sigma = [&](int m) { return std::isfinite(noise.sigma_mm[m]) ? noise.sigma_mm[m] : noise.median_sigma_mm; };
-
-  // 0. Computed points: pairs far more rigid than their own noise allows.
+  // 0. Computed points: pairs whose distance stays within computed_max_range_mm.
   const std::vector<int> follows = FindComputedPoints(options, ranges.distance_range);
   model->computed.clear();
   for (int m = 0; m < M; ++m) {
@@ -186,6 +179,14 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     distance_mixture = nullptr;  // fitted with the computed points: refit without them
   }
   const Eigen::MatrixXd& RE = model->computed.empty() ? ranges.distance_range : without_computed;
+
+  // 1. Noise and the noise floor of each pair's R^E. The percentile levels are those of R^E;
+  //    the pipeline's defaults are the paper's 0.5 and 99.5.
+  const MarkerNoise noise = EstimateMarkerNoise(options.noise, t);
+  model->marker_noise_mm = noise.sigma_mm;
+  const double range_factor =
+      NormalRangeFactor(range_options.distance_low_percent, range_options.distance_high_percent);
+  auto sigma = [&](int m) { return std::isfinite(noise.sigma_mm[m]) ? noise.sigma_mm[m] : noise.median_sigma_mm; };
 
   // 2. Thresholds.
   {

@@ -3,6 +3,8 @@
 // paper's pairwise ranges (R^E, R^c, eqs. 1-3) and TDCB order (eq. 4), and replaces the three
 // steps the paper tunes by hand with s:
 //
+//  0. Computed points: points that keep a distance to an earlier point within
+//     `computed_max_range_mm` are model outputs, left out and then given that point's group.
 //  1. Noise: each marker's measurement noise sigma from its own trajectory
 //     (stats/marker_noise.h). A rigid pair's distance then varies with sd sqrt(sa^2 + sb^2), so
 //     its R^E (a P_lo..P_hi range) should be about 2 z sqrt(sa^2 + sb^2), z the normal quantile

@@ -39,4 +39,16 @@ struct ArtefactOptions {
   bool IsValid(std::string* error) const;
 };
 
+// The realistic artefacts of `fbm demo` and of the experiments' conditions: 0.5 mm noise, 5 mm
+// breathing, 10 mm/rad soft-tissue artefact with 2 mm wobble, 2 % occlusion (gaps of 20 frames).
+inline ArtefactOptions DemoArtefacts() {
+  ArtefactOptions a;
+  a.noise_mm = 0.5;
+  a.breathing_mm = 5;
+  a.sta_mm_per_rad = 10;
+  a.sta_wobble_mm = 2;
+  a.occluded_fraction = 0.02;
+  return a;
+}
+
 }  // namespace fbm::synth
