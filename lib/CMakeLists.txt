@@ -1,8 +1,14 @@
 fbm_add_library(fbm_core
   SOURCES fbm/core/error.cc fbm/core/units.cc fbm/core/trajectories.cc fbm/core/parameter_set.cc
           fbm/core/capture.cc fbm/core/data_dir.cc fbm/core/gaps.cc fbm/core/fbm_model.cc fbm/core/reference_structure.cc
+          fbm/core/vector_math.cc
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(fbm_core PRIVATE FBM_DEFAULT_DATA_DIR="${FBM_DEFAULT_DATA_DIR}")
+# Comparisons that may not raise floating-point exceptions can become vector blends: without this
+# the branch-free exp loops stay scalar. It changes no value.
+# fp-contract=off: no FMA in the AVX2 builds either, so values are the same on every CPU.
+set_source_files_properties(fbm/core/vector_math.cc fbm/stats/internal/pair_kernels.cc fbm/stats/streaming_tails.cc
+                            PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
 
 fbm_add_library(fbm_io
   SOURCES fbm/io/file.cc fbm/io/internal/binary.cc fbm/io/c3d_reader.cc
@@ -11,7 +17,7 @@ fbm_add_library(fbm_io
   DEPS fbm_core nlohmann_json::nlohmann_json)
 
 fbm_add_library(fbm_stats
-  SOURCES fbm/stats/quantile.cc fbm/stats/pairwise_ranges.cc fbm/stats/partition_metrics.cc fbm/stats/marker_noise.cc fbm/stats/rigid_fit.cc
+  SOURCES fbm/stats/quantile.cc fbm/stats/streaming_tails.cc fbm/stats/internal/pair_kernels.cc fbm/stats/pairwise_ranges.cc fbm/stats/partition_metrics.cc fbm/stats/marker_noise.cc fbm/stats/rigid_fit.cc
   DEPS fbm_core Threads::Threads)
 
 fbm_add_library(fbm_gmm

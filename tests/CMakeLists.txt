@@ -5,7 +5,7 @@ if(FBM_BUILD_TESTS)
   target_link_libraries(fbm_test_support PUBLIC fbm_io GTest::gtest)
 
   fbm_add_test(core_test
-    SOURCES core/trajectories_test.cc core/parameter_set_test.cc core/units_test.cc core/gaps_test.cc
+    SOURCES core/trajectories_test.cc core/parameter_set_test.cc core/units_test.cc core/gaps_test.cc core/vector_math_test.cc
     DEPS fbm_core)
   fbm_add_test(io_test
     SOURCES io/binary_test.cc io/c3d_roundtrip_test.cc io/c3d_real_files_test.cc io/c3d_malformed_test.cc
@@ -13,7 +13,7 @@ if(FBM_BUILD_TESTS)
             io/hostile_input_test.cc
     DEPS fbm_io)
   fbm_add_test(stats_test
-    SOURCES stats/quantile_test.cc stats/pairwise_ranges_test.cc stats/partition_metrics_test.cc stats/marker_noise_test.cc stats/rigid_fit_test.cc
+    SOURCES stats/quantile_test.cc stats/streaming_tails_test.cc stats/pairwise_ranges_test.cc stats/partition_metrics_test.cc stats/marker_noise_test.cc stats/rigid_fit_test.cc
     DEPS fbm_stats fbm_synth)
   fbm_add_test(gmm_test SOURCES gmm/em_test.cc gmm/threshold_test.cc gmm/figueiredo_jain_test.cc DEPS fbm_gmm)
   fbm_add_test(structure_test

@@ -184,7 +184,7 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_option("--min-motion", a->min_motion_mm, "refuse captures where no marker moves this far (mm); 0: off")
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "seed of the mixture fits")->capture_default_str();
-  cmd->add_option("--threads", a->threads, "threads for the pairwise statistics (0: all)")->capture_default_str();
+  cmd->add_option("--threads", a->threads, "threads for the pairwise statistics and the mixture fits (0: all cores); the result does not depend on it")->capture_default_str();
   cmd->add_flag("--drop-unseen", a->drop_unseen, "drop markers that are valid in no frame (the default; kept for scripts)");
   cmd->add_flag("--strict", a->strict, "refuse a capture with a marker that is valid in no frame instead of dropping it");
   AddReadOptions(cmd, &a->read);
@@ -241,6 +241,8 @@ void AddInferCommand(CLI::App& app) {
     o.ranges.min_common_frames = a->min_common_frames;
     o.ranges.gradient_lag_frames = a->gradient_lag;
     o.ranges.num_threads = a->threads;
+    o.gmm.num_threads = a->threads;
+    o.automatic.gmm.num_threads = a->threads;
     o.min_motion_mm = a->min_motion_mm;
     std::string error;
     if (!o.IsValid(&error)) throw Error(error);

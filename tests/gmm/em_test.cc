@@ -80,6 +80,64 @@ TEST(Em, BinnedFitsMatchRawFits) {
   }
 }
 
+// SQUAREM has plain EM's fixed points: run both to a tight tolerance from the same start on
+// overlapping and separated mixtures (k = 2 to one more than the truth, where EM crawls): the log-likelihoods agree, the
+// fits of the true number of components agree to well below the sampling error (with more
+// components the likelihood has flat ridges along which neither has a unique end), and SQUAREM
+// takes fewer than half the steps in total.
+TEST(Em, SquaremReachesPlainEmsFixedPoint) {
+  const std::vector<std::vector<GaussianComponent>> cases = {
+      {{0.5, 5.0, 1.0}, {0.5, 7.0, 1.5}},
+      {{0.3, 2.0, 0.5}, {0.4, 10.0, 1.0}, {0.3, 25.0, 3.0}},
+      {{0.1, 1.0, 0.3}, {0.3, 3.0, 1.0}, {0.6, 8.0, 4.0}}};
+  int plain_steps = 0, squarem_steps = 0;
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    const auto x = Sample(21 + c, cases[c], 3000);
+    for (int k = 2; k <= static_cast<int>(cases[c].size()) + 1; ++k) {
+      EmOptions plain, fast;
+      plain.acceleration = EmAcceleration::kNone;
+      fast.acceleration = EmAcceleration::kSquarem;
+      plain.tolerance = fast.tolerance = 1e-9;
+      plain.max_iterations = fast.max_iterations = 20000;
+      plain.num_starts = fast.num_starts = 1;  // the same deterministic start
+      EmResult a = FitGaussianMixtureEm(plain, x, k), b = FitGaussianMixtureEm(fast, x, k);
+      SCOPED_TRACE("case " + std::to_string(c) + " k " + std::to_string(k));
+      ASSERT_TRUE(a.converged);
+      ASSERT_TRUE(b.converged);
+      plain_steps += a.iterations;
+      squarem_steps += b.iterations;
+      EXPECT_NEAR(b.log_likelihood, a.log_likelihood, 1e-6 * x.size());
+      if (k != static_cast<int>(cases[c].size())) continue;
+      // At the true k both run on to the fixed point itself (plain EM stops early on a crawl).
+      plain.tolerance = fast.tolerance = 1e-13;
+      plain.max_iterations = fast.max_iterations = 200000;
+      a = FitGaussianMixtureEm(plain, x, k);
+      b = FitGaussianMixtureEm(fast, x, k);
+      ASSERT_EQ(a.mixture.NumComponents(), b.mixture.NumComponents());
+      for (int j = 0; j < a.mixture.NumComponents(); ++j) {
+        const GaussianComponent &p = a.mixture.components[j], &q = b.mixture.components[j];
+        const double n = p.weight * static_cast<double>(x.size());
+        const double se = p.sd / std::sqrt(n);  // of the mean; the sd's is about se / sqrt(2)
+        EXPECT_NEAR(q.mean, p.mean, 0.01 * se);
+        EXPECT_NEAR(q.sd, p.sd, 0.01 * se);
+        EXPECT_NEAR(q.weight, p.weight, 0.01 * std::sqrt(p.weight * (1 - p.weight) / static_cast<double>(x.size())));
+      }
+    }
+  }
+  EXPECT_LT(squarem_steps, plain_steps / 2) << "plain " << plain_steps << ", SQUAREM " << squarem_steps;
+}
+
+TEST(MixtureFit, ThreadCountDoesNotChangeTheFit) {
+  const auto x = Sample(4, {{0.3, 2.0, 0.5}, {0.4, 10.0, 1.0}, {0.3, 25.0, 3.0}}, 2000);
+  MixtureFitOptions one, two;
+  one.num_threads = 1;
+  two.num_threads = 2;
+  const MixtureFit a = FitMixture(one, x), b = FitMixture(two, x);
+  EXPECT_EQ(a.criterion, b.criterion);
+  ASSERT_EQ(a.mixture.NumComponents(), b.mixture.NumComponents());
+  for (int j = 0; j < a.mixture.NumComponents(); ++j) EXPECT_EQ(a.mixture.components[j].mean, b.mixture.components[j].mean);
+}
+
 TEST(Em, SameSeedSameFit) {
   const auto x = Sample(2, {{0.5, 0.0, 1.0}, {0.5, 3.0, 1.0}}, 500);
   EmOptions o;

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "fbm/core/error.h"
+#include "fbm/stats/quantile.h"
 #include "fbm/synth/rigid_chain.h"
 #include "tests/support/test_data.h"
 
@@ -56,8 +57,80 @@ TEST(PairwiseRanges, AgreesWithBruteForceWithGaps) {
   }
 }
 
+// The formulas of eqs. (1)-(3) one pair at a time in the scalar order of operations (double
+// from the float positions), with a selection-based percentile: the tiled, blocked and
+// vectorised computation must give the same doubles, bit for bit, across tile edges (37
+// markers: three tiles of 16), block edges (1 300 frames: blocks of 512) and gaps, for every
+// percentile method, both cosines and a gradient lag.
+void ScalarReference(const Trajectories& t, int a, int b, const PairwiseRangeOptions& o, double* re, double* rc, int* ne,
+                     int* nc) {
+  std::vector<double> de, dc;
+  const float *pa = t.MarkerData(a), *pb = t.MarkerData(b);
+  const int lag = o.gradient_lag_frames;
+  auto gradient = [&](const float* p, int f, double g[3]) {
+    if (f < lag || !std::isfinite(p[3 * f]) || !std::isfinite(p[3 * (f - lag)])) return 0.0;
+    for (int c = 0; c < 3; ++c) g[c] = double{p[3 * f + c]} - p[3 * (f - lag) + c];
+    return std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  };
+  for (int f = 0; f < t.NumFrames(); ++f) {
+    if (!t.IsValid(a, f) || !t.IsValid(b, f)) continue;
+    const double dx = double{pa[3 * f]} - pb[3 * f], dy = double{pa[3 * f + 1]} - pb[3 * f + 1], dz = double{pa[3 * f + 2]} - pb[3 * f + 2];
+    de.push_back(std::sqrt(dx * dx + dy * dy + dz * dz));
+    double ga[3], gb[3];
+    const double na = gradient(pa, f, ga), nb = gradient(pb, f, gb);
+    if (na > 0 && nb > 0) {
+      const double dot = ga[0] * gb[0] + ga[1] * gb[1] + ga[2] * gb[2];
+      const double cosine = o.cosine == CosineDenominator::kSumOfNorms ? dot / (na + nb) : dot / (na * nb);
+      dc.push_back(0.5 * (na + nb) * (1.0 - cosine));
+    }
+  }
+  *ne = static_cast<int>(de.size());
+  *nc = static_cast<int>(dc.size());
+  *re = InterPercentileRange(de, o.distance_low_percent, o.distance_high_percent, o.quantile);
+  *rc = InterPercentileRange(dc, o.coherence_low_percent, o.coherence_high_percent, o.quantile);
+}
+
+TEST(PairwiseRanges, BitIdenticalToTheScalarFormulasAcrossTilesAndBlocks) {
+  const Capture cap = testing::MakeRandomCapture({.num_markers = 37, .num_frames = 1300, .gap_fraction = 0.1, .seed = 31});
+  struct Variant {
+    QuantileMethod method;
+    CosineDenominator cosine;
+    int lag;
+    double low, high;
+  };
+  for (const Variant& v : {Variant{QuantileMethod::kLinear, CosineDenominator::kProductOfNorms, 1, 0.5, 99.5},
+                           Variant{QuantileMethod::kNearest, CosineDenominator::kSumOfNorms, 3, 0.5, 99.5},
+                           Variant{QuantileMethod::kMidpoint, CosineDenominator::kProductOfNorms, 2, 10, 90},
+                           Variant{QuantileMethod::kLower, CosineDenominator::kProductOfNorms, 1, 0, 100},
+                           Variant{QuantileMethod::kHigher, CosineDenominator::kProductOfNorms, 1, 25, 75}}) {
+    PairwiseRangeOptions o;
+    o.quantile = v.method;
+    o.cosine = v.cosine;
+    o.gradient_lag_frames = v.lag;
+    o.distance_low_percent = v.low;
+    o.distance_high_percent = v.high;
+    o.num_threads = 2;
+    const PairwiseRanges r = ComputePairwiseRanges(o, cap.points);
+    SCOPED_TRACE(std::string(QuantileMethodName(v.method)) + " lag " + std::to_string(v.lag));
+    int checked = 0;
+    for (int a = 0; a < 37; ++a) {
+      for (int b = a + 1; b < 37; ++b) {
+        double re, rc;
+        int ne, nc;
+        ScalarReference(cap.points, a, b, o, &re, &rc, &ne, &nc);
+        ASSERT_EQ(r.common_frames(a, b), ne) << a << " " << b;
+        ASSERT_EQ(r.gradient_frames(a, b), nc) << a << " " << b;
+        ASSERT_EQ(r.distance_range(a, b), re) << a << " " << b;
+        ASSERT_EQ(r.coherence_range(a, b), rc) << a << " " << b;
+        ++checked;
+      }
+    }
+    EXPECT_EQ(checked, 37 * 36 / 2);
+  }
+}
+
 TEST(PairwiseRanges, ThreadCountDoesNotChangeTheResult) {
-  const Capture cap = testing::MakeRandomCapture({.num_markers = 20, .num_frames = 300, .seed = 13});
+  const Capture cap = testing::MakeRandomCapture({.num_markers = 40, .num_frames = 700, .gap_fraction = 0.05, .seed = 13});
   PairwiseRangeOptions one, two;
   one.num_threads = 1;
   two.num_threads = 2;

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "fbm/core/error.h"
+#include "fbm/core/internal/vector_math.h"
 #include "fbm/gmm/equal_count_bins.h"
 
 namespace fbm {
@@ -18,6 +19,10 @@ struct Moments {
   double mean, sd;
 };
 
+Eigen::Map<const Eigen::ArrayXd> Map(std::span<const double> x) {
+  return {x.data(), static_cast<Eigen::Index>(x.size())};
+}
+
 Moments ComputeMoments(std::span<const double> x) {
   const double n = static_cast<double>(x.size());
   const double mean = std::accumulate(x.begin(), x.end(), 0.0) / n;
@@ -26,67 +31,165 @@ Moments ComputeMoments(std::span<const double> x) {
   return {mean, std::sqrt(ss / n)};
 }
 
-// One EM run from initial means on support points: values (count 1, within-bin variance 0) or
+// The parameters of a k-component mixture.
+struct EmParams {
+  Eigen::ArrayXd weight, mean, sd;
+};
+
+// The support points one EM run works on: values (count 1, within-bin variance 0) or
 // equal-count bins (count c_b, mean m_b, within-bin variance v_b), whose values' expected
-// log-density under N(m, s) is log N(m_b; m, s) - v_b / (2 s^2). Vectorised with Eigen arrays:
-// responsibilities are a B x k column-major array. The log-likelihood it reports is of the
-// support points (for bins, of the summary; the caller computes the raw one).
-EmResult RunEm(const EmOptions& o, std::span<const double> points, std::span<const double> counts,
-               std::span<const double> within, double n_values, std::vector<double> means, double data_sd,
-               double sd_floor) {
-  const int k = static_cast<int>(means.size());
-  const auto B = static_cast<Eigen::Index>(points.size());
-  const Eigen::Map<const Eigen::ArrayXd> x(points.data(), B), c(counts.data(), B), v(within.data(), B);
-  Eigen::ArrayXd mean = Eigen::Map<const Eigen::ArrayXd>(means.data(), k);
-  Eigen::ArrayXd sd = Eigen::ArrayXd::Constant(k, std::max(data_sd / k, sd_floor));
-  Eigen::ArrayXd weight = Eigen::ArrayXd::Constant(k, 1.0 / k);
-  Eigen::ArrayXXd resp(B, k);
-  Eigen::ArrayXd top(B);
-  double previous = -INFINITY;
+// log-density under N(m, s) is log N(m_b; m, s) - v_b / (2 s^2).
+struct EmSupport {
+  Eigen::Map<const Eigen::ArrayXd> x, c, v;
+  double n_values;
+  double sd_floor;
+};
+
+// Scratch arrays of one EM run, allocated once (large temporaries per step cost page faults).
+struct EmScratch {
+  Eigen::ArrayXXd resp;        // B x k
+  Eigen::ArrayXd top, total, w;  // B
+};
+
+// One plain EM step: the log-likelihood of the support points under `p` (for bins, of the
+// summary; the caller computes the raw one), and the E and M steps from `p` into `next`.
+// An empty component (support < 1e-12) keeps its place with a negligible weight.
+double EmStep(const EmSupport& s, const EmParams& p, EmParams* next, EmScratch* scratch) {
+  const auto k = p.mean.size();
+  const auto B = s.x.size();
+  Eigen::ArrayXXd& r = scratch->resp;
+  Eigen::ArrayXd &top = scratch->top, &total = scratch->total, &w = scratch->w;
+  r.resize(B, k);
+  top.resize(B);
+  total.resize(B);
+  w.resize(B);
+  for (Eigen::Index j = 0; j < k; ++j) {
+    const double offset = std::log(p.weight[j]) - std::log(p.sd[j]) - 0.5 * std::log(2.0 * std::numbers::pi);
+    r.col(j) = offset - ((s.x - p.mean[j]).square() + s.v) * (0.5 / (p.sd[j] * p.sd[j]));
+  }
+  top = r.col(0);
+  for (Eigen::Index j = 1; j < k; ++j) top = top.max(r.col(j));
+  total.setZero();
+  for (Eigen::Index j = 0; j < k; ++j) {
+    internal::ExpDifferenceArray(r.col(j).data(), top.data(), r.col(j).data(), static_cast<std::size_t>(B));
+    total += r.col(j);
+  }
+  const double ll = (s.c * (top + total.log())).sum();
+  next->weight.resize(k);
+  next->mean.resize(k);
+  next->sd.resize(k);
+  for (Eigen::Index j = 0; j < k; ++j) {
+    w = r.col(j) / total * s.c;  // count-weighted responsibilities
+    const double nk = w.sum();
+    if (nk < 1e-12) {
+      next->weight[j] = 1e-300;
+      next->mean[j] = p.mean[j];
+      next->sd[j] = p.sd[j];
+      continue;
+    }
+    const double mean = (w * s.x).sum() / nk;
+    next->mean[j] = mean;
+    next->sd[j] = std::max(std::sqrt((w * ((s.x - mean).square() + s.v)).sum() / nk), s.sd_floor);
+    next->weight[j] = nk / s.n_values;
+  }
+  return ll;
+}
+
+// The unconstrained coordinates SQUAREM extrapolates in: log weight, mean, log sd.
+Eigen::ArrayXd ToCoordinates(const EmParams& p) {
+  const auto k = p.mean.size();
+  Eigen::ArrayXd phi(3 * k);
+  phi << p.weight.log(), p.mean, p.sd.log();
+  return phi;
+}
+
+EmParams FromCoordinates(const Eigen::ArrayXd& phi, double sd_floor) {
+  const auto k = phi.size() / 3;
+  EmParams p;
+  p.weight = phi.head(k).max(std::log(1e-300)).exp();
+  p.weight /= p.weight.sum();
+  p.weight = p.weight.max(1e-300);
+  p.mean = phi.segment(k, k);
+  p.sd = phi.tail(k).exp().max(sd_floor);
+  return p;
+}
+
+// One EM run from initial means, accelerated by SQUAREM (Varadhan & Roland, Scand. J. Stat.
+// 35, 2008, scheme S3): from theta, two plain steps theta1 = F(theta), theta2 = F(theta1), the
+// extrapolation theta' = theta + 2 a r + a^2 v (r = theta1 - theta, v = theta2 - 2 theta1 +
+// theta, a = |r| / |v| within [1, step_max], in log-weight / mean / log-sd coordinates) and one
+// stabilising step F(theta'), accepted only when theta' is at least as likely as theta (else
+// theta2); the log-likelihood at the start of each cycle never decreases. The fixed points are plain EM's and so is the
+// stopping rule: a plain step that changes the log-likelihood by at most tolerance x n ends the
+// run at that step's result. Each step counts as one of max_iterations.
+EmResult RunEm(const EmOptions& o, const EmSupport& s, std::vector<double> means, double data_sd) {
+  const auto k = static_cast<Eigen::Index>(means.size());
+  EmParams theta;
+  theta.mean = Eigen::Map<const Eigen::ArrayXd>(means.data(), k);
+  theta.sd = Eigen::ArrayXd::Constant(k, std::max(data_sd / static_cast<double>(k), s.sd_floor));
+  theta.weight = Eigen::ArrayXd::Constant(k, 1.0 / static_cast<double>(k));
+  EmScratch resp;
+  EmParams theta1, theta2, theta3;
   EmResult r;
-  for (int it = 1; it <= o.max_iterations; ++it) {
-    for (int j = 0; j < k; ++j) {
-      const double offset = std::log(weight[j]) - std::log(sd[j]) - 0.5 * std::log(2.0 * std::numbers::pi);
-      resp.col(j) = offset - ((x - mean[j]).square() + v) * (0.5 / (sd[j] * sd[j]));
+  const double tolerance = o.tolerance * s.n_values;
+  int steps = 0;
+  double ll = -INFINITY;
+  auto finish = [&](const EmParams& p, double p_ll, bool converged) {
+    r.iterations = steps;
+    r.converged = converged;
+    r.log_likelihood = p_ll;
+    GaussianMixture g;
+    for (Eigen::Index j = 0; j < k; ++j) {
+      // A component that lost all support carries no information: drop it.
+      if (p.weight[j] >= 1e-12) g.components.push_back({p.weight[j], p.mean[j], p.sd[j]});
     }
-    top = resp.rowwise().maxCoeff();
-    resp.colwise() -= top;
-    resp = resp.exp();
-    const Eigen::ArrayXd total = resp.rowwise().sum();
-    const double ll = (c * (top + total.log())).sum();
-    resp.colwise() /= total;
-    resp.colwise() *= c;  // count-weighted responsibilities
-    r.iterations = it;
-    if (std::abs(ll - previous) <= o.tolerance * n_values) {
-      r.converged = true;
-      previous = ll;
-      break;
+    double sum = 0;
+    for (const auto& comp : g.components) sum += comp.weight;
+    for (auto& comp : g.components) comp.weight /= sum;
+    g.SortByMean();
+    r.mixture = std::move(g);
+    return r;
+  };
+  const bool accelerate = o.acceleration == EmAcceleration::kSquarem;
+  // The largest extrapolation, grown fourfold after a full-length jump is accepted and shrunk
+  // after one fails (the step-length control of the authors' SQUAREM package).
+  double step_max = 1.0;
+  ll = EmStep(s, theta, &theta1, &resp);
+  ++steps;
+  while (true) {
+    // Out of steps: the last M step's result with the log-likelihood before it, as plain EM
+    // has always reported.
+    if (steps >= o.max_iterations) return finish(theta1, ll, false);
+    const double ll1 = EmStep(s, theta1, &theta2, &resp);
+    ++steps;
+    if (std::abs(ll1 - ll) <= tolerance) return finish(theta1, ll1, true);
+    if (!accelerate || steps + 1 >= o.max_iterations) {
+      theta = std::move(theta1);
+      theta1 = std::move(theta2);
+      ll = ll1;
+      continue;
     }
-    previous = ll;
-    // M step.
-    for (int j = 0; j < k; ++j) {
-      const double nk = resp.col(j).sum();
-      if (nk < 1e-12) {  // an empty component keeps its place with a negligible weight
-        weight[j] = 1e-300;
-        continue;
-      }
-      mean[j] = (resp.col(j) * x).sum() / nk;
-      sd[j] = std::max(std::sqrt((resp.col(j) * ((x - mean[j]).square() + v)).sum() / nk), sd_floor);
-      weight[j] = nk / n_values;
+    const Eigen::ArrayXd phi = ToCoordinates(theta), phi1 = ToCoordinates(theta1), phi2 = ToCoordinates(theta2);
+    const Eigen::ArrayXd step = phi1 - phi, curve = phi2 - 2.0 * phi1 + phi;
+    const double curve_norm = std::sqrt(curve.square().sum());
+    double alpha = curve_norm > 0 ? std::sqrt(step.square().sum()) / curve_norm : 1.0;
+    alpha = std::clamp(alpha, 1.0, step_max);
+    const EmParams jump = FromCoordinates(phi + 2.0 * alpha * step + alpha * alpha * curve, s.sd_floor);
+    const double ll_jump = EmStep(s, jump, &theta3, &resp);
+    ++steps;
+    if (std::isfinite(ll_jump) && ll_jump >= ll) {
+      if (alpha == step_max) step_max *= 4.0;
+      theta = jump;
+      theta1 = std::move(theta3);
+      ll = ll_jump;
+    } else {  // the jump overshot: continue from theta2, whose first step is due
+      if (alpha == step_max) step_max = std::max(1.0, step_max / 4.0);
+      theta = std::move(theta2);
+      ll = EmStep(s, theta, &theta1, &resp);
+      ++steps;
+      if (std::abs(ll - ll1) <= tolerance) return finish(theta, ll, true);
     }
   }
-  r.log_likelihood = previous;
-  GaussianMixture g;
-  for (int j = 0; j < k; ++j) {
-    // A component that lost all support carries no information: drop it.
-    if (weight[j] >= 1e-12) g.components.push_back({weight[j], mean[j], sd[j]});
-  }
-  double sum = 0;
-  for (const auto& comp : g.components) sum += comp.weight;
-  for (auto& comp : g.components) comp.weight /= sum;
-  g.SortByMean();
-  r.mixture = std::move(g);
-  return r;
 }
 
 }  // namespace
@@ -165,8 +268,9 @@ EmResult FitGaussianMixtureEm(const EmOptions& o, std::span<const double> x, int
         means.push_back(points[i]);
       }
     }
-    EmResult r = binned ? RunEm(o, bins.mean, bins.count, bins.within, n, std::move(means), mom.sd, floor)
-                        : RunEm(o, x, ones, zeros, n, std::move(means), mom.sd, floor);
+    const EmSupport sup = binned ? EmSupport{Map(bins.mean), Map(bins.count), Map(bins.within), n, floor}
+                                 : EmSupport{Map(x), Map(ones), Map(zeros), n, floor};
+    EmResult r = RunEm(o, sup, std::move(means), mom.sd);
     if (r.log_likelihood > best.log_likelihood) best = std::move(r);
   }
   best.num_support_points = static_cast<int>(binned ? bins.mean.size() : x.size());

@@ -11,11 +11,21 @@
 
 namespace fbm {
 
+// kNone: plain EM (the default). kSquarem: SQUAREM extrapolation (Varadhan & Roland 2008)
+// between plain EM steps: the same fixed points and stopping rule in a third to a sixth of the
+// steps, but plain EM stops on a crawl short of the fixed point, and the better-converged
+// mixtures SQUAREM finds select differently enough to change the paper's structures: in
+// experiment 03 (50 captures each, BIC) mean ARI 0.801 -> 0.777 on the dense human and 0.791 ->
+// 0.779 on the human ROM, more groups. Kept as an option, not the default.
+enum class EmAcceleration { kNone, kSquarem };
+
 struct EmOptions {
   // Independent starts; >= 1. The deterministic quantile start plus two k-means++ starts; more
   // cost time linearly and changed no selected mixture in the tests.
   int num_starts = 3;
+  // EM steps per start (plain and SQUAREM steps alike).
   int max_iterations = 500;
+  EmAcceleration acceleration = EmAcceleration::kNone;
   // Stop when the mean log-likelihood per value changes by less than this (nats); scikit-learn
   // uses 1e-3 on the same scale, 1e-6 leaves the means converged to well below their
   // sampling error.

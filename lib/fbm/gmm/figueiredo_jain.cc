@@ -9,6 +9,7 @@
 #include <Eigen/Cholesky>
 
 #include "fbm/core/error.h"
+#include "fbm/core/internal/vector_math.h"
 #include "fbm/gmm/equal_count_bins.h"
 
 namespace fbm {
@@ -22,6 +23,9 @@ struct Support {
   Eigen::MatrixXd within;   // d*d x s, within-bin covariance, column-major (binned data; else 0)
   bool binned = false;
   double n = 0;             // sum of counts
+  // 1-D data: the points and within-bin variances as contiguous arrays (rows of a column-major
+  // matrix are strided, which keeps Eigen from vectorising the inner loops).
+  Eigen::ArrayXd x1, within1;
 };
 
 // Splits the columns idx[lo, hi) of data into `leaves` equal-count cells by recursive median
@@ -65,6 +69,17 @@ void SplitCells(const Eigen::MatrixXd& data, std::vector<Eigen::Index>& idx, std
   SplitCells(data, idx, mid, hi, leaves - left_leaves, s, used);
 }
 
+Support MakeSupport(const Eigen::MatrixXd& data, int max_support);
+
+Support MakeSupportWithRows(const Eigen::MatrixXd& data, int max_support) {
+  Support s = MakeSupport(data, max_support);
+  if (s.x.rows() == 1) {
+    s.x1 = s.x.row(0).transpose().array();
+    s.within1 = s.within.row(0).transpose().array();
+  }
+  return s;
+}
+
 Support MakeSupport(const Eigen::MatrixXd& data, int max_support) {
   Support s;
   const auto n = data.cols();
@@ -105,24 +120,23 @@ Support MakeSupport(const Eigen::MatrixXd& data, int max_support) {
 // log N(x_i; mean, cov) for every support point; for a bin, the mean of log N over the values
 // it stands for (exact for one Gaussian: log N(bin mean) - tr(cov^-1 W) / 2, W the within-bin
 // covariance).
-Eigen::ArrayXd LogDensity(const Support& sup, const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov) {
+void LogDensity(const Support& sup, const Eigen::VectorXd& mean, const Eigen::MatrixXd& cov, Eigen::Ref<Eigen::ArrayXd> out) {
   const Eigen::MatrixXd& x = sup.x;
   const Eigen::Index d = x.rows();
-  if (d == 1) {  // the common case, vectorised directly
+  if (d == 1) {  // the common case, vectorised directly and without temporaries
     const double v = cov(0, 0);
-    return -0.5 * ((x.row(0).array().transpose() - mean[0]).square() + sup.within.row(0).array().transpose()) / v -
-           0.5 * std::log(2 * std::numbers::pi * v);
+    out = ((sup.x1 - mean[0]).square() + sup.within1) * (-0.5 / v) - 0.5 * std::log(2 * std::numbers::pi * v);
+    return;
   }
   const Eigen::LLT<Eigen::MatrixXd> llt(cov);
   const Eigen::MatrixXd z = llt.matrixL().solve(x.colwise() - mean);
   const double log_det = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
-  Eigen::ArrayXd out = -0.5 * z.colwise().squaredNorm().array() - 0.5 * log_det -
-                       0.5 * static_cast<double>(d) * std::log(2 * std::numbers::pi);
+  out = -0.5 * z.colwise().squaredNorm().array().transpose() - 0.5 * log_det -
+        0.5 * static_cast<double>(d) * std::log(2 * std::numbers::pi);
   if (sup.binned) {
     const Eigen::MatrixXd inv = llt.solve(Eigen::MatrixXd::Identity(d, d));
     out -= 0.5 * (Eigen::Map<const Eigen::RowVectorXd>(inv.data(), d * d) * sup.within).array().transpose();
   }
-  return out;
 }
 
 struct State {
@@ -153,7 +167,7 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
   FBM_CHECK(data.cols() >= 1 && data.allFinite());
   FigueiredoJainResult result;
   const Eigen::Index d = data.rows();
-  const Support sup = MakeSupport(data, o.max_support_points);
+  const Support sup = MakeSupportWithRows(data, o.max_support_points);
   const Eigen::Index s = sup.x.cols();
   const double n = sup.n;
   result.num_points = static_cast<int>(data.cols());
@@ -199,7 +213,7 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
     st.alpha.push_back(1.0 / k);
     st.mean.push_back(data.col(distinct[m]));
     st.cov.push_back(sigma2 * Eigen::MatrixXd::Identity(d, d));
-    st.logp.col(m) = LogDensity(sup, st.mean[m], st.cov[m]);
+    LogDensity(sup, st.mean[m], st.cov[m], st.logp.col(m));
   }
 
   auto log_likelihood = [&](const State& x) {
@@ -254,7 +268,9 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
     std::vector<Eigen::ArrayXd> lp(k);
     for (int m = 0; m < k; ++m) {
       if (x.alpha[m] <= 0) continue;
-      lp[m] = LogDensity(raw, x.mean[m], x.cov[m]) + std::log(x.alpha[m] / z);
+      lp[m].resize(data.cols());
+      LogDensity(raw, x.mean[m], x.cov[m], lp[m]);
+      lp[m] += std::log(x.alpha[m] / z);
       top = top.max(lp[m]);
     }
     for (int m = 0; m < k; ++m) {
@@ -269,7 +285,7 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
   // Q(i, m) = exp(log N_m(x_i) + log alpha_m - scale_i) and total_i = sum_m Q(i, m), kept up to
   // date component by component (alpha unnormalised: responsibilities are ratios); the scale is
   // renewed every few sweeps against underflow.
-  Eigen::ArrayXd scale(s), total(s);
+  Eigen::ArrayXd scale(s), total(s), cw(s);
   Eigen::ArrayXXd q(s, k);
   auto rescale = [&] {
     scale = Eigen::ArrayXd::Constant(s, -INFINITY);
@@ -279,7 +295,8 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
     total = Eigen::ArrayXd::Zero(s);
     for (int m = 0; m < k; ++m) {
       if (st.alpha[m] > 0) {
-        q.col(m) = (st.logp.col(m) + std::log(st.alpha[m]) - scale).exp();
+        q.col(m) = st.logp.col(m) + std::log(st.alpha[m]);
+        internal::ExpDifferenceArray(q.col(m).data(), scale.data(), q.col(m).data(), static_cast<std::size_t>(s));
         total += q.col(m);
       } else {
         q.col(m).setZero();
@@ -297,8 +314,8 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
       for (int m = 0; m < k; ++m) {
         if (st.alpha[m] <= 0) continue;
         // Responsibilities of m under the current mixture.
-        const Eigen::ArrayXd w = q.col(m) / total.max(1e-300);
-        const double support = (w * sup.count).sum();
+        cw = q.col(m) / total.max(1e-300) * sup.count;  // count-weighted responsibilities of m
+        const double support = cw.sum();
         // The MML weight update: fewer than N/2 points of support annihilate the component.
         const double new_alpha = support < min_support ? 0.0 : std::max(0.0, support - 0.5 * N) / n;
         total -= q.col(m);
@@ -311,14 +328,12 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
           continue;
         }
         st.alpha[m] = new_alpha;
-        // M step of component m with weights w * count.
-        const Eigen::ArrayXd cw = w * sup.count;
+        // M step of component m with weights cw.
         Eigen::MatrixXd c(d, d);
         if (d == 1) {
-          const auto x = sup.x.row(0).array().transpose();
-          const double mean = (cw * x).sum() / support;
+          const double mean = (cw * sup.x1).sum() / support;
           st.mean[m] = Eigen::VectorXd::Constant(1, mean);
-          c(0, 0) = (cw * ((x - mean).square() + sup.within.row(0).array().transpose())).sum() / support;
+          c(0, 0) = (cw * ((sup.x1 - mean).square() + sup.within1)).sum() / support;
         } else {
           st.mean[m] = (sup.x.array().rowwise() * cw.transpose()).rowwise().sum() / support;
           const Eigen::MatrixXd centred = sup.x.colwise() - st.mean[m];
@@ -328,8 +343,9 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
         if (o.covariance == CovarianceType::kDiagonal) c = Eigen::MatrixXd(c.diagonal().asDiagonal());
         for (Eigen::Index r = 0; r < d; ++r) c(r, r) = std::max(c(r, r), floor_var[r]);
         st.cov[m] = c;
-        st.logp.col(m) = LogDensity(sup, st.mean[m], st.cov[m]);
-        q.col(m) = (st.logp.col(m) + std::log(st.alpha[m]) - scale).exp();
+        LogDensity(sup, st.mean[m], st.cov[m], st.logp.col(m));
+        q.col(m) = st.logp.col(m) + std::log(st.alpha[m]);
+        internal::ExpDifferenceArray(q.col(m).data(), scale.data(), q.col(m).data(), static_cast<std::size_t>(s));
         total += q.col(m);
       }
       if (nonzero(st) == 0) break;
@@ -367,7 +383,7 @@ FigueiredoJainResult FitFigueiredoJain(const FigueiredoJainOptions& o, const Eig
     best.cov.assign(k, Eigen::MatrixXd(var.cwiseMax(floor_var).asDiagonal()));
     best.alpha[0] = 1.0;
     best.logp.resize(s, k);
-    best.logp.col(0) = LogDensity(sup, best.mean[0], best.cov[0]);
+    LogDensity(sup, best.mean[0], best.cov[0], best.logp.col(0));
     best_ll = exact_log_likelihood(best);
     best_length = message_length(best, best_ll);
     result.message += (result.message.empty() ? "" : "; ") + std::string("every component lost its support: one component");

@@ -44,8 +44,10 @@ enum class FigueiredoJainCriterion { kPaper, kReferenceCode };
 struct FigueiredoJainOptions {
   int kmax = 10;  // >= kmin
   int kmin = 1;   // >= 1
-  // Relative change of the message length that ends the inner loop.
-  double tolerance = 1e-7;
+  // Relative change of the message length that ends the inner loop. The authors' demos use
+  // 1e-4; 1e-5 gave the same selections as 1e-7 on experiments 01 and 03 at a tenth of the sweeps
+  // (1 225 values: 848 sweeps at 6 components before one annihilates, 33 at 1e-5).
+  double tolerance = 1e-5;
   int max_sweeps_per_level = 2000;  // CEM^2 sweeps over all components per number of components
   CovarianceType covariance = CovarianceType::kFull;
   FigueiredoJainCriterion message_length = FigueiredoJainCriterion::kPaper;

@@ -1,8 +1,10 @@
 #include "fbm/gmm/mixture_fit.h"
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
+#include <thread>
 
 #include "fbm/core/error.h"
 #include "fbm/gmm/figueiredo_jain.h"
@@ -16,6 +18,10 @@ bool MixtureFitOptions::IsValid(std::string* error) const {
   }
   if (min_values_per_component < 1) {
     *error = "gmm min_values_per_component must be at least 1";
+    return false;
+  }
+  if (num_threads < 0) {
+    *error = "gmm num_threads must be >= 0";
     return false;
   }
   if (fixed_k < 1 || fixed_k > 20) {
@@ -121,9 +127,24 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
     fit.log_likelihood = r.log_likelihood;
     return fit;
   }
+  // The fits of k = 1..kmax are independent: share them out, the largest k (the slowest) first.
+  std::vector<EmResult> fits(static_cast<std::size_t>(kmax));
+  std::atomic<int> next{0};
+  auto worker = [&] {
+    for (int job; (job = next.fetch_add(1)) < kmax;) {
+      const int k = kmax - job;
+      fits[static_cast<std::size_t>(k - 1)] = FitGaussianMixtureEm(options.em, values, k);
+    }
+  };
+  const int threads = std::min(kmax, options.num_threads > 0 ? options.num_threads
+                                                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
   double best = INFINITY;
   for (int k = 1; k <= kmax; ++k) {
-    EmResult r = FitGaussianMixtureEm(options.em, values, k);
+    EmResult& r = fits[static_cast<std::size_t>(k - 1)];
     // 3k - 1 free parameters.
     const double penalty = options.selector == MixtureSelector::kBic ? std::log(n) : 2.0;
     const double bic = -2.0 * r.log_likelihood + (3.0 * k - 1.0) * penalty;

@@ -39,6 +39,9 @@ struct MixtureFitOptions {
   // mixtures4.m ("fj-code"), which charges each component about 1.5 (N + 1) / 2 nats more.
   FigueiredoJainCriterion fj_criterion = FigueiredoJainCriterion::kPaper;
   EmOptions em;
+  // Threads for the BIC/AIC fits of k = 1..kmax, which are independent (0: all hardware
+  // threads). The result does not depend on it.
+  int num_threads = 0;
 
   bool IsValid(std::string* error) const;
   // "fj", "fj-code", "bic", "aic" or "fixed:K".

@@ -6,35 +6,31 @@
 #include <thread>
 
 #include "fbm/core/error.h"
+#include "fbm/stats/internal/pair_kernels.h"
+#include "fbm/stats/streaming_tails.h"
 
 namespace fbm {
 namespace {
 
-// Per-marker gradients: Delta(n) for n = 1..N-1 (index n), with their norms; norm 0 marks a
-// gradient that is undefined (a gap at n-1 or n) or of zero length, both excluded from D^c.
-struct Gradients {
-  std::vector<double> xyz;   // 3 per frame
-  std::vector<double> norm;  // per frame, 0 when unusable
-};
+// Markers per tile and frames per block: a tile pair's blocks (2 x 16 markers x 7 arrays x 512
+// frames of doubles, 900 KB) stay in L2 while its 256 pairs are computed, and each position is
+// read from memory once per tile pair instead of once per pair.
+constexpr int kTile = 16;
+constexpr std::size_t kBlock = 512;
 
-Gradients ComputeGradients(const Trajectories& t, int m, int lag) {
-  const int n = t.NumFrames();
-  Gradients g;
-  g.xyz.assign(3 * static_cast<std::size_t>(n), 0.0);
-  g.norm.assign(n, 0.0);
-  const float* p = t.MarkerData(m);
-  const std::uint8_t* v = t.MarkerValidity(m);
-  for (int f = lag; f < n; ++f) {
-    if (!v[f] || !v[f - lag]) continue;
-    const int b = 3 * (f - lag);
-    const double dx = double{p[3 * f]} - p[b], dy = double{p[3 * f + 1]} - p[b + 1], dz = double{p[3 * f + 2]} - p[b + 2];
-    g.xyz[3 * f] = dx;
-    g.xyz[3 * f + 1] = dy;
-    g.xyz[3 * f + 2] = dz;
-    g.norm[f] = std::sqrt(dx * dx + dy * dy + dz * dz);
+// The blocks of the markers of one tile.
+struct TileBlocks {
+  std::vector<double> storage;
+  std::vector<internal::MarkerBlock> blocks;
+
+  explicit TileBlocks(int markers) : storage(static_cast<std::size_t>(markers) * internal::kMarkerBlockArrays * kBlock) {
+    for (int m = 0; m < markers; ++m) {
+      double* base = &storage[static_cast<std::size_t>(m) * internal::kMarkerBlockArrays * kBlock];
+      blocks.push_back({base, base + kBlock, base + 2 * kBlock, base + 3 * kBlock, base + 4 * kBlock, base + 5 * kBlock,
+                        base + 6 * kBlock});
+    }
   }
-  return g;
-}
+};
 
 }  // namespace
 
@@ -66,65 +62,79 @@ bool PairwiseRangeOptions::IsValid(std::string* error) const {
 PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajectories& t) {
   std::string error;
   if (!o.IsValid(&error)) throw Error("pairwise ranges: " + error);
-  const int M = t.NumMarkers(), N = t.NumFrames();
+  const int M = t.NumMarkers();
+  const std::size_t N = static_cast<std::size_t>(t.NumFrames());
   PairwiseRanges r;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   r.distance_range = Eigen::MatrixXd::Constant(M, M, nan);
   r.coherence_range = Eigen::MatrixXd::Constant(M, M, nan);
   r.common_frames = Eigen::MatrixXi::Zero(M, M);
   r.gradient_frames = Eigen::MatrixXi::Zero(M, M);
-  std::vector<Gradients> grads(M);
-  for (int m = 0; m < M; ++m) grads[m] = ComputeGradients(t, m, o.gradient_lag_frames);
-
-  std::vector<std::pair<int, int>> pairs;
-  pairs.reserve(static_cast<std::size_t>(M) * (M > 0 ? M - 1 : 0) / 2);
-  for (int a = 0; a < M; ++a) {
-    for (int b = a + 1; b < M; ++b) pairs.emplace_back(a, b);
-  }
   const bool sum_denominator = o.cosine == CosineDenominator::kSumOfNorms;
+  const auto lag = static_cast<std::size_t>(o.gradient_lag_frames);
+  const auto min_frames = static_cast<std::size_t>(o.min_common_frames);
+
+  // Tile pairs (ta <= tb), shared out one at a time; each holds up to kTile^2 pairs.
+  const int tiles = (M + kTile - 1) / kTile;
+  std::vector<std::pair<int, int>> tile_pairs;
+  for (int ta = 0; ta < tiles; ++ta) {
+    for (int tb = ta; tb < tiles; ++tb) tile_pairs.emplace_back(ta, tb);
+  }
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
-    std::vector<double> de(N), dc(N);  // scratch, reused for every pair
-    constexpr std::size_t kChunk = 8;
+    TileBlocks a_blocks(kTile), b_blocks(kTile);
+    std::vector<double> squared_distance(kBlock), coherence(kBlock);
+    std::vector<StreamingTails> distance_tails(kTile * kTile), coherence_tails(kTile * kTile);
     while (true) {
-      const std::size_t start = next.fetch_add(kChunk);
-      if (start >= pairs.size()) return;
-      for (std::size_t i = start; i < std::min(pairs.size(), start + kChunk); ++i) {
-        const auto [a, b] = pairs[i];
-        const float* pa = t.MarkerData(a);
-        const float* pb = t.MarkerData(b);
-        const std::uint8_t* va = t.MarkerValidity(a);
-        const std::uint8_t* vb = t.MarkerValidity(b);
-        const Gradients& ga = grads[a];
-        const Gradients& gb = grads[b];
-        std::size_t ne = 0, nc = 0;
-        for (int f = 0; f < N; ++f) {
-          if (!(va[f] & vb[f])) continue;
-          const double dx = double{pa[3 * f]} - pb[3 * f], dy = double{pa[3 * f + 1]} - pb[3 * f + 1],
-                       dz = double{pa[3 * f + 2]} - pb[3 * f + 2];
-          de[ne++] = std::sqrt(dx * dx + dy * dy + dz * dz);
-          const double na = ga.norm[f], nb = gb.norm[f];
-          if (na > 0 && nb > 0) {
-            const double dot = ga.xyz[3 * f] * gb.xyz[3 * f] + ga.xyz[3 * f + 1] * gb.xyz[3 * f + 1] +
-                               ga.xyz[3 * f + 2] * gb.xyz[3 * f + 2];
-            const double cosine = sum_denominator ? dot / (na + nb) : dot / (na * nb);
-            dc[nc++] = 0.5 * (na + nb) * (1.0 - cosine);
+      const std::size_t job = next.fetch_add(1);
+      if (job >= tile_pairs.size() || N == 0) return;
+      const auto [ta, tb] = tile_pairs[job];
+      const int a0 = ta * kTile, a1 = std::min(M, a0 + kTile), b0 = tb * kTile, b1 = std::min(M, b0 + kTile);
+      const bool same_tile = ta == tb;
+      for (int a = a0; a < a1; ++a) {
+        for (int b = std::max(b0, a + 1); b < b1; ++b) {
+          const int k = (a - a0) * kTile + (b - b0);
+          distance_tails[k].Reset(N, o.distance_low_percent, o.distance_high_percent, o.quantile);
+          coherence_tails[k].Reset(N, o.coherence_low_percent, o.coherence_high_percent, o.quantile);
+        }
+      }
+      for (std::size_t first = 0; first < N; first += kBlock) {
+        const std::size_t count = std::min(kBlock, N - first);
+        for (int a = a0; a < a1; ++a) internal::FillMarkerBlock(t.MarkerData(a), first, count, lag, a_blocks.blocks[a - a0]);
+        if (!same_tile) {
+          for (int b = b0; b < b1; ++b) internal::FillMarkerBlock(t.MarkerData(b), first, count, lag, b_blocks.blocks[b - b0]);
+        }
+        const TileBlocks& bb = same_tile ? a_blocks : b_blocks;
+        for (int a = a0; a < a1; ++a) {
+          for (int b = std::max(b0, a + 1); b < b1; ++b) {
+            internal::PairBlockValues(a_blocks.blocks[a - a0], bb.blocks[b - b0], count, sum_denominator, squared_distance.data(),
+                                      coherence.data());
+            const int k = (a - a0) * kTile + (b - b0);
+            distance_tails[k].Add(squared_distance.data(), count);
+            coherence_tails[k].Add(coherence.data(), count);
           }
         }
-        r.common_frames(a, b) = r.common_frames(b, a) = static_cast<int>(ne);
-        r.gradient_frames(a, b) = r.gradient_frames(b, a) = static_cast<int>(nc);
-        const auto min_frames = static_cast<std::size_t>(o.min_common_frames);
-        if (ne < min_frames || nc < min_frames) continue;
-        const double re = InterPercentileRange({de.data(), ne}, o.distance_low_percent, o.distance_high_percent, o.quantile);
-        const double rc = InterPercentileRange({dc.data(), nc}, o.coherence_low_percent, o.coherence_high_percent, o.quantile);
-        r.distance_range(a, b) = r.distance_range(b, a) = re;
-        r.coherence_range(a, b) = r.coherence_range(b, a) = rc;
+      }
+      for (int a = a0; a < a1; ++a) {
+        for (int b = std::max(b0, a + 1); b < b1; ++b) {
+          const int k = (a - a0) * kTile + (b - b0);
+          const std::size_t ne = distance_tails[k].Count(), nc = coherence_tails[k].Count();
+          // Each pair's cells are written by this thread only.
+          r.common_frames(a, b) = r.common_frames(b, a) = static_cast<int>(ne);
+          r.gradient_frames(a, b) = r.gradient_frames(b, a) = static_cast<int>(nc);
+          if (ne < min_frames || nc < min_frames) continue;
+          // The order statistics of the squared distances are the squares of the distances'.
+          const double re = distance_tails[k].Range([](double x) { return std::sqrt(x); });
+          const double rc = coherence_tails[k].Range();
+          r.distance_range(a, b) = r.distance_range(b, a) = re;
+          r.coherence_range(a, b) = r.coherence_range(b, a) = rc;
+        }
       }
     }
   };
-  const int threads = o.num_threads > 0 ? o.num_threads : std::max(1u, std::thread::hardware_concurrency());
+  const int threads = o.num_threads > 0 ? o.num_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
+  for (int k = 1; k < std::min<int>(threads, static_cast<int>(tile_pairs.size())); ++k) pool.emplace_back(worker);
   worker();
   for (auto& th : pool) th.join();
 
@@ -133,8 +143,10 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
     r.coherence_range(m, m) = 0.0;
     r.common_frames(m, m) = t.NumValid(m);
   }
-  for (const auto& [a, b] : pairs) {
-    if (std::isnan(r.distance_range(a, b))) r.unknown_pairs.emplace_back(a, b);
+  for (int a = 0; a < M; ++a) {
+    for (int b = a + 1; b < M; ++b) {
+      if (std::isnan(r.distance_range(a, b))) r.unknown_pairs.emplace_back(a, b);
+    }
   }
   return r;
 }

@@ -54,35 +54,12 @@ double PercentileFrom(std::span<double> v, std::size_t from, double p, QuantileM
   FBM_CHECK(false);
 }
 
-// The order statistics x_k and x_{k+1} (0-based) the percentile p needs under `method`.
-std::pair<std::size_t, std::size_t> NeededRanks(std::size_t n, double p, QuantileMethod method) {
-  const double h = (static_cast<double>(n) - 1.0) * p / 100.0;
-  if (method == QuantileMethod::kNearest) {
-    const auto k = static_cast<std::size_t>(std::nearbyint(h));
-    return {k, k};
-  }
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  return {lo, std::min(lo + 1, n - 1)};
-}
-
-double Combine(double a, double b, double h, QuantileMethod method) {
-  const double frac = h - std::floor(h);
-  switch (method) {
-    case QuantileMethod::kLower: return a;
-    case QuantileMethod::kHigher: return frac > 0 ? b : a;
-    case QuantileMethod::kNearest: return a;
-    case QuantileMethod::kMidpoint: return frac > 0 ? 0.5 * (a + b) : a;
-    case QuantileMethod::kLinear: return frac > 0 ? a + frac * (b - a) : a;
-  }
-  FBM_CHECK(false);
-}
-
 // Both tails in one pass: the `small` smallest values in a max-heap and the `large` largest in
 // a min-heap; most values are rejected by one comparison with each heap's top. Exact.
 bool TailRanges(std::span<const double> v, double low, double high, QuantileMethod method, double* result) {
   const std::size_t n = v.size();
-  const auto [lo_a, lo_b] = NeededRanks(n, low, method);
-  const auto [hi_a, hi_b] = NeededRanks(n, high, method);
+  const QuantileRanks lo = RanksOfPercentile(n, low, method), hi = RanksOfPercentile(n, high, method);
+  const std::size_t lo_a = lo.a, lo_b = lo.b, hi_a = hi.a, hi_b = hi.b;
   const std::size_t small = lo_b + 1, large = n - hi_a;  // ranks 0..lo_b and hi_a..n-1
   if (small + large > n / 4 || small == 0 || large == 0) return false;
   thread_local std::vector<double> lo_heap, hi_heap;
@@ -106,15 +83,37 @@ bool TailRanges(std::span<const double> v, double low, double high, QuantileMeth
   }
   std::sort(lo_heap.begin(), lo_heap.end());  // ranks 0..lo_b
   std::sort(hi_heap.begin(), hi_heap.end());  // ranks hi_a..n-1
-  const double h_lo = (static_cast<double>(n) - 1.0) * low / 100.0;
-  const double h_hi = (static_cast<double>(n) - 1.0) * high / 100.0;
-  const double q_lo = Combine(lo_heap[lo_a], lo_heap[lo_b], h_lo, method);
-  const double q_hi = Combine(hi_heap[0], hi_heap[hi_b - hi_a], h_hi, method);
+  const double q_lo = PercentileFromRanks(lo_heap[lo_a], lo_heap[lo_b], lo, method);
+  const double q_hi = PercentileFromRanks(hi_heap[0], hi_heap[hi_b - hi_a], hi, method);
   *result = q_hi - q_lo;
   return true;
 }
 
 }  // namespace
+
+QuantileRanks RanksOfPercentile(std::size_t n, double p, QuantileMethod method) {
+  QuantileRanks r;
+  r.h = (static_cast<double>(n) - 1.0) * p / 100.0;
+  if (method == QuantileMethod::kNearest) {
+    r.a = r.b = static_cast<std::size_t>(std::nearbyint(r.h));  // numpy rounds half to even
+    return r;
+  }
+  r.a = static_cast<std::size_t>(std::floor(r.h));
+  r.b = std::min(r.a + 1, n - 1);
+  return r;
+}
+
+double PercentileFromRanks(double a, double b, const QuantileRanks& ranks, QuantileMethod method) {
+  const double frac = ranks.h - std::floor(ranks.h);
+  switch (method) {
+    case QuantileMethod::kLower: return a;
+    case QuantileMethod::kHigher: return frac > 0 ? b : a;
+    case QuantileMethod::kNearest: return a;
+    case QuantileMethod::kMidpoint: return frac > 0 ? 0.5 * (a + b) : a;
+    case QuantileMethod::kLinear: return frac > 0 ? a + frac * (b - a) : a;
+  }
+  FBM_CHECK(false);
+}
 
 std::string_view QuantileMethodName(QuantileMethod m) {
   switch (m) {

@@ -6,6 +6,7 @@
 // Q = x_floor(h) + (h - floor(h)) (x_floor(h)+1 - x_floor(h)). The other numpy methods for
 // discontinuous definitions are options.
 
+#include <cstddef>
 #include <span>
 #include <string>
 #include <string_view>
@@ -27,5 +28,14 @@ double Percentile(std::span<double> values, double p, QuantileMethod method = Qu
 // for R^c.
 double InterPercentileRange(std::span<double> values, double low, double high,
                             QuantileMethod method = QuantileMethod::kLinear);
+
+// The 0-based order statistics (x_a, x_b) the p-th percentile of n values is made of under
+// `method` (a == b where one suffices), and the percentile from them.
+struct QuantileRanks {
+  std::size_t a = 0, b = 0;
+  double h = 0.0;  // (n - 1) p / 100
+};
+QuantileRanks RanksOfPercentile(std::size_t n, double p, QuantileMethod method);
+double PercentileFromRanks(double x_a, double x_b, const QuantileRanks& ranks, QuantileMethod method);
 
 }  // namespace fbm

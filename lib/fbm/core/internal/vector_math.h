@@ -1,0 +1,22 @@
+#pragma once
+// exp over arrays, vectorised: the mixture fits spend most of their time in exp of their
+// log-densities, and Eigen's packet exp for double on the baseline x86-64 (SSE2) costs about
+// 5 ns per value here. These loops are compiled for AVX2 + FMA as well as the baseline and the
+// best the CPU supports is chosen at run time (GCC target_clones); plain loops only, so no
+// inline template is shared between the two builds.
+//
+// Accuracy: within 2 ulp of std::exp for inputs in [-708, 709.7] (tested), 0 below -708.39
+// (where std::exp is subnormal or 0; a responsibility that small counts for nothing), +inf above
+// 709.78, NaN for NaN.
+
+#include <cstddef>
+
+namespace fbm::internal {
+
+// out[i] = exp(in[i]); in and out may be the same array.
+void ExpArray(const double* in, double* out, std::size_t n);
+
+// out[i] = exp(in[i] - shift[i]).
+void ExpDifferenceArray(const double* in, const double* shift, double* out, std::size_t n);
+
+}  // namespace fbm::internal

@@ -1,0 +1,64 @@
+#pragma once
+// Exact outer percentiles of a stream of values, keeping only its two tails.
+//
+// The paper's ranges need P0.5 and P99.5 (R^E) and P1 and P99 (R^c) of each pair's series: only
+// the extreme 0.5-1 % of the values decide them. Given an upper bound on the number of values,
+// each tail keeps as many values as the percentiles can need at that bound (RanksOfPercentile)
+// and a threshold, the largest of the kept small values (smallest of the kept large ones): a
+// value beyond it is appended to a buffer, and when the buffer is as long as the kept part a
+// selection (nth_element) keeps the best again and renews the threshold. Time series trend, so
+// heaps would take many insertions; this costs O(1) per candidate, and chunks of values with no
+// candidate are passed over by one vectorised test. NaN values are skipped (they stand for
+// missing samples) and not counted. The result is exactly that of sorting the values
+// (InterPercentileRange, numpy's methods), for any count up to the bound.
+
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "fbm/stats/quantile.h"
+
+namespace fbm {
+
+class StreamingTails {
+ public:
+  // Sizes the heaps for at most `max_values` values and the levels low <= high (percent).
+  void Reset(std::size_t max_values, double low, double high, QuantileMethod method);
+  // Adds values[0..n); NaN entries are skipped.
+  void Add(const double* values, std::size_t n);
+  std::size_t Count() const { return count_; }
+  // Percentile(high) - Percentile(low) of the values added; `transform` is applied to each
+  // order statistic first (a non-decreasing function: the ranks are unchanged, e.g. the square
+  // root when squared distances were added). Count() >= 1.
+  template <typename Transform>
+  double Range(Transform transform) const;
+  double Range() const {
+    return Range([](double x) { return x; });
+  }
+
+ private:
+  double OrderStatistic(std::size_t rank) const;  // after Sort()
+  void Sort() const;
+  void Compact();  // both tails back to their kept size
+
+  double low_ = 0, high_ = 100;
+  QuantileMethod method_ = QuantileMethod::kLinear;
+  std::size_t count_ = 0;
+  std::size_t keep_small_ = 0, keep_large_ = 0;
+  // The kept values and candidates; a candidate beats the threshold. Until the first
+  // compaction the thresholds are infinite and every value is a candidate.
+  std::vector<double> small_, large_;
+  double small_threshold_ = INFINITY, large_threshold_ = -INFINITY;
+  mutable std::vector<double> small_sorted_, large_sorted_;
+};
+
+template <typename Transform>
+double StreamingTails::Range(Transform transform) const {
+  Sort();
+  const QuantileRanks lo = RanksOfPercentile(count_, low_, method_), hi = RanksOfPercentile(count_, high_, method_);
+  const double q_lo = PercentileFromRanks(transform(OrderStatistic(lo.a)), transform(OrderStatistic(lo.b)), lo, method_);
+  const double q_hi = PercentileFromRanks(transform(OrderStatistic(hi.a)), transform(OrderStatistic(hi.b)), hi, method_);
+  return q_hi - q_lo;
+}
+
+}  // namespace fbm
