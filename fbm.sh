@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(build-essential cmake libeigen3-dev libceres-dev libboost-math-dev libgtest-dev libgmock-dev
-          libbenchmark-dev nlohmann-json3-dev libcli11-dev python3-matplotlib python3-numpy)
+          libbenchmark-dev nlohmann-json3-dev libcli11-dev python3-matplotlib python3-numpy python3-scipy python3-sklearn)
 
 install_missing() {
   local missing=()

@@ -11,7 +11,7 @@ the threshold T(1) = o(g1, g2), the crossing of the two lowest weighted densitie
 for one component). Percentiles are numpy's default ("linear"), as fbm's.
 
 Vectorised as well as numpy allows: markers x frames layout (each pair's series contiguous),
-pairs in blocks of about 500 000 values (larger blocks were slower here), percentiles by
+pairs in blocks of about 200 000 values (larger blocks were slower here), percentiles by
 np.percentile's partition for complete series and one sort per block for series with gaps
 (np.nanpercentile loops in Python over such rows), no Python loop over pairs or frames.
 
@@ -114,7 +114,7 @@ def row_range(values, low, high, min_count):
     return r
 
 
-def pairwise_ranges(x, min_frames=20, block_values=500_000):
+def pairwise_ranges(x, min_frames=20, block_values=200_000):
     """R^E and R^c of every pair of x (frames x markers x 3): M x M matrices and the pair vectors."""
     frames, markers, _ = x.shape
     p = np.ascontiguousarray(x.transpose(1, 0, 2))  # markers x frames x 3: each pair's rows contiguous

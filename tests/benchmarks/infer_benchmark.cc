@@ -2,10 +2,17 @@
 // noise, 100 Hz), generated once from a fixed seed.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
 #include <map>
+#include <thread>
+#include <vector>
 
 #include "fbm/structure/pipeline.h"
 #include "fbm/synth/rigid_chain.h"
+#include "tests/benchmarks/bare_pass.h"
 
 namespace {
 
@@ -74,6 +81,74 @@ void BM_PairwiseRanges(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(fbm::ComputePairwiseRanges(o, c.points).distance_range.sum());
 }
 BENCHMARK(BM_PairwiseRanges)->Args({50, 20000, 2})->Args({50, 20000, 1})->Unit(benchmark::kMillisecond);
+
+// Issue 11's 400 x 30 000 (a 40 x 10 chain, 300 s at 100 Hz): fbm's pairwise ranges and the
+// bare pass (bare_pass.h), each timed in every iteration on 2 threads; the counter `ratio` is
+// fbm / bare.
+const fbm::Capture& Chain400() {
+  static const fbm::Capture c = [] {
+    fbm::synth::RigidChainOptions o;
+    o.num_segments = 40;
+    o.markers_per_segment = 10;
+    o.noise_mm = 0.5;
+    o.amplitude_deg = 30;
+    o.seconds = 300;
+    o.seed = 42;
+    return fbm::synth::GenerateRigidChain(o);
+  }();
+  return c;
+}
+
+void BM_PairwiseVsBarePass(benchmark::State& state) {
+  const fbm::Capture& c = Chain400();
+  fbm::PairwiseRangeOptions o;
+  o.num_threads = 2;
+  const fbm::bench::BarePassData bare = fbm::bench::PrepareBarePass(c.points);
+  double fbm_s = 0, bare_s = 0;
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(fbm::ComputePairwiseRanges(o, c.points).distance_range.sum());
+    auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(fbm::bench::BarePass(bare, 2));
+    auto t2 = std::chrono::steady_clock::now();
+    fbm_s += std::chrono::duration<double>(t1 - t0).count();
+    bare_s += std::chrono::duration<double>(t2 - t1).count();
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["fbm_s"] = fbm_s / n;
+  state.counters["bare_s"] = bare_s / n;
+  state.counters["ratio"] = fbm_s / bare_s;
+}
+BENCHMARK(BM_PairwiseVsBarePass)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The sweep over markers M and frames N of issue 11 (rigid chains of M/8 segments x 8 markers,
+// generated once per size): the pairwise statistics on 2 threads, with pair-frames per second and
+// bytes of capture read per pair-frame. results/speed/ plots it (sweep.py).
+void BM_PairwiseSweep(benchmark::State& state) {
+  const int markers = static_cast<int>(state.range(0)), frames = static_cast<int>(state.range(1));
+  fbm::synth::RigidChainOptions g;
+  g.num_segments = std::max(1, markers / 8);
+  g.markers_per_segment = markers / g.num_segments;
+  g.noise_mm = 0.5;
+  g.amplitude_deg = 30;
+  g.seconds = frames / 100.0;
+  g.seed = 7;
+  const fbm::Capture c = fbm::synth::GenerateRigidChain(g);
+  fbm::PairwiseRangeOptions o;
+  o.num_threads = 2;
+  for (auto _ : state) benchmark::DoNotOptimize(fbm::ComputePairwiseRanges(o, c.points).distance_range.sum());
+  const double m = c.NumMarkers(), pair_frames = m * (m - 1) / 2.0 * c.NumFrames();
+  state.counters["markers"] = m;
+  state.counters["frames"] = c.NumFrames();
+  state.counters["pair_frames"] = pair_frames;
+  state.counters["pair_frames_per_s"] = benchmark::Counter(pair_frames, benchmark::Counter::kIsIterationInvariantRate);
+  // The capture's bytes (3 floats and a validity byte per sample) over the pair-frames.
+  state.counters["capture_bytes_per_pair_frame"] = m * c.NumFrames() * 13.0 / pair_frames;
+}
+BENCHMARK(BM_PairwiseSweep)
+    ->ArgsProduct({{16, 64, 256, 1000}, {1000, 10000, 100000}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 

@@ -129,6 +129,43 @@ TEST(PairwiseRanges, BitIdenticalToTheScalarFormulasAcrossTilesAndBlocks) {
   }
 }
 
+void ExpectBitIdentical(const Trajectories& t, const PairwiseRangeOptions& o) {
+  const PairwiseRanges r = ComputePairwiseRanges(o, t);
+  for (int a = 0; a < t.NumMarkers(); ++a) {
+    for (int b = a + 1; b < t.NumMarkers(); ++b) {
+      double re, rc;
+      int ne, nc;
+      ScalarReference(t, a, b, o, &re, &rc, &ne, &nc);
+      ASSERT_EQ(r.common_frames(a, b), ne) << a << " " << b;
+      ASSERT_EQ(r.gradient_frames(a, b), nc) << a << " " << b;
+      ASSERT_EQ(r.distance_range(a, b), re) << a << " " << b;
+      ASSERT_EQ(r.coherence_range(a, b), rc) << a << " " << b;
+    }
+  }
+}
+
+// Long series (from 8 192 frames) seed their tails from a sample of frames (every 16th here):
+// still bit-identical,
+// with gaps, and when the sample misleads. In the second capture every sampled frame is a peak
+// of a 16-frame oscillation, so the sample's thresholds are too tight, the tails say so and
+// those pairs run again unseeded.
+TEST(PairwiseRanges, SampledThresholdsKeepLongSeriesExact) {
+  const Capture cap = testing::MakeRandomCapture({.num_markers = 18, .num_frames = 9000, .gap_fraction = 0.05, .seed = 32});
+  PairwiseRangeOptions o;
+  o.num_threads = 2;
+  ExpectBitIdentical(cap.points, o);
+  Trajectories t(3, 8192);  // 8 192 frames: the sample takes every 16th
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> z;
+  for (int f = 0; f < 8192; ++f) {
+    const double wave = 40.0 * std::cos(2 * M_PI * f / 16.0);  // +40 on every sampled frame
+    t.SetPosition(0, f, {z(rng), z(rng), z(rng)});
+    t.SetPosition(1, f, {300.0 + wave + z(rng), 0.5 * f / 8192.0 * wave, z(rng)});
+    t.SetPosition(2, f, {-200.0 - wave + z(rng), 100.0 + z(rng), 3.0 * z(rng)});
+  }
+  ExpectBitIdentical(t, o);
+}
+
 TEST(PairwiseRanges, ThreadCountDoesNotChangeTheResult) {
   const Capture cap = testing::MakeRandomCapture({.num_markers = 40, .num_frames = 700, .gap_fraction = 0.05, .seed = 13});
   PairwiseRangeOptions one, two;

@@ -1,5 +1,7 @@
 #include "fbm/stats/pairwise_ranges.h"
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -17,20 +19,40 @@ namespace {
 // read from memory once per tile pair instead of once per pair.
 constexpr int kTile = 16;
 constexpr std::size_t kBlock = 512;
+// Series of at least kSampleFrom frames first look at about kSampleSize evenly spaced frames
+// (every 16th at least): the sample's order statistics at twice the rank a tail needs seed its
+// threshold, so that the full pass keeps about twice the values it must instead of every value
+// of a trend towards the extremes. A seed that proves too tight (StreamingTails::Exact) makes
+// the pair run again unseeded.
+constexpr std::size_t kSampleFrom = 8192;
+constexpr std::size_t kSampleSize = 512;
 
-// The blocks of the markers of one tile.
+// The blocks of the markers of one tile, `length` frames each.
 struct TileBlocks {
   std::vector<double> storage;
   std::vector<internal::MarkerBlock> blocks;
 
-  explicit TileBlocks(int markers) : storage(static_cast<std::size_t>(markers) * internal::kMarkerBlockArrays * kBlock) {
+  TileBlocks(int markers, std::size_t length) : storage(static_cast<std::size_t>(markers) * internal::kMarkerBlockArrays * length) {
     for (int m = 0; m < markers; ++m) {
-      double* base = &storage[static_cast<std::size_t>(m) * internal::kMarkerBlockArrays * kBlock];
-      blocks.push_back({base, base + kBlock, base + 2 * kBlock, base + 3 * kBlock, base + 4 * kBlock, base + 5 * kBlock,
-                        base + 6 * kBlock});
+      double* base = &storage[static_cast<std::size_t>(m) * internal::kMarkerBlockArrays * length];
+      blocks.push_back({base, base + length, base + 2 * length, base + 3 * length, base + 4 * length, base + 5 * length,
+                        base + 6 * length});
     }
   }
 };
+
+// The values of `sample` ranked `from_low` from the bottom and `from_high` from the top, NaN
+// skipped; false when there are too few.
+bool SampleThresholds(std::vector<double>& sample, std::size_t from_low, std::size_t from_high, double* below, double* above) {
+  sample.erase(std::remove_if(sample.begin(), sample.end(), [](double x) { return x != x; }), sample.end());
+  if (sample.size() <= from_low + from_high + 1) return false;
+  std::nth_element(sample.begin(), sample.begin() + static_cast<long>(from_low), sample.end());
+  *below = sample[from_low];
+  const auto top = static_cast<long>(sample.size() - 1 - from_high);
+  std::nth_element(sample.begin(), sample.begin() + top, sample.end());
+  *above = sample[static_cast<std::size_t>(top)];
+  return *below < *above;
+}
 
 }  // namespace
 
@@ -82,53 +104,105 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
   }
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
-    TileBlocks a_blocks(kTile), b_blocks(kTile);
-    std::vector<double> squared_distance(kBlock), coherence(kBlock);
+    TileBlocks a_blocks(kTile, kBlock), b_blocks(kTile, kBlock);
+    const std::size_t stride = std::max<std::size_t>(16, N / kSampleSize);
+    const std::size_t sample_length = N >= kSampleFrom ? (N + stride - 1) / stride : 0;
+    std::vector<double> sample;
+    TileBlocks a_sample(sample_length > 0 ? kTile : 0, sample_length), b_sample(sample_length > 0 ? kTile : 0, sample_length);
+    std::vector<double> squared_distance(std::max(kBlock, sample_length)), coherence(std::max(kBlock, sample_length));
     std::vector<StreamingTails> distance_tails(kTile * kTile), coherence_tails(kTile * kTile);
+    std::vector<std::pair<int, int>> pairs, again;
+    // Streams every block of the listed pairs through their tails.
+    auto stream = [&](const std::vector<std::pair<int, int>>& list, int a0, int b0, bool same_tile) {
+      for (std::size_t first = 0; first < N; first += kBlock) {
+        const std::size_t count = std::min(kBlock, N - first);
+        std::array<bool, kTile> filled_a{}, filled_b{};  // each marker the list needs, once per block
+        for (const auto& [a, b] : list) {
+          if (!filled_a[a - a0]) {
+            internal::FillMarkerBlock(t.MarkerData(a), first, count, 1, lag, a_blocks.blocks[a - a0]);
+            filled_a[a - a0] = true;
+          }
+          if (!same_tile && !filled_b[b - b0]) {
+            internal::FillMarkerBlock(t.MarkerData(b), first, count, 1, lag, b_blocks.blocks[b - b0]);
+            filled_b[b - b0] = true;
+          }
+        }
+        if (same_tile) {  // b's block is a's tile's
+          for (const auto& [a, b] : list) {
+            if (!filled_a[b - a0]) {
+              internal::FillMarkerBlock(t.MarkerData(b), first, count, 1, lag, a_blocks.blocks[b - a0]);
+              filled_a[b - a0] = true;
+            }
+          }
+        }
+        const TileBlocks& bb = same_tile ? a_blocks : b_blocks;
+        for (const auto& [a, b] : list) {
+          internal::PairBlockValues(a_blocks.blocks[a - a0], bb.blocks[b - b0], count, sum_denominator, squared_distance.data(),
+                                    coherence.data());
+          const int k = (a - a0) * kTile + (b - b0);
+          distance_tails[k].Add(squared_distance.data(), count);
+          coherence_tails[k].Add(coherence.data(), count);
+        }
+      }
+    };
+    auto reset = [&](int a, int b, int a0, int b0) {
+      const int k = (a - a0) * kTile + (b - b0);
+      distance_tails[k].Reset(N, o.distance_low_percent, o.distance_high_percent, o.quantile);
+      coherence_tails[k].Reset(N, o.coherence_low_percent, o.coherence_high_percent, o.quantile);
+    };
     while (true) {
       const std::size_t job = next.fetch_add(1);
       if (job >= tile_pairs.size() || N == 0) return;
       const auto [ta, tb] = tile_pairs[job];
       const int a0 = ta * kTile, a1 = std::min(M, a0 + kTile), b0 = tb * kTile, b1 = std::min(M, b0 + kTile);
       const bool same_tile = ta == tb;
+      pairs.clear();
       for (int a = a0; a < a1; ++a) {
-        for (int b = std::max(b0, a + 1); b < b1; ++b) {
-          const int k = (a - a0) * kTile + (b - b0);
-          distance_tails[k].Reset(N, o.distance_low_percent, o.distance_high_percent, o.quantile);
-          coherence_tails[k].Reset(N, o.coherence_low_percent, o.coherence_high_percent, o.quantile);
-        }
+        for (int b = std::max(b0, a + 1); b < b1; ++b) pairs.emplace_back(a, b);
       }
-      for (std::size_t first = 0; first < N; first += kBlock) {
-        const std::size_t count = std::min(kBlock, N - first);
-        for (int a = a0; a < a1; ++a) internal::FillMarkerBlock(t.MarkerData(a), first, count, lag, a_blocks.blocks[a - a0]);
+      if (pairs.empty()) continue;
+      for (const auto& [a, b] : pairs) reset(a, b, a0, b0);
+      if (sample_length > 0) {
+        for (int a = a0; a < a1; ++a) internal::FillMarkerBlock(t.MarkerData(a), 0, sample_length, stride, lag, a_sample.blocks[a - a0]);
         if (!same_tile) {
-          for (int b = b0; b < b1; ++b) internal::FillMarkerBlock(t.MarkerData(b), first, count, lag, b_blocks.blocks[b - b0]);
+          for (int b = b0; b < b1; ++b) internal::FillMarkerBlock(t.MarkerData(b), 0, sample_length, stride, lag, b_sample.blocks[b - b0]);
         }
-        const TileBlocks& bb = same_tile ? a_blocks : b_blocks;
-        for (int a = a0; a < a1; ++a) {
-          for (int b = std::max(b0, a + 1); b < b1; ++b) {
-            internal::PairBlockValues(a_blocks.blocks[a - a0], bb.blocks[b - b0], count, sum_denominator, squared_distance.data(),
-                                      coherence.data());
-            const int k = (a - a0) * kTile + (b - b0);
-            distance_tails[k].Add(squared_distance.data(), count);
-            coherence_tails[k].Add(coherence.data(), count);
+        const TileBlocks& bs = same_tile ? a_sample : b_sample;
+        for (const auto& [a, b] : pairs) {
+          internal::PairBlockValues(a_sample.blocks[a - a0], bs.blocks[b - b0], sample_length, sum_denominator, squared_distance.data(),
+                                    coherence.data());
+          const int k = (a - a0) * kTile + (b - b0);
+          double below, above;
+          for (auto [tails, values] : {std::pair{&distance_tails[k], &squared_distance}, std::pair{&coherence_tails[k], &coherence}}) {
+            sample.assign(values->begin(), values->begin() + static_cast<long>(sample_length));
+            if (SampleThresholds(sample, 2 * tails->KeptSmall() / stride + 2, 2 * tails->KeptLarge() / stride + 2, &below, &above)) {
+              tails->Seed(below, above);
+            }
           }
         }
       }
-      for (int a = a0; a < a1; ++a) {
-        for (int b = std::max(b0, a + 1); b < b1; ++b) {
-          const int k = (a - a0) * kTile + (b - b0);
-          const std::size_t ne = distance_tails[k].Count(), nc = coherence_tails[k].Count();
-          // Each pair's cells are written by this thread only.
-          r.common_frames(a, b) = r.common_frames(b, a) = static_cast<int>(ne);
-          r.gradient_frames(a, b) = r.gradient_frames(b, a) = static_cast<int>(nc);
-          if (ne < min_frames || nc < min_frames) continue;
-          // The order statistics of the squared distances are the squares of the distances'.
-          const double re = distance_tails[k].Range([](double x) { return std::sqrt(x); });
-          const double rc = coherence_tails[k].Range();
-          r.distance_range(a, b) = r.distance_range(b, a) = re;
-          r.coherence_range(a, b) = r.coherence_range(b, a) = rc;
-        }
+      stream(pairs, a0, b0, same_tile);
+      again.clear();
+      for (const auto& [a, b] : pairs) {
+        const int k = (a - a0) * kTile + (b - b0);
+        if (!distance_tails[k].Exact() || !coherence_tails[k].Exact()) again.emplace_back(a, b);
+      }
+      if (!again.empty()) {
+        for (const auto& [a, b] : again) reset(a, b, a0, b0);
+        stream(again, a0, b0, same_tile);
+      }
+      for (const auto& [a, b] : pairs) {
+        const int k = (a - a0) * kTile + (b - b0);
+        const std::size_t ne = distance_tails[k].Count(), nc = coherence_tails[k].Count();
+        // Each pair's cells are written by this thread only.
+        r.common_frames(a, b) = r.common_frames(b, a) = static_cast<int>(ne);
+        r.gradient_frames(a, b) = r.gradient_frames(b, a) = static_cast<int>(nc);
+        if (ne < min_frames || nc < min_frames) continue;
+        // The order statistics of the squared distances are the squares of the distances'.
+        const double re = distance_tails[k].Range([](double x) { return std::sqrt(x); });
+        const double rc = coherence_tails[k].Range();
+        r.distance_range(a, b) = r.distance_range(b, a) = re;
+        r.coherence_range(a, b) = r.coherence_range(b, a) = rc;
       }
     }
   };

@@ -10,11 +10,11 @@ namespace fbm {
 
 namespace {
 
-constexpr std::size_t kChunk = 64;
+constexpr std::size_t kChunk = 32;
 
 // Whether any of v[0..n) is below `low` or above `high` (NaN is neither), and the number of
 // values that are not NaN: one vectorised pass.
-[[gnu::target_clones("arch=x86-64-v3", "default")]] bool AnyBeyond(const double* v, std::size_t n, double low, double high,
+[[gnu::target_clones("avx2", "default")]] bool AnyBeyond(const double* v, std::size_t n, double low, double high,
                                                                      std::size_t* valid) {
   std::size_t beyond = 0, count = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -42,10 +42,28 @@ void StreamingTails::Reset(std::size_t max_values, double low, double high, Quan
   keep_large_ = std::min(max_values, max_values - hi.a + 1);
   small_.clear();
   large_.clear();
-  small_.reserve(2 * keep_small_ + kChunk);
-  large_.reserve(2 * keep_large_ + kChunk);
+  small_.reserve(4 * keep_small_ + kChunk);
+  large_.reserve(4 * keep_large_ + kChunk);
   small_threshold_ = INFINITY;
   large_threshold_ = -INFINITY;
+  seeded_ = false;
+  small_candidates_ = large_candidates_ = 0;
+}
+
+void StreamingTails::Seed(double below, double above) {
+  small_threshold_ = below;
+  large_threshold_ = above;
+  seeded_ = true;
+}
+
+bool StreamingTails::Exact() const {
+  // A tail is exact when every value it needs was a candidate: the values beyond the seeded
+  // threshold are at least as many as it keeps (so the kept ones all lie beyond it), or all
+  // values were candidates.
+  if (!seeded_) return true;
+  const bool small_ok = small_candidates_ >= keep_small_ || small_candidates_ == count_;
+  const bool large_ok = large_candidates_ >= keep_large_ || large_candidates_ == count_;
+  return small_ok && large_ok;
 }
 
 void StreamingTails::Compact() {
@@ -67,11 +85,24 @@ void StreamingTails::Add(const double* v, std::size_t n) {
     const double* c = v + start;
     // Values equal to a threshold change no kept order statistic: only strict candidates count.
     if (!AnyBeyond(c, m, small_threshold_, large_threshold_, &count_)) continue;
+    // Branch-free appends: every value is written, the size grows only for candidates.
+    std::size_t ns = small_.size(), nl = large_.size();
+    small_.resize(ns + m);
+    large_.resize(nl + m);
+    double* sp = small_.data();
+    double* lp = large_.data();
     for (std::size_t i = 0; i < m; ++i) {
-      if (c[i] < small_threshold_) small_.push_back(c[i]);
-      if (c[i] > large_threshold_) large_.push_back(c[i]);
+      const double x = c[i];
+      sp[ns] = x;
+      ns += x < small_threshold_;
+      lp[nl] = x;
+      nl += x > large_threshold_;
     }
-    if (small_.size() >= 2 * keep_small_ || large_.size() >= 2 * keep_large_) Compact();
+    small_candidates_ += ns - (small_.size() - m);
+    large_candidates_ += nl - (large_.size() - m);
+    small_.resize(ns);
+    large_.resize(nl);
+    if (small_.size() >= 4 * keep_small_ || large_.size() >= 4 * keep_large_) Compact();
   }
 }
 

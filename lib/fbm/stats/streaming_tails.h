@@ -5,7 +5,7 @@
 // the extreme 0.5-1 % of the values decide them. Given an upper bound on the number of values,
 // each tail keeps as many values as the percentiles can need at that bound (RanksOfPercentile)
 // and a threshold, the largest of the kept small values (smallest of the kept large ones): a
-// value beyond it is appended to a buffer, and when the buffer is as long as the kept part a
+// value beyond it is appended to a buffer, and when the buffer is three times the kept part a
 // selection (nth_element) keeps the best again and renews the threshold. Time series trend, so
 // heaps would take many insertions; this costs O(1) per candidate, and chunks of values with no
 // candidate are passed over by one vectorised test. NaN values are skipped (they stand for
@@ -24,8 +24,18 @@ class StreamingTails {
  public:
   // Sizes the heaps for at most `max_values` values and the levels low <= high (percent).
   void Reset(std::size_t max_values, double low, double high, QuantileMethod method);
+  // Starts the thresholds at `below` and `above` instead of -inf / +inf (an estimate, e.g. from
+  // a sample of the series): values between them are never kept. Exact() says afterwards
+  // whether the estimate was safe: at least as many values fell beyond each as that tail keeps.
+  void Seed(double below, double above);
   // Adds values[0..n); NaN entries are skipped.
   void Add(const double* values, std::size_t n);
+  // False when a seeded threshold proved too tight (then Range() may be wrong: start again
+  // unseeded); always true unseeded.
+  bool Exact() const;
+  // How many values each tail keeps.
+  std::size_t KeptSmall() const { return keep_small_; }
+  std::size_t KeptLarge() const { return keep_large_; }
   std::size_t Count() const { return count_; }
   // Percentile(high) - Percentile(low) of the values added; `transform` is applied to each
   // order statistic first (a non-decreasing function: the ranks are unchanged, e.g. the square
@@ -49,6 +59,8 @@ class StreamingTails {
   // compaction the thresholds are infinite and every value is a candidate.
   std::vector<double> small_, large_;
   double small_threshold_ = INFINITY, large_threshold_ = -INFINITY;
+  bool seeded_ = false;
+  std::size_t small_candidates_ = 0, large_candidates_ = 0;  // appended since Reset
   mutable std::vector<double> small_sorted_, large_sorted_;
 };
 

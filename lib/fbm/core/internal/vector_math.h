@@ -1,7 +1,7 @@
 #pragma once
 // exp over arrays, vectorised: the mixture fits spend most of their time in exp of their
 // log-densities, and Eigen's packet exp for double on the baseline x86-64 (SSE2) costs about
-// 5 ns per value here. These loops are compiled for AVX2 + FMA as well as the baseline and the
+// 5 ns per value here. These loops are compiled for AVX2 as well as the baseline and the
 // best the CPU supports is chosen at run time (GCC target_clones); plain loops only, so no
 // inline template is shared between the two builds.
 //

@@ -4,20 +4,23 @@
 
 namespace fbm::internal {
 
-[[gnu::target_clones("arch=x86-64-v3", "default")]] void FillMarkerBlock(const float* p, std::size_t first, std::size_t count,
-                                                                           std::size_t lag, const MarkerBlock& out) {
+[[gnu::target_clones("avx2", "default")]] void FillMarkerBlock(const float* p, std::size_t first, std::size_t count,
+                                                                           std::size_t stride, std::size_t lag,
+                                                                           const MarkerBlock& out) {
   const double nan = NAN;
   for (std::size_t i = 0; i < count; ++i) {
-    const std::size_t f = first + i;
+    const std::size_t f = first + i * stride;
     out.x[i] = p[3 * f];
     out.y[i] = p[3 * f + 1];
     out.z[i] = p[3 * f + 2];
   }
-  // The first `lag` frames of the capture have no gradient.
-  const std::size_t head = first >= lag ? 0 : std::min(count, lag - first);
-  for (std::size_t i = 0; i < head; ++i) out.gx[i] = out.gy[i] = out.gz[i] = out.norm[i] = nan;
-  for (std::size_t i = head; i < count; ++i) {
-    const std::size_t f = first + i, b = 3 * (f - lag);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t f = first + i * stride;
+    if (f < lag) {  // the first `lag` frames of the capture have no gradient
+      out.gx[i] = out.gy[i] = out.gz[i] = out.norm[i] = nan;
+      continue;
+    }
+    const std::size_t b = 3 * (f - lag);
     const double dx = double{p[3 * f]} - p[b], dy = double{p[3 * f + 1]} - p[b + 1], dz = double{p[3 * f + 2]} - p[b + 2];
     const double norm = std::sqrt(dx * dx + dy * dy + dz * dz);
     out.gx[i] = dx;
@@ -27,7 +30,7 @@ namespace fbm::internal {
   }
 }
 
-[[gnu::target_clones("arch=x86-64-v3", "default")]] void PairBlockValues(const MarkerBlock& a, const MarkerBlock& b, std::size_t count,
+[[gnu::target_clones("avx2", "default")]] void PairBlockValues(const MarkerBlock& a, const MarkerBlock& b, std::size_t count,
                                                                            bool sum_denominator, double* squared_distance,
                                                                            double* coherence) {
   const double *ax = a.x, *ay = a.y, *az = a.z, *bx = b.x, *by = b.y, *bz = b.z;

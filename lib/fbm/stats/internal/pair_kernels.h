@@ -16,9 +16,10 @@ struct MarkerBlock {
 };
 constexpr int kMarkerBlockArrays = 7;
 
-// Fills `out` for frames [first, first + count) of one marker (xyz: 3 floats per frame, NaN
-// where missing); `out` arrays hold `count` values.
-void FillMarkerBlock(const float* xyz, std::size_t first, std::size_t count, std::size_t lag, const MarkerBlock& out);
+// Fills `out` for frames first, first + stride, ... (count of them) of one marker (xyz: 3
+// floats per frame, NaN where missing); `out` arrays hold `count` values.
+void FillMarkerBlock(const float* xyz, std::size_t first, std::size_t count, std::size_t stride, std::size_t lag,
+                     const MarkerBlock& out);
 
 // For each frame of the block: the squared distance |P_A - P_B|^2 (eq. 1 before the root;
 // NaN where either is missing) and D^c (eq. 3; NaN where either gradient is undefined), with
