@@ -106,20 +106,36 @@ void StreamingTails::Add(const double* v, std::size_t n) {
   }
 }
 
-void StreamingTails::Sort() const {
-  const_cast<StreamingTails*>(this)->Compact();
-  small_sorted_ = small_;
-  std::sort(small_sorted_.begin(), small_sorted_.end());
-  large_sorted_ = large_;
-  std::sort(large_sorted_.begin(), large_sorted_.end(), std::greater<>());
+namespace {
+
+// The j-th and (j + 1)-th of v under `before` (the latter equal to the former at the end), by one
+// selection and one scan.
+template <typename Before>
+std::pair<double, double> Adjacent(std::vector<double>& v, std::size_t j, Before before) {
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(j), v.end(), before);
+  double next = v[j];
+  if (j + 1 < v.size()) {
+    next = *std::min_element(v.begin() + static_cast<long>(j) + 1, v.end(), before);
+  }
+  return {v[j], next};
 }
 
-double StreamingTails::OrderStatistic(std::size_t rank) const {
-  FBM_CHECK(rank < count_);
-  if (rank < small_sorted_.size()) return small_sorted_[rank];
-  const std::size_t from_top = count_ - 1 - rank;
-  FBM_CHECK(from_top < large_sorted_.size());
-  return large_sorted_[from_top];
+}  // namespace
+
+std::pair<double, double> StreamingTails::OrderStatistics(std::size_t a, std::size_t b) {
+  FBM_CHECK(b < count_ && (b == a || b == a + 1));
+  // Every value below the keep_small_-th smallest was a candidate and was never dropped, so
+  // ranks below keep_small_ of the small buffer are those of all values (when fewer values came
+  // than it keeps, the buffer holds all of them); likewise from the top.
+  if (b < keep_small_ || small_.size() == count_) {
+    FBM_CHECK(b < small_.size());
+    const auto [x, y] = Adjacent(small_, a, std::less<>());
+    return {x, b == a ? x : y};
+  }
+  const std::size_t top_b = count_ - 1 - b, top_a = count_ - 1 - a;  // top_b <= top_a
+  FBM_CHECK(top_a < large_.size());
+  const auto [x, y] = Adjacent(large_, top_b, std::greater<>());
+  return {b == a ? x : y, x};
 }
 
 }  // namespace fbm

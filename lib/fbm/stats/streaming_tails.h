@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "fbm/stats/quantile.h"
@@ -40,15 +41,17 @@ class StreamingTails {
   // Percentile(high) - Percentile(low) of the values added; `transform` is applied to each
   // order statistic first (a non-decreasing function: the ranks are unchanged, e.g. the square
   // root when squared distances were added). Count() >= 1.
+  // Reorders the kept values (call after the last Add).
   template <typename Transform>
-  double Range(Transform transform) const;
-  double Range() const {
+  double Range(Transform transform);
+  double Range() {
     return Range([](double x) { return x; });
   }
 
  private:
-  double OrderStatistic(std::size_t rank) const;  // after Sort()
-  void Sort() const;
+  // The order statistics of ranks a and b (b == a or a + 1, 0-based ascending) of all values
+  // added, by selection within the tail that holds them.
+  std::pair<double, double> OrderStatistics(std::size_t a, std::size_t b);
   void Compact();  // both tails back to their kept size
 
   double low_ = 0, high_ = 100;
@@ -61,15 +64,15 @@ class StreamingTails {
   double small_threshold_ = INFINITY, large_threshold_ = -INFINITY;
   bool seeded_ = false;
   std::size_t small_candidates_ = 0, large_candidates_ = 0;  // appended since Reset
-  mutable std::vector<double> small_sorted_, large_sorted_;
 };
 
 template <typename Transform>
-double StreamingTails::Range(Transform transform) const {
-  Sort();
+double StreamingTails::Range(Transform transform) {
   const QuantileRanks lo = RanksOfPercentile(count_, low_, method_), hi = RanksOfPercentile(count_, high_, method_);
-  const double q_lo = PercentileFromRanks(transform(OrderStatistic(lo.a)), transform(OrderStatistic(lo.b)), lo, method_);
-  const double q_hi = PercentileFromRanks(transform(OrderStatistic(hi.a)), transform(OrderStatistic(hi.b)), hi, method_);
+  const auto [lo_a, lo_b] = OrderStatistics(lo.a, lo.b);
+  const auto [hi_a, hi_b] = OrderStatistics(hi.a, hi.b);
+  const double q_lo = PercentileFromRanks(transform(lo_a), transform(lo_b), lo, method_);
+  const double q_hi = PercentileFromRanks(transform(hi_a), transform(hi_b), hi, method_);
   return q_hi - q_lo;
 }
 
