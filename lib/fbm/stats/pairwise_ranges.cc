@@ -4,6 +4,8 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <thread>
 
@@ -29,17 +31,44 @@ constexpr std::size_t kSampleSize = 512;
 
 // The blocks of the markers of one tile, `length` frames each.
 struct TileBlocks {
-  std::vector<double> storage;
+  std::vector<double> doubles;
+  std::vector<float> floats;
+  std::vector<std::uint8_t> bytes;
   std::vector<internal::MarkerBlock> blocks;
 
-  TileBlocks(int markers, std::size_t length) : storage(static_cast<std::size_t>(markers) * internal::kMarkerBlockArrays * length) {
-    for (int m = 0; m < markers; ++m) {
-      double* base = &storage[static_cast<std::size_t>(m) * internal::kMarkerBlockArrays * length];
-      blocks.push_back({base, base + length, base + 2 * length, base + 3 * length, base + 4 * length, base + 5 * length,
-                        base + 6 * length});
+  TileBlocks(int markers, std::size_t length)
+      : doubles(static_cast<std::size_t>(markers) * internal::kMarkerBlockDoubles * length),
+        floats(static_cast<std::size_t>(markers) * internal::kMarkerBlockFloats * length),
+        bytes(static_cast<std::size_t>(markers) * internal::kMarkerBlockBytes * length) {
+    for (std::size_t m = 0; m < static_cast<std::size_t>(markers); ++m) {
+      double* d = &doubles[m * internal::kMarkerBlockDoubles * length];
+      float* f = &floats[m * internal::kMarkerBlockFloats * length];
+      std::uint8_t* b = &bytes[m * internal::kMarkerBlockBytes * length];
+      blocks.push_back({d, d + length, d + 2 * length, d + 3 * length, d + 4 * length, d + 5 * length, d + 6 * length, f,
+                        f + length, f + 2 * length, f + 3 * length, f + 4 * length, f + 5 * length, f + 6 * length, b,
+                        b + length});
     }
   }
 };
+
+// Offers the exact values at the flagged frames of a block to the tails.
+template <typename Exact>
+void OfferFlagged(const std::uint8_t* flags, std::size_t count, Exact exact, std::vector<double>* scratch, StreamingTails* tails) {
+  scratch->clear();
+  std::size_t i = 0;
+  for (; i + 8 <= count; i += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, flags + i, 8);
+    if (word == 0) continue;
+    for (std::size_t j = i; j < i + 8; ++j) {
+      if (flags[j]) scratch->push_back(exact(j));
+    }
+  }
+  for (; i < count; ++i) {
+    if (flags[i]) scratch->push_back(exact(i));
+  }
+  if (!scratch->empty()) tails->Offer(scratch->data(), scratch->size());
+}
 
 // The values of `sample` ranked `from_low` from the bottom and `from_high` from the top, NaN
 // skipped; false when there are too few.
@@ -112,6 +141,8 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
     std::vector<double> squared_distance(std::max(kBlock, sample_length)), coherence(std::max(kBlock, sample_length));
     std::vector<StreamingTails> distance_tails(kTile * kTile), coherence_tails(kTile * kTile);
     std::vector<std::pair<int, int>> pairs, again;
+    std::vector<std::uint8_t> distance_flag(kBlock), coherence_flag(kBlock);
+    std::vector<double> offered;
     // Streams every block of the listed pairs through their tails.
     auto stream = [&](const std::vector<std::pair<int, int>>& list, int a0, int b0, bool same_tile) {
       for (std::size_t first = 0; first < N; first += kBlock) {
@@ -119,29 +150,40 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
         std::array<bool, kTile> filled_a{}, filled_b{};  // each marker the list needs, once per block
         for (const auto& [a, b] : list) {
           if (!filled_a[a - a0]) {
-            internal::FillMarkerBlock(t.MarkerData(a), first, count, 1, lag, a_blocks.blocks[a - a0]);
+            internal::FillFilterBlock(t.MarkerData(a), first, count, lag, a_blocks.blocks[a - a0]);
             filled_a[a - a0] = true;
           }
           if (!same_tile && !filled_b[b - b0]) {
-            internal::FillMarkerBlock(t.MarkerData(b), first, count, 1, lag, b_blocks.blocks[b - b0]);
+            internal::FillFilterBlock(t.MarkerData(b), first, count, lag, b_blocks.blocks[b - b0]);
             filled_b[b - b0] = true;
           }
         }
         if (same_tile) {  // b's block is a's tile's
           for (const auto& [a, b] : list) {
             if (!filled_a[b - a0]) {
-              internal::FillMarkerBlock(t.MarkerData(b), first, count, 1, lag, a_blocks.blocks[b - a0]);
+              internal::FillFilterBlock(t.MarkerData(b), first, count, lag, a_blocks.blocks[b - a0]);
               filled_a[b - a0] = true;
             }
           }
         }
         const TileBlocks& bb = same_tile ? a_blocks : b_blocks;
         for (const auto& [a, b] : list) {
-          internal::PairBlockValues(a_blocks.blocks[a - a0], bb.blocks[b - b0], count, sum_denominator, squared_distance.data(),
-                                    coherence.data());
+          const internal::MarkerBlock &ma = a_blocks.blocks[a - a0], &mb = bb.blocks[b - b0];
           const int k = (a - a0) * kTile + (b - b0);
-          distance_tails[k].Add(squared_distance.data(), count);
-          coherence_tails[k].Add(coherence.data(), count);
+          StreamingTails &dt = distance_tails[k], &ct = coherence_tails[k];
+          // The float filter flags the frames that may matter; only those are computed exactly.
+          const internal::FilterBounds bounds{dt.SmallThreshold(), dt.LargeThreshold(), ct.SmallThreshold(), ct.LargeThreshold()};
+          std::size_t valid_e, valid_c;
+          internal::PairBlockFlags(ma, mb, count, sum_denominator, bounds, distance_flag.data(), coherence_flag.data(), &valid_e,
+                                   &valid_c);
+          dt.AddCount(valid_e);
+          ct.AddCount(valid_c);
+          const float *pa = t.MarkerData(a), *pb = t.MarkerData(b);
+          OfferFlagged(distance_flag.data(), count,
+                       [&](std::size_t i) { return internal::ExactSquaredDistance(pa, pb, first + i); }, &offered, &dt);
+          OfferFlagged(coherence_flag.data(), count,
+                       [&](std::size_t i) { return internal::ExactCoherence(pa, pb, first + i, lag, sum_denominator); }, &offered,
+                       &ct);
         }
       }
     };

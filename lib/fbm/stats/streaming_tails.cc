@@ -82,36 +82,39 @@ void StreamingTails::Compact() {
 void StreamingTails::Add(const double* v, std::size_t n) {
   for (std::size_t start = 0; start < n; start += kChunk) {
     const std::size_t m = std::min(kChunk, n - start);
-    const double* c = v + start;
     // Values equal to a threshold change no kept order statistic: only strict candidates count.
-    if (!AnyBeyond(c, m, small_threshold_, large_threshold_, &count_)) continue;
-    // Branch-free appends: every value is written, the size grows only for candidates.
-    std::size_t ns = small_.size(), nl = large_.size();
-    small_.resize(ns + m);
-    large_.resize(nl + m);
-    double* sp = small_.data();
-    double* lp = large_.data();
-    for (std::size_t i = 0; i < m; ++i) {
-      const double x = c[i];
-      sp[ns] = x;
-      ns += x < small_threshold_;
-      lp[nl] = x;
-      nl += x > large_threshold_;
-    }
-    small_candidates_ += ns - (small_.size() - m);
-    large_candidates_ += nl - (large_.size() - m);
-    small_.resize(ns);
-    large_.resize(nl);
-    if (small_.size() >= 4 * keep_small_ || large_.size() >= 4 * keep_large_) Compact();
+    if (AnyBeyond(v + start, m, small_threshold_, large_threshold_, &count_)) Offer(v + start, m);
   }
+}
+
+void StreamingTails::Offer(const double* c, std::size_t m) {
+  // Branch-free appends: every value is written, the size grows only for candidates.
+  std::size_t ns = small_.size(), nl = large_.size();
+  const std::size_t small_before = ns, large_before = nl;
+  small_.resize(ns + m);
+  large_.resize(nl + m);
+  double* sp = small_.data();
+  double* lp = large_.data();
+  for (std::size_t i = 0; i < m; ++i) {
+    const double x = c[i];
+    sp[ns] = x;
+    ns += x < small_threshold_;
+    lp[nl] = x;
+    nl += x > large_threshold_;
+  }
+  small_candidates_ += ns - small_before;
+  large_candidates_ += nl - large_before;
+  small_.resize(ns);
+  large_.resize(nl);
+  if (small_.size() >= 4 * keep_small_ || large_.size() >= 4 * keep_large_) Compact();
 }
 
 namespace {
 
 // The j-th and (j + 1)-th of v under `before` (the latter equal to the former at the end), by one
 // selection and one scan.
-template <typename Before>
-std::pair<double, double> Adjacent(std::vector<double>& v, std::size_t j, Before before) {
+template <typename Vector, typename Before>
+std::pair<double, double> Adjacent(Vector& v, std::size_t j, Before before) {
   std::nth_element(v.begin(), v.begin() + static_cast<long>(j), v.end(), before);
   double next = v[j];
   if (j + 1 < v.size()) {

@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "fbm/core/internal/parallel.h"
 #include "fbm/stats/quantile.h"
 
 namespace fbm {
@@ -31,6 +32,13 @@ class StreamingTails {
   void Seed(double below, double above);
   // Adds values[0..n); NaN entries are skipped.
   void Add(const double* values, std::size_t n);
+  // The two halves of Add for callers that filter: `n` more values were seen (counted, not
+  // stored), and some of them, which may be candidates, are offered; a value not offered must
+  // lie within [SmallThreshold(), LargeThreshold()] as they were when it was seen.
+  void AddCount(std::size_t n) { count_ += n; }
+  void Offer(const double* values, std::size_t n);
+  double SmallThreshold() const { return small_threshold_; }
+  double LargeThreshold() const { return large_threshold_; }
   // False when a seeded threshold proved too tight (then Range() may be wrong: start again
   // unseeded); always true unseeded.
   bool Exact() const;
@@ -60,7 +68,8 @@ class StreamingTails {
   std::size_t keep_small_ = 0, keep_large_ = 0;
   // The kept values and candidates; a candidate beats the threshold. Until the first
   // compaction the thresholds are infinite and every value is a candidate.
-  std::vector<double> small_, large_;
+  // Default-initialising: Offer grows them by a whole chunk before it knows how many stay.
+  std::vector<double, internal::DefaultInitAllocator<double>> small_, large_;
   double small_threshold_ = INFINITY, large_threshold_ = -INFINITY;
   bool seeded_ = false;
   std::size_t small_candidates_ = 0, large_candidates_ = 0;  // appended since Reset

@@ -1,6 +1,7 @@
 #include "fbm/stats/internal/pair_kernels.h"
 
 #include <cmath>
+#include <cstdint>
 
 namespace fbm::internal {
 
@@ -14,12 +15,12 @@ namespace fbm::internal {
     out.y[i] = p[3 * f + 1];
     out.z[i] = p[3 * f + 2];
   }
-  for (std::size_t i = 0; i < count; ++i) {
+  // The first `lag` frames of the capture have no gradient.
+  std::size_t head = 0;
+  while (head < count && first + head * stride < lag) ++head;
+  for (std::size_t i = 0; i < head; ++i) out.gx[i] = out.gy[i] = out.gz[i] = out.norm[i] = nan;
+  for (std::size_t i = head; i < count; ++i) {
     const std::size_t f = first + i * stride;
-    if (f < lag) {  // the first `lag` frames of the capture have no gradient
-      out.gx[i] = out.gy[i] = out.gz[i] = out.norm[i] = nan;
-      continue;
-    }
     const std::size_t b = 3 * (f - lag);
     const double dx = double{p[3 * f]} - p[b], dy = double{p[3 * f + 1]} - p[b + 1], dz = double{p[3 * f + 2]} - p[b + 2];
     const double norm = std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -28,6 +29,116 @@ namespace fbm::internal {
     out.gz[i] = dz;
     out.norm[i] = norm == 0 ? nan : norm;
   }
+}
+
+[[gnu::target_clones("avx2", "default")]] void FillFilterBlock(const float* p, std::size_t first, std::size_t count, std::size_t lag,
+                                                                 const MarkerBlock& out) {
+  const float nan = NAN;
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::size_t f = first + i;
+    out.fx[i] = p[3 * f];
+    out.fy[i] = p[3 * f + 1];
+    out.fz[i] = p[3 * f + 2];
+    out.position_ok[i] = p[3 * f] == p[3 * f];
+  }
+  std::size_t head = 0;
+  while (head < count && first + head < lag) ++head;
+  for (std::size_t i = 0; i < head; ++i) {
+    out.fux[i] = out.fuy[i] = out.fuz[i] = out.fnorm[i] = nan;
+    out.gradient_ok[i] = 0;
+  }
+  for (std::size_t i = head; i < count; ++i) {
+    const std::size_t f = first + i, b = 3 * (f - lag);
+    const double dx = double{p[3 * f]} - p[b], dy = double{p[3 * f + 1]} - p[b + 1], dz = double{p[3 * f + 2]} - p[b + 2];
+    const double norm = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const bool ok = norm > 0;  // false for NaN (a gap) and for a zero-length gradient
+    // In double: the unit gradient is within 2^-24 of exact once rounded to float.
+    const double inverse = 1.0 / norm;
+    out.gradient_ok[i] = ok;
+    out.fux[i] = static_cast<float>(dx * inverse);
+    out.fuy[i] = static_cast<float>(dy * inverse);
+    out.fuz[i] = static_cast<float>(dz * inverse);
+    out.fnorm[i] = static_cast<float>(norm);
+  }
+}
+
+double ExactSquaredDistance(const float* pa, const float* pb, std::size_t f) {
+  const double dx = double{pa[3 * f]} - pb[3 * f], dy = double{pa[3 * f + 1]} - pb[3 * f + 1], dz = double{pa[3 * f + 2]} - pb[3 * f + 2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+double ExactCoherence(const float* pa, const float* pb, std::size_t f, std::size_t lag, bool sum_denominator) {
+  const std::size_t b = 3 * (f - lag);
+  const double ax = double{pa[3 * f]} - pa[b], ay = double{pa[3 * f + 1]} - pa[b + 1], az = double{pa[3 * f + 2]} - pa[b + 2];
+  const double bx = double{pb[3 * f]} - pb[b], by = double{pb[3 * f + 1]} - pb[b + 1], bz = double{pb[3 * f + 2]} - pb[b + 2];
+  const double na = std::sqrt(ax * ax + ay * ay + az * az), nb = std::sqrt(bx * bx + by * by + bz * bz);
+  const double dot = ax * bx + ay * by + az * bz;
+  const double cosine = sum_denominator ? dot / (na + nb) : dot / (na * nb);
+  return 0.5 * (na + nb) * (1.0 - cosine);
+}
+
+namespace {
+
+// The float nearest above (below) x: float bounds that never widen the double interval.
+float FloatAbove(double x) {
+  const float f = static_cast<float>(x);
+  return static_cast<double>(f) >= x ? f : std::nextafter(f, INFINITY);
+}
+float FloatBelow(double x) {
+  const float f = static_cast<float>(x);
+  return static_cast<double>(f) <= x ? f : std::nextafter(f, -INFINITY);
+}
+
+}  // namespace
+
+[[gnu::target_clones("avx2", "default")]] void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count,
+                                                                bool sum_denominator, const FilterBounds& bounds,
+                                                                std::uint8_t* distance_flag, std::uint8_t* coherence_flag,
+                                                                std::size_t* distance_valid, std::size_t* coherence_valid) {
+  constexpr double kDistanceMargin = 1e-6;
+  constexpr float kCoherenceMargin = 1.5e-6f;
+  // e_f >= e_low proves e >= distance_low, e_f <= e_high proves e <= distance_high.
+  const float e_low = FloatAbove(bounds.distance_low * (1 + kDistanceMargin));
+  const float e_high = FloatBelow(bounds.distance_high * (1 - kDistanceMargin));
+  const float c_low = FloatAbove(bounds.coherence_low), c_high = FloatBelow(bounds.coherence_high);
+  const float *__restrict ax = a.fx, *__restrict ay = a.fy, *__restrict az = a.fz, *__restrict bx = b.fx, *__restrict by = b.fy,
+              *__restrict bz = b.fz;
+  const std::uint8_t *__restrict ap = a.position_ok, *__restrict bp = b.position_ok, *__restrict ag = a.gradient_ok,
+                     *__restrict bg = b.gradient_ok;
+  std::uint8_t *__restrict ef = distance_flag, *__restrict cf = coherence_flag;
+  std::uint32_t ve = 0, vc = 0;  // 32-bit: wider accumulators of bytes vectorise poorly
+  for (std::size_t i = 0; i < count; ++i) {
+    const float dx = ax[i] - bx[i], dy = ay[i] - by[i], dz = az[i] - bz[i];
+    const float e = dx * dx + dy * dy + dz * dz;
+    const std::uint8_t ok = ap[i] & bp[i];
+    ve += ok;
+    ef[i] = ok & !(e >= e_low && e <= e_high);
+  }
+  const float *__restrict aux = a.fux, *__restrict auy = a.fuy, *__restrict auz = a.fuz, *__restrict an = a.fnorm,
+              *__restrict bux = b.fux, *__restrict buy = b.fuy, *__restrict buz = b.fuz, *__restrict bn = b.fnorm;
+  if (sum_denominator) {
+    for (std::size_t i = 0; i < count; ++i) {
+      const float cosine = aux[i] * bux[i] + auy[i] * buy[i] + auz[i] * buz[i];
+      const float sum = an[i] + bn[i], product = an[i] * bn[i];
+      const float c = 0.5f * sum - 0.5f * product * cosine;
+      const float margin = kCoherenceMargin * (sum + product);
+      const std::uint8_t ok = ag[i] & bg[i];
+      vc += ok;
+      cf[i] = ok & !(c - margin >= c_low && c + margin <= c_high);
+    }
+  } else {
+    for (std::size_t i = 0; i < count; ++i) {
+      const float cosine = aux[i] * bux[i] + auy[i] * buy[i] + auz[i] * buz[i];
+      const float sum = an[i] + bn[i];
+      const float c = 0.5f * sum * (1.0f - cosine);
+      const float margin = kCoherenceMargin * sum;
+      const std::uint8_t ok = ag[i] & bg[i];
+      vc += ok;
+      cf[i] = ok & !(c - margin >= c_low && c + margin <= c_high);
+    }
+  }
+  *distance_valid = ve;
+  *coherence_valid = vc;
 }
 
 [[gnu::target_clones("avx2", "default")]] void PairBlockValues(const MarkerBlock& a, const MarkerBlock& b, std::size_t count,

@@ -5,21 +5,54 @@
 // bit-identical to the scalar formulas of eqs. (1)-(3) on any CPU.
 
 #include <cstddef>
+#include <cstdint>
 
 namespace fbm::internal {
 
 // One marker over a block of frames: positions, the gradient P(f) - P(f - lag) and its norm,
 // NaN where the marker is missing at f or f - lag, or the gradient has zero length (then the
-// cosine is undefined: NaN keeps such frames out of D^c).
+// cosine is undefined: NaN keeps such frames out of D^c). Beside them, in float for the
+// filter, the positions, the unit gradient and the norm, and whether the position and the
+// gradient are usable (decided in double).
 struct MarkerBlock {
   double *x, *y, *z, *gx, *gy, *gz, *norm;
+  float *fx, *fy, *fz, *fux, *fuy, *fuz, *fnorm;
+  std::uint8_t *position_ok, *gradient_ok;
 };
-constexpr int kMarkerBlockArrays = 7;
+constexpr int kMarkerBlockDoubles = 7;
+constexpr int kMarkerBlockFloats = 7;
+constexpr int kMarkerBlockBytes = 2;
 
-// Fills `out` for frames first, first + stride, ... (count of them) of one marker (xyz: 3
-// floats per frame, NaN where missing); `out` arrays hold `count` values.
+// Fills the double arrays of `out` for frames first, first + stride, ... (count of them) of one
+// marker (xyz: 3 floats per frame, NaN where missing); `out` arrays hold `count` values.
 void FillMarkerBlock(const float* xyz, std::size_t first, std::size_t count, std::size_t stride, std::size_t lag,
                      const MarkerBlock& out);
+// Fills the float arrays and the usability bytes of `out` for frames [first, first + count).
+void FillFilterBlock(const float* xyz, std::size_t first, std::size_t count, std::size_t lag, const MarkerBlock& out);
+
+// The exact values of PairBlockValues at frame f of markers with positions pa and pb (the
+// same operations, so the same doubles); ExactCoherence needs f >= lag.
+double ExactSquaredDistance(const float* pa, const float* pb, std::size_t f);
+double ExactCoherence(const float* pa, const float* pb, std::size_t f, std::size_t lag, bool sum_denominator);
+
+// The float filter of the streaming tails. A frame whose exact squared distance e satisfies
+// low <= e <= high, or whose exact D^c does, can change no kept order statistic of its tail;
+// the filter computes both in float (from the float positions, and the unit gradients, with no
+// division) and flags every frame where the float value does not prove it, with a margin
+// that bounds the float error: relative 1e-6 for e (about 17 float roundings; the float
+// computation has at most 5), absolute 1.5e-6 (|dA| + |dB|) for D^c with the product
+// denominator (its float error is below 5.1e-7 (|dA| + |dB|): the unit gradients are within
+// 2^-24 per component, the cosine within 3e-7, 1 - cos and the sum within 1.2e-7 relative) and
+// 1.5e-6 (|dA| + |dB| + |dA| |dB|) with the sum (below 1.2e-7 (|dA| + |dB|) + 3e-7 |dA| |dB|).
+// Frames where a value is undefined are never flagged; the counts of defined values come from
+// the usability bytes.
+struct FilterBounds {
+  double distance_low, distance_high;    // the tail thresholds of e (squared distance)
+  double coherence_low, coherence_high;  // of D^c
+};
+void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator, const FilterBounds& bounds,
+                    std::uint8_t* distance_flag, std::uint8_t* coherence_flag, std::size_t* distance_valid,
+                    std::size_t* coherence_valid);
 
 // For each frame of the block: the squared distance |P_A - P_B|^2 (eq. 1 before the root;
 // NaN where either is missing) and D^c (eq. 3; NaN where either gradient is undefined), with
