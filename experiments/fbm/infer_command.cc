@@ -193,7 +193,7 @@ void AddInferCommand(CLI::App& app) {
     FbmOptions o;
     ParseAutoOptions(*a, &o);
     std::vector<std::string> dropped;
-    if (!a->strict) cap = DropNeverSeenMarkers(cap, &dropped);
+    if (!a->strict) cap = DropNeverSeenMarkers(std::move(cap), &dropped);
     if (!dropped.empty()) {
       std::fprintf(stderr, "fbm: note: %s: %zu markers are never seen and were dropped (--strict refuses):", a->file.c_str(),
                    dropped.size());

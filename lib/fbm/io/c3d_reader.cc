@@ -232,11 +232,11 @@ std::optional<std::uint32_t> FieldParam(const ParameterSet& params, const char* 
 
 Capture ReadC3d(const std::string& path, const ReadOptions& options) {
   const MappedFile file(path);
-  return ParseC3d(file.bytes(), path, options);
+  return ParseC3d(file.bytes(), path, options, &file);
 }
 
 Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
-                 const ReadOptions& options) {
+                 const ReadOptions& options, const MappedFile* source) {
   Context ctx{b, name};
   if (b.empty()) ctx.Fail("empty file");
   if (b.size() < kBlock) ctx.Fail("not a C3D file: shorter than one 512-byte header block");
@@ -418,49 +418,58 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   const double coord_scale = (is_float ? 1.0 : scale) * unit_scale;
   const std::uint8_t* data = &b[(data_start_block - 1) * kBlock];
   // Frames are stored frame-major and held marker-major: decode in tiles of frames so that the
-  // reads of a tile stay in cache while each marker's samples are written contiguously.
+  // reads of a tile stay in cache while each marker's samples are written contiguously. Chunks
+  // of frames are decoded in turn (markers shared out over threads within a chunk, each thread
+  // writing only its own markers' samples), and a mapped file's pages are released behind them.
   constexpr int kTile = 256;
-  // Markers are shared out over threads (each writes only its own markers' samples).
+  constexpr int kChunk = 16384;
   std::atomic<long> beyond_float{0};
-  internal::ParallelFor(static_cast<std::size_t>(nm), [&](std::size_t k_begin, std::size_t k_end) {
-  for (int f0 = 0; f0 < nf; f0 += kTile) {
-    const int f1 = std::min(nf, f0 + kTile);
-    for (int k = static_cast<int>(k_begin); k < static_cast<int>(k_end); ++k) {
-      const std::size_t point_offset = static_cast<std::size_t>(kept[k]) * 4 * word_size;
-      for (int f = f0; f < f1; ++f) {
-        const std::uint8_t* w = data + static_cast<std::size_t>(f) * frame_bytes + point_offset;
-        double x, y, z;
-        long residual_word;
-        if (is_float) {
-          x = dec.Float(w);
-          y = dec.Float(w + 4);
-          z = dec.Float(w + 8);
-          const float r = dec.Float(w + 12);
-          residual_word = (r >= 0.0f && r < 32768.0f) ? static_cast<long>(r) : -1;
-        } else {
-          x = dec.Int16(w);
-          y = dec.Int16(w + 2);
-          z = dec.Int16(w + 4);
-          residual_word = dec.Int16(w + 6);
+  for (int c0 = 0; c0 < nf; c0 += kChunk) {
+    const int c1 = std::min(nf, c0 + kChunk);
+    internal::ParallelFor(static_cast<std::size_t>(nm), [&](std::size_t k_begin, std::size_t k_end) {
+    for (int f0 = c0; f0 < c1; f0 += kTile) {
+      const int f1 = std::min(c1, f0 + kTile);
+      for (int k = static_cast<int>(k_begin); k < static_cast<int>(k_end); ++k) {
+        const std::size_t point_offset = static_cast<std::size_t>(kept[k]) * 4 * word_size;
+        for (int f = f0; f < f1; ++f) {
+          const std::uint8_t* w = data + static_cast<std::size_t>(f) * frame_bytes + point_offset;
+          double x, y, z;
+          long residual_word;
+          if (is_float) {
+            x = dec.Float(w);
+            y = dec.Float(w + 4);
+            z = dec.Float(w + 8);
+            const float r = dec.Float(w + 12);
+            residual_word = (r >= 0.0f && r < 32768.0f) ? static_cast<long>(r) : -1;
+          } else {
+            x = dec.Int16(w);
+            y = dec.Int16(w + 2);
+            z = dec.Int16(w + 4);
+            residual_word = dec.Int16(w + 6);
+          }
+          const bool zero = x == 0.0 && y == 0.0 && z == 0.0;
+          if (residual_word < 0 || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) ||
+              (zero && options.zero_is_missing)) {
+            continue;  // stays missing
+          }
+          const Eigen::Vector3d p = Eigen::Vector3d(x, y, z) * coord_scale;
+          if (!Trajectories::Storable(p)) {
+            beyond_float.fetch_add(1, std::memory_order_relaxed);
+            continue;  // stays missing
+          }
+          cap.points.SetPosition(k, f, p);
+          const std::size_t i = static_cast<std::size_t>(k) * nf + f;
+          cap.residual_steps[i] = static_cast<std::uint8_t>(residual_word & 0xFF);
+          cap.camera_masks[i] = static_cast<std::uint8_t>((residual_word >> 8) & 0x7F);
         }
-        const bool zero = x == 0.0 && y == 0.0 && z == 0.0;
-        if (residual_word < 0 || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) ||
-            (zero && options.zero_is_missing)) {
-          continue;  // stays missing
-        }
-        const Eigen::Vector3d p = Eigen::Vector3d(x, y, z) * coord_scale;
-        if (!Trajectories::Storable(p)) {
-          beyond_float.fetch_add(1, std::memory_order_relaxed);
-          continue;  // stays missing
-        }
-        cap.points.SetPosition(k, f, p);
-        const std::size_t i = static_cast<std::size_t>(k) * nf + f;
-        cap.residual_steps[i] = static_cast<std::uint8_t>(residual_word & 0xFF);
-        cap.camera_masks[i] = static_cast<std::uint8_t>((residual_word >> 8) & 0x7F);
       }
     }
+    }, static_cast<std::size_t>(std::max(1, (1 << 20) / std::max(1, c1 - c0))));
+    if (source != nullptr) {
+      const std::size_t from = static_cast<std::size_t>(data - b.data()) + static_cast<std::size_t>(c0) * frame_bytes;
+      source->Release(from, static_cast<std::size_t>(c1 - c0) * frame_bytes);
+    }
   }
-  }, static_cast<std::size_t>(std::max(1, (1 << 20) / std::max(1, nf))));
   internal::NoteBeyondFloat(beyond_float.load(), &cap);
   return cap;
 }

@@ -29,6 +29,7 @@
 #include <string>
 
 #include "fbm/core/capture.h"
+#include "fbm/io/file.h"
 #include "fbm/io/read_options.h"
 
 namespace fbm {
@@ -36,7 +37,8 @@ namespace fbm {
 Capture ReadC3d(const std::string& path, const ReadOptions& options = {});
 
 // The same from bytes in memory; `name` is used in messages and SourceInfo::path.
+// `source`, when the bytes are a mapped file: its pages are released behind the decoder.
 Capture ParseC3d(std::span<const std::uint8_t> bytes, const std::string& name,
-                 const ReadOptions& options = {});
+                 const ReadOptions& options = {}, const MappedFile* source = nullptr);
 
 }  // namespace fbm

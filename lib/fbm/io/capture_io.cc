@@ -41,7 +41,7 @@ Capture ReadCapture(const std::string& path, const ReadOptions& options) {
   const std::string_view text = file.text();
   Capture cap;
   switch (*format) {
-    case FileFormat::kC3d: cap = ParseC3d(bytes, path, options); break;
+    case FileFormat::kC3d: cap = ParseC3d(bytes, path, options, &file); break;
     case FileFormat::kTrc: cap = ParseTrc(text, path, options); break;
     case FileFormat::kTsv: cap = ParseTsv(text, path, options); break;
     case FileFormat::kCsv: break;

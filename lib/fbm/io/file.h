@@ -24,6 +24,10 @@ class MappedFile {
 
   std::span<const std::uint8_t> bytes() const { return {data_, size_}; }
   std::string_view text() const { return {reinterpret_cast<const char*>(data_), size_}; }
+  // Tells the kernel the whole pages within [offset, offset + length) are no longer needed:
+  // they leave this process's memory (a later read would fetch them again). Readers of large
+  // files call it behind their cursor so that the file and what it decodes to are not both held.
+  void Release(std::size_t offset, std::size_t length) const;
 
  private:
   const std::uint8_t* data_ = nullptr;

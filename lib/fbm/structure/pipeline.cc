@@ -115,7 +115,7 @@ nlohmann::json FbmOptions::ToJson() const {
   return j;
 }
 
-Capture DropNeverSeenMarkers(const Capture& cap, std::vector<std::string>* dropped) {
+Capture DropNeverSeenMarkers(Capture cap, std::vector<std::string>* dropped) {
   std::vector<int> keep;
   for (int m = 0; m < cap.NumMarkers(); ++m) {
     if (cap.points.NumValid(m) > 0) {
@@ -124,6 +124,7 @@ Capture DropNeverSeenMarkers(const Capture& cap, std::vector<std::string>* dropp
       dropped->push_back(cap.labels[m]);
     }
   }
+  if (static_cast<int>(keep.size()) == cap.NumMarkers()) return cap;  // nothing to drop: no copy
   Capture out = cap;
   out.points = cap.points.SelectMarkers(keep);
   out.labels.clear();

@@ -78,6 +78,6 @@ void InferFbmStructure(const FbmOptions& options, const Capture& capture, const 
                        FbmResult* result);
 
 // The capture without markers that are valid in no frame; their labels go to *dropped.
-Capture DropNeverSeenMarkers(const Capture& capture, std::vector<std::string>* dropped);
+Capture DropNeverSeenMarkers(Capture capture, std::vector<std::string>* dropped);
 
 }  // namespace fbm
