@@ -17,6 +17,8 @@ struct InferArgs {
   std::optional<double> s, s_distance, s_coherence;
   std::string up = "auto", root, gmm = "bic", gmm_transform = "identity", cosine = "product", quantile = "linear";
   int gmm_kmax = 6;
+  double gmm_tolerance = EmOptions{}.tolerance;
+  double fj_tolerance = FigueiredoJainOptions{}.tolerance;
   int min_common_frames = 20;
   int gradient_lag = 1;
   double auto_allowance = 0.08;
@@ -169,6 +171,11 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_option("--root", a->root, "marker label to use as P0 instead of the peak marker");
   cmd->add_option("--gmm", a->gmm, "mixture selector: bic, aic, fj (Figueiredo-Jain) or fixed:K")->capture_default_str();
   cmd->add_option("--gmm-kmax", a->gmm_kmax, "largest number of components")->capture_default_str();
+  cmd->add_option("--gmm-tolerance", a->gmm_tolerance,
+                  "EM stops when a step changes the mean log-likelihood per value by less (nats); 1e-5 selected better in experiments 01 and 03")
+      ->capture_default_str();
+  cmd->add_option("--fj-tolerance", a->fj_tolerance, "Figueiredo-Jain: relative change of the message length that ends a level (until issue 11: 1e-7)")
+      ->capture_default_str();
   cmd->add_option("--gmm-transform", a->gmm_transform, "fit identity (the paper) or log values")->capture_default_str();
   cmd->add_option("--cosine", a->cosine, "cosine denominator: product (true cosine) or sum (eq. 2 as printed)")
       ->capture_default_str();
@@ -227,6 +234,8 @@ void AddInferCommand(CLI::App& app) {
       throw Error("--gmm-transform: expected identity or log, got '" + a->gmm_transform + "'");
     }
     o.gmm.kmax = a->gmm_kmax;
+    o.gmm.em.tolerance = a->gmm_tolerance;
+    o.gmm.fj_tolerance = a->fj_tolerance;
     o.gmm.em.seed = a->seed;
     if (a->cosine == "product") {
       o.ranges.cosine = CosineDenominator::kProductOfNorms;

@@ -2,7 +2,10 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -281,6 +284,55 @@ TEST(CliJoints, MismatchedOrBadInputExitsWith2AndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_EQ(RunFbm("joints " + in + " " + model + " --reference median").exit_code, 2);
   EXPECT_EQ(RunFbm("joints " + in + " " + in).exit_code, 2);  // not a model
+}
+
+// The numpy peer (experiments/peers/numpy_fbm.py, Debian's numpy) computes R^E and R^c its own
+// way (np.percentile, sorted rows with gaps): fbm's `--matrices` must agree on a chain with gaps
+// across tile and block edges (37 markers, 9 000 frames: fbm seeds its tails from a sample).
+double ReadMatrixCell(const std::vector<std::vector<std::string>>& rows, std::size_t r, std::size_t c) {
+  return rows[r][c].empty() ? NAN : std::stod(rows[r][c]);
+}
+
+std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(std::string(MappedFile(path).text()));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(CliPeer, NumpyPeerComputesTheSameRanges) {
+  if (std::system("/usr/bin/python3 -c 'import numpy' > /dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "Debian's python3-numpy is not installed (./fbm.sh test installs it)";
+  }
+  Capture cap = testing::MakeRandomCapture({.num_markers = 37, .num_frames = 9000, .gap_fraction = 0.05, .seed = 44});
+  const std::string c3d = testing::TempPath("peer.c3d");
+  WriteCapture(cap, c3d);
+  const std::string ours = testing::TempPath("peer_fbm"), theirs = testing::TempPath("peer_numpy");
+  ASSERT_EQ(RunFbm("infer " + c3d + " --matrices " + ours + " --min-motion 0").exit_code, 0);
+  const std::string peer = std::string(FBM_SOURCE_DIR) + "/experiments/peers/numpy_fbm.py";
+  ASSERT_EQ(std::system(("/usr/bin/python3 " + peer + " " + c3d + " --no-mixtures --matrices " + theirs + " > /dev/null").c_str()), 0);
+  for (const char* name : {"_distance_range.csv", "_coherence_range.csv"}) {
+    const auto a = ReadCsv(ours + name), b = ReadCsv(theirs + name);
+    ASSERT_EQ(a.size(), 38u);
+    ASSERT_EQ(b.size(), 38u);
+    int compared = 0;
+    for (std::size_t r = 1; r < a.size(); ++r) {
+      for (std::size_t c = 1; c < a[r].size(); ++c) {
+        const double x = ReadMatrixCell(a, r, c), y = ReadMatrixCell(b, r, c);
+        ASSERT_EQ(std::isnan(x), std::isnan(y)) << name << " " << r << " " << c;
+        if (std::isnan(x)) continue;
+        EXPECT_NEAR(x, y, 1e-9 * (1 + std::abs(y))) << name << " " << r << " " << c;
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, 37 * 36);
+  }
 }
 
 }  // namespace

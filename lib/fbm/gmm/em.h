@@ -27,8 +27,13 @@ struct EmOptions {
   int max_iterations = 500;
   EmAcceleration acceleration = EmAcceleration::kNone;
   // Stop when the mean log-likelihood per value changes by less than this (nats); scikit-learn
-  // uses 1e-3 on the same scale, 1e-6 leaves the means converged to well below their
-  // sampling error.
+  // uses 1e-3 on the same scale. Plain EM on pairwise ranges stops on a crawl, and where it
+  // stops changes the selections. 1e-5 selected better in both experiments that judge them
+  // (issue 11: experiment 01, BIC/AIC recovery of the true K equal or higher in every cell;
+  // experiment 03, BIC, mean ARI 0.801 -> 0.813 dense human, 0.791 -> 0.794 human ROM, level
+  // elsewhere; results/*/em_tolerance_1e-5) and is 2-8x faster, but the default stays 1e-6:
+  // `--method paper` keeps the outputs of the build before `--method auto` (tested), and
+  // --method auto was measured with 1e-6. `fbm infer --gmm-tolerance 1e-5` chooses it.
   double tolerance = 1e-6;
   // Variance floor: a component's sd never drops below
   // max(min_sd_absolute, min_sd_fraction x sd of the data). Without it a component collapses

@@ -20,6 +20,10 @@ bool MixtureFitOptions::IsValid(std::string* error) const {
     *error = "gmm min_values_per_component must be at least 1";
     return false;
   }
+  if (!(fj_tolerance > 0)) {
+    *error = "gmm fj tolerance must be > 0";
+    return false;
+  }
   if (num_threads < 0) {
     *error = "gmm num_threads must be >= 0";
     return false;
@@ -88,6 +92,7 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
     fj.kmax = std::max(1, std::min(options.kmax, fit.num_values / options.min_values_per_component));
     fj.seed = options.em.seed;
     fj.message_length = options.fj_criterion;
+    fj.tolerance = options.fj_tolerance;
     fj.min_sd_fraction = options.em.min_sd_fraction;
     fj.min_sd_absolute = options.em.min_sd_absolute;
     const Eigen::MatrixXd x = Eigen::Map<const Eigen::MatrixXd>(values.data(), 1, static_cast<Eigen::Index>(values.size()));

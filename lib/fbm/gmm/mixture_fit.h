@@ -38,6 +38,8 @@ struct MixtureFitOptions {
   // FJ's message length: eq. (17) of the paper ("fj"), or that of the authors' MATLAB code
   // mixtures4.m ("fj-code"), which charges each component about 1.5 (N + 1) / 2 nats more.
   FigueiredoJainCriterion fj_criterion = FigueiredoJainCriterion::kPaper;
+  // FJ's relative change of the message length that ends a level (figueiredo_jain.h).
+  double fj_tolerance = FigueiredoJainOptions{}.tolerance;
   EmOptions em;
   // Threads for the BIC/AIC fits of k = 1..kmax, which are independent (0: all hardware
   // threads). The result does not depend on it.
