@@ -16,18 +16,23 @@
 
 namespace {
 
+// A rigid chain at 100 Hz with 0.5 mm noise and 30 degree joint excursions.
+fbm::Capture MakeChain(int segments, int markers_per_segment, double seconds, std::uint64_t seed) {
+  fbm::synth::RigidChainOptions o;
+  o.num_segments = segments;
+  o.markers_per_segment = markers_per_segment;
+  o.noise_mm = 0.5;
+  o.amplitude_deg = 30;
+  o.seconds = seconds;
+  o.seed = seed;
+  return fbm::synth::GenerateRigidChain(o);
+}
+
 const fbm::Capture& Chain(int markers, int frames) {
   static std::map<std::pair<int, int>, fbm::Capture> cache;
   auto it = cache.find({markers, frames});
   if (it == cache.end()) {
-    fbm::synth::RigidChainOptions o;
-    o.num_segments = 10;
-    o.markers_per_segment = markers / 10;
-    o.noise_mm = 0.5;
-    o.amplitude_deg = 30;
-    o.seconds = frames / 100.0;
-    o.seed = 42;
-    it = cache.emplace(std::pair{markers, frames}, fbm::synth::GenerateRigidChain(o)).first;
+    it = cache.emplace(std::pair{markers, frames}, MakeChain(10, markers / 10, frames / 100.0, 42)).first;
   }
   return it->second;
 }
@@ -49,16 +54,7 @@ BENCHMARK(BM_InferFbm)->Args({50, 20000, 2})->Args({50, 20000, 1})->Args({100, 2
 // markers); range(0): 0 paper, 1 auto. Compare the two rows' times: auto's budget is twice the
 // paper's.
 const fbm::Capture& Chain129() {
-  static const fbm::Capture c = [] {
-    fbm::synth::RigidChainOptions o;
-    o.num_segments = 43;
-    o.markers_per_segment = 3;
-    o.noise_mm = 0.5;
-    o.amplitude_deg = 30;
-    o.seconds = 40;
-    o.seed = 42;
-    return fbm::synth::GenerateRigidChain(o);
-  }();
+  static const fbm::Capture c = MakeChain(43, 3, 40, 42);
   return c;
 }
 
@@ -86,16 +82,7 @@ BENCHMARK(BM_PairwiseRanges)->Args({50, 20000, 2})->Args({50, 20000, 1})->Unit(b
 // bare pass (bare_pass.h), each timed in every iteration on 2 threads; the counter `ratio` is
 // fbm / bare.
 const fbm::Capture& Chain400() {
-  static const fbm::Capture c = [] {
-    fbm::synth::RigidChainOptions o;
-    o.num_segments = 40;
-    o.markers_per_segment = 10;
-    o.noise_mm = 0.5;
-    o.amplitude_deg = 30;
-    o.seconds = 300;
-    o.seed = 42;
-    return fbm::synth::GenerateRigidChain(o);
-  }();
+  static const fbm::Capture c = MakeChain(40, 10, 300, 42);
   return c;
 }
 
@@ -126,14 +113,8 @@ BENCHMARK(BM_PairwiseVsBarePass)->Unit(benchmark::kMillisecond)->Iterations(3);
 // bytes of capture read per pair-frame. results/speed/ plots it (sweep.py).
 void BM_PairwiseSweep(benchmark::State& state) {
   const int markers = static_cast<int>(state.range(0)), frames = static_cast<int>(state.range(1));
-  fbm::synth::RigidChainOptions g;
-  g.num_segments = std::max(1, markers / 8);
-  g.markers_per_segment = markers / g.num_segments;
-  g.noise_mm = 0.5;
-  g.amplitude_deg = 30;
-  g.seconds = frames / 100.0;
-  g.seed = 7;
-  const fbm::Capture c = fbm::synth::GenerateRigidChain(g);
+  const int segments = std::max(1, markers / 8);
+  const fbm::Capture c = MakeChain(segments, markers / segments, frames / 100.0, 7);
   fbm::PairwiseRangeOptions o;
   o.num_threads = 2;
   for (auto _ : state) benchmark::DoNotOptimize(fbm::ComputePairwiseRanges(o, c.points).distance_range.sum());
