@@ -144,8 +144,8 @@ void ExpectBitIdentical(const Trajectories& t, const PairwiseRangeOptions& o) {
   }
 }
 
-// Long series (from 8 192 frames) seed their tails from a sample of frames (every 16th here):
-// still bit-identical,
+// Series from 256 frames seed their tails from a sample of frames (every 16th here): still
+// bit-identical,
 // with gaps, and when the sample misleads. In the second capture every sampled frame is a peak
 // of a 16-frame oscillation, so the sample's thresholds are too tight, the tails say so and
 // those pairs run again unseeded.
@@ -154,6 +154,8 @@ TEST(PairwiseRanges, SampledThresholdsKeepLongSeriesExact) {
   PairwiseRangeOptions o;
   o.num_threads = 2;
   ExpectBitIdentical(cap.points, o);
+  // Below 256 frames the tails start unseeded.
+  ExpectBitIdentical(testing::MakeRandomCapture({.num_markers = 20, .num_frames = 200, .gap_fraction = 0.1, .seed = 33}).points, o);
   Trajectories t(3, 8192);  // 8 192 frames: the sample takes every 16th
   std::mt19937_64 rng(4);
   std::normal_distribution<double> z;

@@ -25,8 +25,9 @@ constexpr std::size_t kBlock = 512;
 // (every 16th at least): the sample's order statistics at twice the rank a tail needs seed its
 // threshold, so that the full pass keeps about twice the values it must instead of every value
 // of a trend towards the extremes. A seed that proves too tight (StreamingTails::Exact) makes
-// the pair run again unseeded.
-constexpr std::size_t kSampleFrom = 8192;
+// the pair run again unseeded. From 256 frames (16 samples) on, seeding paid at every size of
+// the benchmark sweep (1 000 markers x 1 000 frames: 3.8 s unseeded, 2.0 s seeded).
+constexpr std::size_t kSampleFrom = 256;
 constexpr std::size_t kSampleSize = 512;
 
 // The blocks of the markers of one tile, `length` frames each.
