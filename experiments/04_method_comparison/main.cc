@@ -130,6 +130,8 @@ std::vector<Variant> AutoVariants() {
   with("auto-axis-every", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kEvery; });
   with("auto-identity-mixture", [](fbm::AutoOptions& a) { a.gmm.transform = fbm::MixtureTransform::kIdentity; });
   with("auto-with-coherence", [](fbm::AutoOptions& a) { a.use_coherence = true; });
+  // EM stopped earlier (issue 11: better selections for the paper's method in experiments 01, 03).
+  with("auto-em-tolerance-1e-5", [](fbm::AutoOptions& a) { a.gmm.em.tolerance = 1e-5; });
   return v;
 }
 
@@ -342,7 +344,8 @@ int main(int argc, char** argv) {
             // auto's mixture of log R^E, fitted once for the variants that share its options.
             mixtures.auto_distance = fbm::FitRangeMixture("distance", autos[0].options.automatic.gmm, shared.ranges.distance_range);
             for (std::size_t v = 0; v < autos.size(); ++v) {
-              const bool same_gmm = autos[v].options.automatic.gmm.transform == autos[0].options.automatic.gmm.transform;
+              const auto &g = autos[v].options.automatic.gmm, &g0 = autos[0].options.automatic.gmm;
+              const bool same_gmm = g.transform == g0.transform && g.em.tolerance == g0.em.tolerance;
               fbm::InferFbmStructure(autos[v].options, syn.capture, same_gmm ? &mixtures : nullptr, &shared);
               scores[i][np + v] = ScoreOf(shared.model, syn.truth.structure);
             }

@@ -286,6 +286,18 @@ TEST(CliJoints, MismatchedOrBadInputExitsWith2AndWritesNothing) {
   EXPECT_EQ(RunFbm("joints " + in + " " + in).exit_code, 2);  // not a model
 }
 
+// The mixture tolerances reach the fits and are recorded in model.json; a bad one exits 2.
+TEST(CliInfer, MixtureTolerancesAreUsedAndRecorded) {
+  const std::string c3d = testing::TempPath("tol.c3d");
+  WriteCapture(testing::MakeRandomCapture({.num_markers = 12, .num_frames = 600, .seed = 45}), c3d);
+  const std::string model = testing::TempPath("tol.json");
+  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --gmm-tolerance 1e-5 --fj-tolerance 1e-4").exit_code, 0);
+  const auto j = nlohmann::json::parse(std::string(MappedFile(model).text()));
+  EXPECT_EQ(j.at("options").at("em").at("tolerance").get<double>(), 1e-5);
+  EXPECT_EQ(j.at("options").at("fj_tolerance").get<double>(), 1e-4);
+  EXPECT_EQ(RunFbm("infer " + c3d + " --gmm-tolerance 0").exit_code, 2);
+}
+
 // The numpy peer (experiments/peers/numpy_fbm.py, Debian's numpy) computes R^E and R^c its own
 // way (np.percentile, sorted rows with gaps): fbm's `--matrices` must agree on a chain with gaps
 // across tile and block edges (37 markers, 9 000 frames: fbm seeds its tails from a sample).
