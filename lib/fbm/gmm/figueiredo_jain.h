@@ -45,8 +45,10 @@ struct FigueiredoJainOptions {
   int kmax = 10;  // >= kmin
   int kmin = 1;   // >= 1
   // Relative change of the message length that ends the inner loop. The authors' demos use
-  // 1e-4; 1e-5 gave the same selections as 1e-7 on experiments 01 and 03 at a tenth of the sweeps
-  // (1 225 values: 848 sweeps at 6 components before one annihilates, 33 at 1e-5).
+  // 1e-4. Until issue 11 1e-7, where a level crawls while a component drains away (1 225 values:
+  // 848 sweeps at 6 components, 33 at 1e-5); 1e-5 is 40x faster and selected better in
+  // experiment 01 (1 000 values: recovery of the true K 0.665 -> 0.960 separated) and on the
+  // 24-marker chain of experiment 03 (ARI 0.946 -> 0.972; the other bodies within 0.007).
   double tolerance = 1e-5;
   int max_sweeps_per_level = 2000;  // CEM^2 sweeps over all components per number of components
   CovarianceType covariance = CovarianceType::kFull;
