@@ -16,9 +16,9 @@
 namespace fbm {
 namespace {
 
-// Markers per tile and frames per block: a tile pair's blocks (2 x 16 markers x 7 arrays x 512
-// frames of doubles, 900 KB) stay in L2 while its 256 pairs are computed, and each position is
-// read from memory once per tile pair instead of once per pair.
+// Markers per tile and frames per block: a tile pair's filter blocks (2 x 16 markers x 512 frames
+// x 7 floats and 2 bytes, 480 KB) stay in L2 while its 256 pairs are computed, and each position
+// is read from memory once per tile pair instead of once per pair.
 constexpr int kTile = 16;
 constexpr std::size_t kBlock = 512;
 // Series of at least kSampleFrom frames first look at about kSampleSize evenly spaced frames
@@ -30,24 +30,37 @@ constexpr std::size_t kBlock = 512;
 constexpr std::size_t kSampleFrom = 256;
 constexpr std::size_t kSampleSize = 512;
 
-// The blocks of the markers of one tile, `length` frames each.
+// The blocks of the markers of one tile, `length` frames each: the float arrays and usability
+// bytes of the filter (FillFilterBlock), or the double arrays of the exact values
+// (FillMarkerBlock, for the samples); the other pointers stay null.
 struct TileBlocks {
+  enum class Kind { kFilter, kExact };
   std::vector<double> doubles;
   std::vector<float> floats;
   std::vector<std::uint8_t> bytes;
   std::vector<internal::MarkerBlock> blocks;
 
-  TileBlocks(int markers, std::size_t length)
-      : doubles(static_cast<std::size_t>(markers) * internal::kMarkerBlockDoubles * length),
-        floats(static_cast<std::size_t>(markers) * internal::kMarkerBlockFloats * length),
-        bytes(static_cast<std::size_t>(markers) * internal::kMarkerBlockBytes * length) {
-    for (std::size_t m = 0; m < static_cast<std::size_t>(markers); ++m) {
-      double* d = &doubles[m * internal::kMarkerBlockDoubles * length];
-      float* f = &floats[m * internal::kMarkerBlockFloats * length];
-      std::uint8_t* b = &bytes[m * internal::kMarkerBlockBytes * length];
-      blocks.push_back({d, d + length, d + 2 * length, d + 3 * length, d + 4 * length, d + 5 * length, d + 6 * length, f,
-                        f + length, f + 2 * length, f + 3 * length, f + 4 * length, f + 5 * length, f + 6 * length, b,
-                        b + length});
+  TileBlocks(int markers, std::size_t length, Kind kind) {
+    const auto m = static_cast<std::size_t>(markers);
+    if (kind == Kind::kExact) {
+      doubles.resize(m * internal::kMarkerBlockDoubles * length);
+    } else {
+      floats.resize(m * internal::kMarkerBlockFloats * length);
+      bytes.resize(m * internal::kMarkerBlockBytes * length);
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      internal::MarkerBlock b{};
+      if (kind == Kind::kExact) {
+        double* d = &doubles[k * internal::kMarkerBlockDoubles * length];
+        b.x = d, b.y = d + length, b.z = d + 2 * length, b.gx = d + 3 * length, b.gy = d + 4 * length, b.gz = d + 5 * length,
+        b.norm = d + 6 * length;
+      } else {
+        float* f = &floats[k * internal::kMarkerBlockFloats * length];
+        std::uint8_t* y = &bytes[k * internal::kMarkerBlockBytes * length];
+        b.fx = f, b.fy = f + length, b.fz = f + 2 * length, b.fux = f + 3 * length, b.fuy = f + 4 * length,
+        b.fuz = f + 5 * length, b.fnorm = f + 6 * length, b.position_ok = y, b.gradient_ok = y + length;
+      }
+      blocks.push_back(b);
     }
   }
 };
@@ -134,12 +147,13 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
   }
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
-    TileBlocks a_blocks(kTile, kBlock), b_blocks(kTile, kBlock);
+    TileBlocks a_blocks(kTile, kBlock, TileBlocks::Kind::kFilter), b_blocks(kTile, kBlock, TileBlocks::Kind::kFilter);
     const std::size_t stride = std::max<std::size_t>(16, N / kSampleSize);
     const std::size_t sample_length = N >= kSampleFrom ? (N + stride - 1) / stride : 0;
-    std::vector<double> sample;
-    TileBlocks a_sample(sample_length > 0 ? kTile : 0, sample_length), b_sample(sample_length > 0 ? kTile : 0, sample_length);
-    std::vector<double> squared_distance(std::max(kBlock, sample_length)), coherence(std::max(kBlock, sample_length));
+    const int sampled = sample_length > 0 ? kTile : 0;
+    TileBlocks a_sample(sampled, sample_length, TileBlocks::Kind::kExact), b_sample(sampled, sample_length, TileBlocks::Kind::kExact);
+    // The sample's exact values; SampleThresholds reorders and shortens them.
+    std::vector<double> squared_distance, coherence;
     std::vector<StreamingTails> distance_tails(kTile * kTile), coherence_tails(kTile * kTile);
     std::vector<std::pair<int, int>> pairs, again;
     std::vector<std::uint8_t> distance_flag(kBlock), coherence_flag(kBlock);
@@ -212,13 +226,14 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
         }
         const TileBlocks& bs = same_tile ? a_sample : b_sample;
         for (const auto& [a, b] : pairs) {
+          squared_distance.resize(sample_length);
+          coherence.resize(sample_length);
           internal::PairBlockValues(a_sample.blocks[a - a0], bs.blocks[b - b0], sample_length, sum_denominator, squared_distance.data(),
                                     coherence.data());
           const int k = (a - a0) * kTile + (b - b0);
           double below, above;
           for (auto [tails, values] : {std::pair{&distance_tails[k], &squared_distance}, std::pair{&coherence_tails[k], &coherence}}) {
-            sample.assign(values->begin(), values->begin() + static_cast<long>(sample_length));
-            if (SampleThresholds(sample, 2 * tails->KeptSmall() / stride + 2, 2 * tails->KeptLarge() / stride + 2, &below, &above)) {
+            if (SampleThresholds(*values, 2 * tails->KeptSmall() / stride + 2, 2 * tails->KeptLarge() / stride + 2, &below, &above)) {
               tails->Seed(below, above);
             }
           }

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <utility>
 #include <vector>
 
 #include "fbm/core/error.h"
+#include "fbm/stats/streaming_tails.h"
 
 namespace fbm {
 namespace {
@@ -54,38 +54,17 @@ double PercentileFrom(std::span<double> v, std::size_t from, double p, QuantileM
   FBM_CHECK(false);
 }
 
-// Both tails in one pass: the `small` smallest values in a max-heap and the `large` largest in
-// a min-heap; most values are rejected by one comparison with each heap's top. Exact.
+// Both tails in one pass by the streaming tails of the pairwise ranges (exact), when the two
+// percentiles need few order statistics.
 bool TailRanges(std::span<const double> v, double low, double high, QuantileMethod method, double* result) {
   const std::size_t n = v.size();
   const QuantileRanks lo = RanksOfPercentile(n, low, method), hi = RanksOfPercentile(n, high, method);
-  const std::size_t lo_a = lo.a, lo_b = lo.b, hi_a = hi.a, hi_b = hi.b;
-  const std::size_t small = lo_b + 1, large = n - hi_a;  // ranks 0..lo_b and hi_a..n-1
+  const std::size_t small = lo.b + 1, large = n - hi.a;  // ranks 0..lo.b and hi.a..n-1
   if (small + large > n / 4 || small == 0 || large == 0) return false;
-  thread_local std::vector<double> lo_heap, hi_heap;
-  lo_heap.assign(v.begin(), v.begin() + static_cast<long>(small));
-  std::make_heap(lo_heap.begin(), lo_heap.end());  // max-heap
-  hi_heap.assign(v.begin(), v.begin() + static_cast<long>(large));
-  std::make_heap(hi_heap.begin(), hi_heap.end(), std::greater<>());  // min-heap
-  for (std::size_t i = small; i < n; ++i) {
-    if (v[i] < lo_heap.front()) {
-      std::pop_heap(lo_heap.begin(), lo_heap.end());
-      lo_heap.back() = v[i];
-      std::push_heap(lo_heap.begin(), lo_heap.end());
-    }
-  }
-  for (std::size_t i = large; i < n; ++i) {
-    if (v[i] > hi_heap.front()) {
-      std::pop_heap(hi_heap.begin(), hi_heap.end(), std::greater<>());
-      hi_heap.back() = v[i];
-      std::push_heap(hi_heap.begin(), hi_heap.end(), std::greater<>());
-    }
-  }
-  std::sort(lo_heap.begin(), lo_heap.end());  // ranks 0..lo_b
-  std::sort(hi_heap.begin(), hi_heap.end());  // ranks hi_a..n-1
-  const double q_lo = PercentileFromRanks(lo_heap[lo_a], lo_heap[lo_b], lo, method);
-  const double q_hi = PercentileFromRanks(hi_heap[0], hi_heap[hi_b - hi_a], hi, method);
-  *result = q_hi - q_lo;
+  thread_local StreamingTails tails;  // keeps its buffers from call to call
+  tails.Reset(n, low, high, method);
+  tails.Add(v.data(), n);
+  *result = tails.Range();
   return true;
 }
 

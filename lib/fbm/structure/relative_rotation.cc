@@ -34,6 +34,16 @@ int ReferenceFrame(const Trajectories& t, const std::vector<int>& markers, int r
   return -1;
 }
 
+// Calls fn(f) for about max_frames evenly spaced frames where every marker is valid.
+template <typename Fn>
+void ForSampledValidFrames(const Trajectories& t, const std::vector<int>& markers, int max_frames, Fn fn) {
+  const int N = t.NumFrames();
+  const int step = std::max(1, N / std::max(1, max_frames));
+  for (int f = 0; f < N; f += step) {
+    if (AllValid(t, markers, f)) fn(f);
+  }
+}
+
 double RmsRadius(const Eigen::Matrix3Xd& p) {
   const Eigen::Vector3d c = p.rowwise().mean();
   return std::sqrt((p.colwise() - c).squaredNorm() / static_cast<double>(p.cols()));
@@ -50,30 +60,27 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& t, const std::vecto
   if (a.size() < 3 || b.size() < 2) return r;
   std::vector<int> both = a;
   both.insert(both.end(), b.begin(), b.end());
-  const int N = t.NumFrames();
   const int ref = ReferenceFrame(t, both, reference_frame);
   if (ref < 0) return r;
   const Eigen::Matrix3Xd a_ref = Positions(t, a, ref), b_ref = Positions(t, b, ref);
   const double ra = RmsRadius(a_ref), rb = RmsRadius(b_ref);
   if (!(ra > 0 && rb > 0)) return r;
-  const int step = std::max(1, N / std::max(1, max_frames));
   std::vector<double> angles;
-  for (int f = 0; f < N; f += step) {
-    if (!AllValid(t, both, f)) continue;
+  ForSampledValidFrames(t, both, max_frames, [&](int f) {
     const RigidFit fa = FitRigidTransform(a_ref, Positions(t, a, f));
-    if (!fa.ok) continue;
+    if (!fa.ok) return;
     const Eigen::Matrix3Xd q = fa.b_from_a.inverse() * Positions(t, b, f);  // b in a's reference frame
     double angle = 0;
     if (b.size() >= 3) {
       const RigidFit fb = FitRigidTransform(b_ref, q);
-      if (!fb.ok) continue;
+      if (!fb.ok) return;
       angle = Eigen::AngleAxisd(fb.b_from_a.rotation()).angle();
     } else {
       const Eigen::Vector3d u = (b_ref.col(1) - b_ref.col(0)).normalized(), v = (q.col(1) - q.col(0)).normalized();
       angle = std::acos(std::clamp(u.dot(v), -1.0, 1.0));
     }
     angles.push_back(angle * kDeg);
-  }
+  });
   r.frames_used = static_cast<int>(angles.size());
   if (angles.size() < 20) return r;
   r.p99_deg = Percentile(angles, 99.0);
@@ -89,19 +96,15 @@ double ComputeRelativeDisplacement(const Trajectories& t, const std::vector<int>
   if (cluster.size() < 3) return NAN;
   std::vector<int> all = cluster;
   all.push_back(marker);
-  const int N = t.NumFrames();
   const int ref = ReferenceFrame(t, all, reference_frame);
   if (ref < 0) return NAN;
   const Eigen::Matrix3Xd c_ref = Positions(t, cluster, ref);
   const Eigen::Vector3d m_ref = t.Position(marker, ref);
-  const int step = std::max(1, N / std::max(1, max_frames));
   std::vector<double> moved;
-  for (int f = 0; f < N; f += step) {
-    if (!AllValid(t, all, f)) continue;
+  ForSampledValidFrames(t, all, max_frames, [&](int f) {
     const RigidFit fit = FitRigidTransform(c_ref, Positions(t, cluster, f));
-    if (!fit.ok) continue;
-    moved.push_back((fit.b_from_a.inverse() * Eigen::Vector3d(t.Position(marker, f)) - m_ref).norm());
-  }
+    if (fit.ok) moved.push_back((fit.b_from_a.inverse() * Eigen::Vector3d(t.Position(marker, f)) - m_ref).norm());
+  });
   if (moved.size() < 20) return NAN;
   return Percentile(moved, 99.0);
 }

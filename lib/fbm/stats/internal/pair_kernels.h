@@ -1,8 +1,9 @@
 #pragma once
 // The inner loops of the pairwise ranges (pairwise_ranges.cc) over a block of frames, in
-// structure-of-arrays double form so that they vectorise; compiled for AVX2 as well as the
-// baseline (chosen at run time), without contraction into FMA, so that every value is
-// bit-identical to the scalar formulas of eqs. (1)-(3) on any CPU.
+// structure-of-arrays form so that they vectorise: exact values in double, and the float filter
+// that decides which frames need them; compiled for AVX2 as well as the baseline (chosen at run
+// time), without contraction into FMA, so that every exact value is bit-identical to the scalar
+// formulas of eqs. (1)-(3) on any CPU.
 
 #include <cstddef>
 #include <cstdint>
