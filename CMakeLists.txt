@@ -12,7 +12,12 @@ endif()
 option(FBM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FBM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FBM_BUILD_EXPERIMENTS "Build the fbm command line and experiment drivers" ON)
+option(FBM_BUILD_EXPERIMENT_DRIVERS "With FBM_BUILD_EXPERIMENTS: the experiment drivers too, not only fbm" ON)
 set(FBM_SANITIZE "" CACHE STRING "Sanitizers to enable, e.g. address;undefined")
+option(FBM_BUILD_FUZZERS "Build the libFuzzer targets (clang only; tests/fuzz)" OFF)
+set(FBM_TEST_PREFIX "" CACHE STRING "Prefix of every test name (the sanitizer tree's tests read sanitize.*)")
+set(FBM_SANITIZER_TREE "" CACHE PATH
+    "A second build tree (clang, sanitizers, fuzzers) whose tests this tree's ctest runs as well")
 set(FBM_DEFAULT_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data/real"
     CACHE PATH "Real recordings used when FBM_DATA_DIR is not set")
 
@@ -53,6 +58,17 @@ if(FBM_SANITIZE)
   endif()
 endif()
 
+if(FBM_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FBM_BUILD_FUZZERS needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation everywhere; only the fuzz binaries link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(FBM_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_compile_options(-gline-tables-only)  # file and line in sanitizer reports, at little cost
+endif()
+
 add_subdirectory(lib)
 add_subdirectory(synth)
 if(FBM_BUILD_EXPERIMENTS)
@@ -60,4 +76,17 @@ if(FBM_BUILD_EXPERIMENTS)
 endif()
 if(FBM_BUILD_TESTS OR FBM_BUILD_BENCHMARKS)
   add_subdirectory(tests)
+endif()
+if(FBM_BUILD_TESTS AND FBM_SANITIZER_TREE)
+  # ctest reads this file when it runs: the sanitizer tree's tests join this tree's (one run, one
+  # count), or one skipped test says why there are none.
+  file(WRITE ${PROJECT_BINARY_DIR}/sanitizer_tree.cmake
+"if(EXISTS \"${FBM_SANITIZER_TREE}/CTestTestfile.cmake\")
+  subdirs(\"${FBM_SANITIZER_TREE}\")
+else()
+  add_test(sanitize.absent /bin/sh -c \"echo 'no sanitizer tree at ${FBM_SANITIZER_TREE}: clang is absent (./fbm.sh test installs it)'; exit 77\")
+  set_tests_properties(sanitize.absent PROPERTIES SKIP_RETURN_CODE 77 LABELS \"sanitize;fuzz\")
+endif()
+")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${PROJECT_BINARY_DIR}/sanitizer_tree.cmake)
 endif()

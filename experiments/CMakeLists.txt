@@ -2,6 +2,11 @@ add_executable(fbm fbm/main.cc fbm/info_command.cc fbm/convert_command.cc fbm/de
 target_link_libraries(fbm PRIVATE fbm_io fbm_structure fbm_joints fbm_synth CLI11::CLI11)
 set_target_properties(fbm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
+# The sanitizer tree needs only the command line (its tests run it).
+if(NOT FBM_BUILD_EXPERIMENT_DRIVERS)
+  return()
+endif()
+
 # Experiments: one driver per figure or sweep, using only the public API. Each records the
 # source revision at the start of the run (git describe --dirty) in its run.json.
 add_library(fbm_experiment_support STATIC common/experiment_support.cc)

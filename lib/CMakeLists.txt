@@ -13,7 +13,7 @@ set_source_files_properties(fbm/core/vector_math.cc fbm/stats/internal/pair_kern
 fbm_add_library(fbm_io
   SOURCES fbm/io/file.cc fbm/io/internal/binary.cc fbm/io/c3d_reader.cc
           fbm/io/c3d_writer.cc fbm/io/trc.cc fbm/io/tsv.cc fbm/io/csv_writer.cc
-          fbm/io/internal/text.cc fbm/io/capture_io.cc fbm/io/model_io.cc fbm/io/truth_io.cc fbm/io/label_map.cc
+          fbm/io/internal/text.cc fbm/io/internal/json_text.cc fbm/io/values_csv.cc fbm/io/capture_io.cc fbm/io/model_io.cc fbm/io/truth_io.cc fbm/io/label_map.cc
   DEPS fbm_core nlohmann_json::nlohmann_json)
 
 fbm_add_library(fbm_stats

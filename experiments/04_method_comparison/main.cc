@@ -52,6 +52,7 @@
 #include "fbm/core/error.h"
 #include "fbm/io/capture_io.h"
 #include "fbm/io/file.h"
+#include "fbm/io/internal/json_text.h"
 #include "fbm/io/label_map.h"
 #include "fbm/structure/pipeline.h"
 #include "fbm/structure/score.h"
@@ -220,7 +221,9 @@ std::string JointEvidence(const std::string& file, const fbm::Capture& cap, cons
 int RunReal(const std::string& out, const std::string& revision) {
   std::string csv = "file,label_map,method,s,ari,rooted_accuracy,edge_f1,groups,segments,markers_scored,markers_unassigned\n";
   std::string evidence = "file,parent_segment,segment,cross_pairs,cross_min_mm,cross_median_mm,within_max_mm,shown\n";
-  for (const auto& [file, map] : kRealFiles) {
+  for (const auto& real_file : kRealFiles) {
+    const std::string& file = real_file.first;  // named, not bound: lambdas below capture them
+    const std::string& map = real_file.second;
     const std::string path = fbm::DataDir() + "/" + file;
     if (!std::filesystem::exists(path)) {
       std::printf("skipped %s: not found (set FBM_DATA_DIR)\n", path.c_str());
@@ -233,7 +236,7 @@ int RunReal(const std::string& out, const std::string& revision) {
     const std::string map_path = std::string(FBM_SOURCE_DIR) + "/experiments/04_method_comparison/label_maps/" + map;
     const fbm::MappedFile mf(map_path);
     const fbm::ReferenceStructure truth =
-        fbm::ReferenceFromLabelMap(nlohmann::json::parse(mf.text()), cap.labels, map_path);
+        fbm::ReferenceFromLabelMap(fbm::internal::ParseJsonText(mf.text(), map_path), cap.labels, map_path);
     fbm::FbmOptions paper;
     fbm::FbmResult shared = fbm::InferFbm(paper, cap);
     evidence += JointEvidence(file, cap, truth, shared.ranges.distance_range);

@@ -4,6 +4,7 @@
 #include "experiments/fbm/commands.h"
 #include "fbm/core/error.h"
 #include "fbm/io/capture_io.h"
+#include "fbm/io/file.h"
 
 namespace fbm::cli {
 namespace {
@@ -25,6 +26,7 @@ void AddConvertCommand(CLI::App& app) {
   AddReadOptions(cmd, &args->read);
   cmd->callback([args] {
     if (!FormatFromExtension(args->out)) throw Error(args->out + ": cannot write this format (fbm writes .c3d, .trc, .tsv and .csv)");
+    CheckOutputPath(args->out, {args->in});
     const Capture cap = ReadCapture(args->in, args->read);
     WriteOptions w;
     w.c3d.storage = args->c3d_int ? C3dStorage::kInt16 : C3dStorage::kFloat;

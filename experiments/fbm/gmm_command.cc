@@ -9,7 +9,7 @@
 #include "fbm/gmm/mixture_fit.h"
 #include "fbm/gmm/threshold.h"
 #include "fbm/io/file.h"
-#include "fbm/io/internal/text.h"
+#include "fbm/io/values_csv.h"
 
 namespace fbm::cli {
 
@@ -41,33 +41,17 @@ void AddGmmCommand(CLI::App& app) {
     } else if (a->transform != "identity") {
       throw Error("--gmm-transform: expected identity or log, got '" + a->transform + "'");
     }
-    if (a->column < 1) throw Error("--column: must be at least 1");
     const MappedFile file(a->file);
+    const ValuesColumn column = ParseValuesColumn(file.text(), a->file, a->column);
     std::vector<double> values;
-    const auto lines = internal::Lines(file.text());
-    for (std::size_t i = 0; i < lines.size(); ++i) {
-      if (internal::Trim(lines[i]).empty()) continue;
-      const char sep = lines[i].find(',') != std::string_view::npos ? ',' : '\t';
-      const auto fields = sep == '\t' && lines[i].find('\t') == std::string_view::npos ? internal::SplitBlanks(lines[i])
-                                                                                      : internal::SplitKeepEmpty(lines[i], sep);
-      if (static_cast<int>(fields.size()) < a->column) {
-        throw Error(a->file + ": line " + std::to_string(i + 1) + " has no column " + std::to_string(a->column));
+    values.reserve(column.values.size());
+    for (std::size_t i = 0; i < column.values.size(); ++i) {
+      const double v = column.values[i];
+      if (o.transform == MixtureTransform::kLog && v <= -1e-6) {
+        throw Error(a->file + ": line " + std::to_string(column.lines[i]) + ": a negative value cannot be log-transformed");
       }
-      bool gap;
-      const auto v = internal::ParseNumber(fields[a->column - 1], &gap);
-      if (!v) {
-        if (i == 0 && !gap) continue;  // a header
-        if (gap) continue;             // an empty cell: unknown
-        throw Error(a->file + ": line " + std::to_string(i + 1) + ": '" + internal::Trim(fields[a->column - 1]) +
-                    "' is not a number");
-      }
-      if (!std::isfinite(*v)) throw Error(a->file + ": line " + std::to_string(i + 1) + ": not a finite number");
-      if (o.transform == MixtureTransform::kLog && *v <= -1e-6) {
-        throw Error(a->file + ": line " + std::to_string(i + 1) + ": a negative value cannot be log-transformed");
-      }
-      values.push_back(o.transform == MixtureTransform::kLog ? std::log(*v + 1e-6) : *v);
+      values.push_back(o.transform == MixtureTransform::kLog ? std::log(v + 1e-6) : v);
     }
-    if (values.empty()) throw Error(a->file + ": no numbers in column " + std::to_string(a->column));
     const MixtureFit fit = FitMixture(o, values);
     const ThresholdResult t = ComputeThreshold(fit.mixture, a->s);
     nlohmann::json comps = nlohmann::json::array();

@@ -196,6 +196,10 @@ void AddInferCommand(CLI::App& app) {
   cmd->add_flag("--strict", a->strict, "refuse a capture with a marker that is valid in no frame instead of dropping it");
   AddReadOptions(cmd, &a->read);
   cmd->callback([a] {
+    for (const auto& out : {a->model_out, a->dot_out,
+                            a->matrices_prefix.empty() ? std::string() : a->matrices_prefix + "_distance_range.csv"}) {
+      CheckOutputPath(out, {a->file});
+    }
     Capture cap = ReadCapture(a->file, a->read);
     FbmOptions o;
     ParseAutoOptions(*a, &o);

@@ -77,6 +77,8 @@ void AddJointsCommand(CLI::App& app) {
   cmd->add_option("--threads", a->threads, "threads for the pair fits (0: all)")->capture_default_str();
   AddReadOptions(cmd, &a->read);
   cmd->callback([a] {
+    CheckOutputPath(a->out, {a->file, a->model});
+    CheckOutputPath(a->centres, {a->file, a->model});
     const FbmModel model = ReadModelJson(a->model);
     const Capture cap = ReadCapture(a->file, a->read);
     const Trajectories points = MarkersOfModel(cap, model, a->file, a->model);

@@ -5,6 +5,7 @@
 #include "experiments/fbm/commands.h"
 #include "fbm/core/error.h"
 #include "fbm/io/file.h"
+#include "fbm/io/internal/json_text.h"
 #include "fbm/io/label_map.h"
 #include "fbm/io/model_io.h"
 #include "fbm/io/truth_io.h"
@@ -57,13 +58,8 @@ void AddScoreCommand(CLI::App& app) {
     const FbmModel m = ReadModelJson(a->model);
     // TRUTH is a truth.json, or a label map (schema fbm-label-map) applied to the model's labels.
     const MappedFile file(a->truth);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(file.text());
-    } catch (const nlohmann::json::exception& e) {
-      throw Error(a->truth + ": not JSON: " + e.what());
-    }
-    const ReferenceStructure t = IsLabelMap(j) ? ReferenceFromLabelMap(j, m.markers, a->truth) : ReadTruthStructure(a->truth);
+    const nlohmann::json j = internal::ParseJsonText(file.text(), a->truth);
+    const ReferenceStructure t = IsLabelMap(j) ? ReferenceFromLabelMap(j, m.markers, a->truth) : ReferenceFromTruthJson(j, a->truth);
     const StructureScore s = ScoreStructure(m, t);
     if (a->json) {
       std::cout << s.ToJson(m, t).dump(2) << "\n";

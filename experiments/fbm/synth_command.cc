@@ -5,6 +5,7 @@
 
 #include "experiments/fbm/commands.h"
 #include "fbm/core/error.h"
+#include "fbm/io/file.h"
 #include "fbm/synth/synthesize.h"
 
 namespace fbm::cli {
@@ -55,18 +56,22 @@ void ApplyMotion(const std::string& motion, synth::SynthOptions* o) {
 void AddSynthCommand(CLI::App& app) {
   struct Args {
     synth::SynthOptions o;
-    std::string motion = "rom", out, name;
+    std::string motion = "rom", out, name, write_body;
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("synth", "synthesize a capture with ground truth");
   AddSynthOptions(cmd, &a->o, &a->motion);
   cmd->add_option("-o,--out", a->out, "output folder")->required();
   cmd->add_option("--name", a->name, "file name of the capture (default <body>_<motion>)");
+  cmd->add_option("--write-body", a->write_body,
+                  "also write the body as JSON (the built-in bodies as a start for a body file of your own)");
   cmd->callback([a] {
     ApplyMotion(a->motion, &a->o);
     const synth::SynthResult r = synth::Synthesize(a->o);
     const std::string name = a->name.empty() ? r.capture.source.path : a->name;
     const auto files = synth::WriteSynthOutput(r, a->out, name);
+    // The nominal body (before the capture's anthropometric perturbation), as --body reads it.
+    if (!a->write_body.empty()) WriteFileAtomically(a->write_body, synth::BodyToJson(synth::NominalBody(a->o)).dump(2) + "\n");
     std::printf("wrote %s, %s and %s/truth.json: %d markers, %d segments, %d frames at %g Hz (seed %llu)\n",
                 files[0].c_str(), files[1].c_str(), a->out.c_str(), r.capture.NumMarkers(),
                 static_cast<int>(r.body.segments.size()), r.capture.NumFrames(), r.capture.rate_hz,

@@ -13,7 +13,7 @@ namespace {
 FbmModel HandModel() {
   FbmModel m;
   m.fbm_version = "test";
-  m.source = {"a.c3d", "c3d", 100, 3, 50.0};
+  m.source = {"a.c3d", "c3d", 100, 3, 50.0, nlohmann::json::object(), {}};
   m.markers = {"A", "B", "C"};
   m.tdcb = {{0, 0.0, 1.0, 0}, {1, 5.0, 2.0, 3}, {2, 9.0, 0.5, 9}};
   m.peak_marker = 0;

@@ -16,7 +16,7 @@ TEST(StreamingTails, EqualsThePercentilesOfAllValues) {
   std::normal_distribution<double> z;
   for (auto method : {QuantileMethod::kLinear, QuantileMethod::kLower, QuantileMethod::kHigher, QuantileMethod::kNearest,
                       QuantileMethod::kMidpoint}) {
-    for (const auto [low, high] : {std::pair{0.5, 99.5}, std::pair{1.0, 99.0}, std::pair{0.0, 100.0}, std::pair{30.0, 40.0}}) {
+    for (const auto& [low, high] : {std::pair{0.5, 99.5}, std::pair{1.0, 99.0}, std::pair{0.0, 100.0}, std::pair{30.0, 40.0}}) {
       for (std::size_t bound : {1u, 2u, 7u, 200u, 3001u}) {
         for (std::size_t n : {std::size_t{1}, bound / 2 + 1, bound}) {
           const bool ties = n % 2 == 0;

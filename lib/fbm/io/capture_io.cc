@@ -30,25 +30,37 @@ std::optional<FileFormat> FormatFromExtension(const std::string& path) {
   return std::nullopt;
 }
 
-Capture ReadCapture(const std::string& path, const ReadOptions& options) {
+namespace {
+
+Capture ParseCaptureOf(std::span<const std::uint8_t> bytes, const std::string& name, std::optional<FileFormat> format,
+                       const ReadOptions& options, const MappedFile* file) {
   std::string error;
-  if (!options.IsValid(&error)) throw Error(path + ": " + error);
-  const MappedFile file(path);
-  const auto bytes = file.bytes();
-  auto format = FormatFromExtension(path);
+  if (!options.IsValid(&error)) throw Error(name + ": " + error);
   if (!format || *format == FileFormat::kCsv) format = SniffFormat(bytes);
-  if (!format) throw Error(path + ": unknown file format (fbm reads .c3d, .trc and .tsv)");
-  const std::string_view text = file.text();
+  if (!format) throw Error(name + ": unknown file format (fbm reads .c3d, .trc and .tsv)");
+  const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   Capture cap;
   switch (*format) {
-    case FileFormat::kC3d: cap = ParseC3d(bytes, path, options, &file); break;
-    case FileFormat::kTrc: cap = ParseTrc(text, path, options); break;
-    case FileFormat::kTsv: cap = ParseTsv(text, path, options); break;
+    case FileFormat::kC3d: cap = ParseC3d(bytes, name, options, file); break;
+    case FileFormat::kTrc: cap = ParseTrc(text, name, options); break;
+    case FileFormat::kTsv: cap = ParseTsv(text, name, options); break;
     case FileFormat::kCsv: break;
   }
-  if (cap.NumMarkers() == 0) throw Error(path + ": the file holds no markers");
-  if (cap.NumFrames() == 0) throw Error(path + ": the file holds no frames");
+  if (cap.NumMarkers() == 0) throw Error(name + ": the file holds no markers");
+  if (cap.NumFrames() == 0) throw Error(name + ": the file holds no frames");
   return cap;
+}
+
+}  // namespace
+
+Capture ParseCapture(std::span<const std::uint8_t> bytes, const std::string& name, std::optional<FileFormat> format,
+                     const ReadOptions& options) {
+  return ParseCaptureOf(bytes, name, format, options, nullptr);
+}
+
+Capture ReadCapture(const std::string& path, const ReadOptions& options) {
+  const MappedFile file(path);
+  return ParseCaptureOf(file.bytes(), path, FormatFromExtension(path), options, &file);
 }
 
 void WriteCapture(const Capture& capture, const std::string& path, const WriteOptions& options) {

@@ -11,32 +11,19 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 
 #include "fbm/core/error.h"
 
 namespace fbm {
 
-std::vector<std::uint8_t> ReadFileBytes(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a directory, not a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open: " + std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw Error(path + ": cannot determine the file size");
-  in.seekg(0, std::ios::beg);
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
-  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size)) {
-    throw Error(path + ": read error");
-  }
-  return bytes;
-}
+namespace {
 
-MappedFile::MappedFile(const std::string& path) {
+// Opens `path` for reading as a regular file: a directory, a FIFO (whose open would wait for a
+// writer), a socket or a device is refused by name. Returns the descriptor and its size.
+int OpenRegularFile(const std::string& path, std::size_t* size) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a directory, not a file");
-  const int fd = ::open(path.c_str(), O_RDONLY);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) throw Error(path + ": cannot open: " + std::strerror(errno));
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
@@ -44,7 +31,38 @@ MappedFile::MappedFile(const std::string& path) {
     ::close(fd);
     throw Error(path + ": cannot open: " + std::strerror(e));
   }
-  size_ = static_cast<std::size_t>(st.st_size);
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    throw Error(path + (S_ISDIR(st.st_mode) ? ": is a directory, not a file"
+                                            : ": not a regular file (a FIFO, socket or device): fbm reads files"));
+  }
+  *size = static_cast<std::size_t>(st.st_size);
+  return fd;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> ReadFileBytes(const std::string& path) {
+  std::size_t size = 0;
+  const int fd = OpenRegularFile(path, &size);
+  std::vector<std::uint8_t> bytes(size);
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::read(fd, bytes.data() + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int e = errno;
+      ::close(fd);
+      throw Error(path + ": read error" + (n < 0 ? std::string(": ") + std::strerror(e) : ": the file shrank while read"));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  return bytes;
+}
+
+MappedFile::MappedFile(const std::string& path) {
+  const int fd = OpenRegularFile(path, &size_);
   if (size_ > 0) {
     // Small files are read at once; large ones page in as they are read (and Release drops
     // what is behind the reader).
@@ -88,6 +106,22 @@ void WriteFileAtomically(const std::string& path, std::string_view contents) {
     std::remove(tmp.c_str());
     throw Error(path + ": cannot write: " + std::strerror(e));
   }
+}
+
+void CheckOutputPath(const std::string& path, const std::vector<std::string>& inputs) {
+  if (path.empty()) return;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(path);
+  if (fs::is_directory(p, ec)) throw Error(path + ": cannot write: is a folder");
+  for (const auto& in : inputs) {
+    if (!in.empty() && fs::exists(p, ec) && fs::equivalent(p, fs::path(in), ec)) {
+      throw Error(path + ": cannot write: it is the input file (fbm does not overwrite what it reads)");
+    }
+  }
+  const fs::path folder = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(folder, ec)) throw Error(path + ": cannot write: the folder " + folder.string() + " does not exist");
+  if (::access(folder.c_str(), W_OK) != 0) throw Error(path + ": cannot write: " + std::strerror(errno));
 }
 
 std::string FileExtension(const std::string& path) {

@@ -38,6 +38,12 @@ class MappedFile {
 // the temporary file is removed and fbm::Error names the path and the reason.
 void WriteFileAtomically(const std::string& path, std::string_view contents);
 
+// Checks, before any work is done, that `path` can be written as an output: its folder exists and
+// is writable, it is not a folder itself, and it is none of `inputs` (fbm never overwrites what it
+// reads; `-o` given the capture's own path is a typo that would destroy the recording).
+// fbm::Error naming the path otherwise. An empty path (no such output asked for) passes.
+void CheckOutputPath(const std::string& path, const std::vector<std::string>& inputs);
+
 // The lower-case extension without the dot ("c3d" for "a/b.C3D"), or "".
 std::string FileExtension(const std::string& path);
 

@@ -1,9 +1,11 @@
 #include "fbm/io/model_io.h"
 
+#include <charconv>
 #include <cmath>
 
 #include "fbm/core/error.h"
 #include "fbm/io/file.h"
+#include "fbm/io/internal/json_text.h"
 #include "fbm/io/internal/text.h"
 
 namespace fbm {
@@ -112,7 +114,15 @@ FbmModel ModelFromJson(const nlohmann::json& j, const std::string& name) {
       for (const auto& l : g.at("markers")) group.markers.push_back(index(l));
       group.initial = index(g.at("initial"));
       group.parent = g.at("parent").is_null() ? -1 : g.at("parent").get<int>();
-      for (const auto& [k, v] : g.at("votes").items()) group.votes[std::stoi(k)] = v.get<int>();
+      for (const auto& [k, v] : g.at("votes").items()) {
+        int voted = -1;
+        const auto [end, ec] = std::from_chars(k.data(), k.data() + k.size(), voted);
+        if (ec != std::errc() || end != k.data() + k.size() || voted < 0) {
+          throw Error(name + ": malformed fbm model: group " + std::to_string(group.id) + " votes for '" +
+                      internal::TextAsUtf8(k) + "', not a group id");
+        }
+        group.votes[voted] = v.get<int>();
+      }
       m.groups.push_back(std::move(group));
     }
     m.root_group = j.at("root_group");
@@ -157,11 +167,13 @@ void WriteModelJson(const FbmModel& model, const std::string& path) {
   WriteFileAtomically(path, ModelToJson(model).dump(2) + "\n");
 }
 
+FbmModel ParseModelJson(std::string_view text, const std::string& name) {
+  return ModelFromJson(internal::ParseJsonText(text, name), name);
+}
+
 FbmModel ReadModelJson(const std::string& path) {
   const MappedFile file(path);
-  nlohmann::json j = nlohmann::json::parse(file.text(), nullptr, false);
-  if (j.is_discarded()) throw Error(path + ": not valid JSON");
-  return ModelFromJson(j, path);
+  return ParseModelJson(file.text(), path);
 }
 
 std::string ModelToDot(const FbmModel& m) {

@@ -3,6 +3,7 @@
 // out in README.md), the DOT tree, and labelled matrices as CSV.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -17,6 +18,8 @@ nlohmann::json ModelToJson(const FbmModel& model);
 FbmModel ModelFromJson(const nlohmann::json& json, const std::string& name);
 
 void WriteModelJson(const FbmModel& model, const std::string& path);
+// The text of a model.json; fbm::Error naming `name` for anything that is not a valid model.
+FbmModel ParseModelJson(std::string_view text, const std::string& name);
 FbmModel ReadModelJson(const std::string& path);
 
 // One node per group labelled with its markers, edges parent -> child labelled with the

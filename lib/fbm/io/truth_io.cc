@@ -2,6 +2,8 @@
 
 #include "fbm/core/error.h"
 #include "fbm/io/file.h"
+#include "fbm/io/internal/json_text.h"
+#include "fbm/io/internal/text.h"
 
 namespace fbm {
 
@@ -31,11 +33,13 @@ ReferenceStructure ReferenceFromTruthJson(const nlohmann::json& j, const std::st
   }
 }
 
+ReferenceStructure ParseTruthJson(std::string_view text, const std::string& name) {
+  return ReferenceFromTruthJson(internal::ParseJsonText(text, name), name);
+}
+
 ReferenceStructure ReadTruthStructure(const std::string& path) {
   const MappedFile file(path);
-  const nlohmann::json j = nlohmann::json::parse(file.text(), nullptr, false);
-  if (j.is_discarded()) throw Error(path + ": not valid JSON");
-  return ReferenceFromTruthJson(j, path);
+  return ParseTruthJson(file.text(), path);
 }
 
 }  // namespace fbm

@@ -3,6 +3,7 @@
 // markers with their segments and the segment tree rooted as FBM roots it.
 
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -11,6 +12,8 @@
 namespace fbm {
 
 ReferenceStructure ReferenceFromTruthJson(const nlohmann::json& json, const std::string& name);
+// The text of a truth.json; fbm::Error naming `name` for anything else.
+ReferenceStructure ParseTruthJson(std::string_view text, const std::string& name);
 ReferenceStructure ReadTruthStructure(const std::string& path);
 
 }  // namespace fbm

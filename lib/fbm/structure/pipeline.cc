@@ -268,7 +268,7 @@ void InferFbmStructure(const FbmOptions& options, const Capture& cap, const Pape
   FbmModel& model = r.model;
   model = FbmModel{};
   model.fbm_version = FBM_VERSION;
-  model.source = {cap.source.path, cap.source.format, t.NumFrames(), M, cap.rate_hz};
+  model.source = {cap.source.path, cap.source.format, t.NumFrames(), M, cap.rate_hz, nlohmann::json::object(), {}};
   model.markers = cap.labels;
   for (int m : r.tdcb.order) model.tdcb.push_back({m, r.tdcb.d_td[m], r.tdcb.d_cb[m], r.tdcb.bucket[m]});
   model.peak_marker = r.tdcb.peak_marker;

@@ -121,9 +121,12 @@ Candidate Refine(const std::vector<std::vector<Eigen::Vector3d>>& frames, Eigen:
     n = normal, s = sn;
     if (settled) break;
   }
+  // At most kMaxMoves moves per step length (3 rad at the first): each move lowers the spread, but
+  // on absurd coordinates (1e30 mm) rounding can keep lowering it by a last bit for ever.
+  constexpr int kMaxMoves = 100;
   for (double step_rad = 0.03; step_rad > 1e-5; step_rad *= 0.5) {
     bool improved = true;
-    while (improved) {
+    for (int moves = 0; improved && moves < kMaxMoves; ++moves) {
       improved = false;
       const Eigen::Vector3d a = n.unitOrthogonal(), b = n.cross(a);
       for (const Eigen::Vector3d& d : {a, Eigen::Vector3d(-a), b, Eigen::Vector3d(-b)}) {

@@ -2,14 +2,14 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <random>
-#include <sstream>
 
 #include <Eigen/Geometry>
 
 #include "fbm/core/error.h"
+#include "fbm/io/file.h"
+#include "fbm/io/internal/json_text.h"
 
 namespace fbm::synth {
 namespace {
@@ -342,17 +342,20 @@ Body BodyFromJson(const nlohmann::json& j, const std::string& source) {
   }
 }
 
+Body ParseBodyJson(std::string_view text, const std::string& source) {
+  return BodyFromJson(internal::ParseJsonText(text, source), source);
+}
+
 Body LoadBody(const std::string& name_or_path) {
   for (const auto& n : BuiltinBodyNames()) {
     if (n == name_or_path) return BuiltinBody(n);
   }
-  std::ifstream in(name_or_path);
-  if (!in) throw Error("unknown body '" + name_or_path + "' (built-in: human, human-dense, dog, chain, or a JSON file)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
-  if (j.is_discarded()) throw Error(name_or_path + ": not valid JSON");
-  return BodyFromJson(j, name_or_path);
+  std::error_code ec;
+  if (!std::filesystem::exists(name_or_path, ec)) {
+    throw Error("unknown body '" + name_or_path + "' (built-in: human, human-dense, dog, chain, or a JSON file)");
+  }
+  const MappedFile file(name_or_path);
+  return ParseBodyJson(file.text(), name_or_path);
 }
 
 Body PerturbBody(const Body& body, const AnthropometryOptions& o, std::uint64_t seed) {

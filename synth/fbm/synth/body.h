@@ -17,6 +17,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -69,6 +70,8 @@ std::vector<std::string> BuiltinBodyNames();
 Body BuiltinBody(const std::string& name, int chain_segments = 5, int chain_markers = 3);
 
 Body BodyFromJson(const nlohmann::json& json, const std::string& source);
+// The text of a body JSON file; fbm::Error naming `source` for anything that is not a valid body.
+Body ParseBodyJson(std::string_view text, const std::string& source);
 nlohmann::json BodyToJson(const Body& body);
 // A built-in name, or a path to a JSON file.
 Body LoadBody(const std::string& name_or_path);

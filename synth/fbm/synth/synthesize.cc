@@ -85,11 +85,15 @@ nlohmann::json SynthOptions::ToJson() const {
           {"seed", seed}};
 }
 
+Body NominalBody(const SynthOptions& o) {
+  return o.body == "chain" ? BuiltinBody("chain", o.chain_segments, o.chain_markers) : LoadBody(o.body);
+}
+
 SynthResult Synthesize(const SynthOptions& o) {
   std::string error;
   if (!o.IsValid(&error)) throw Error("synth: " + error);
   SynthResult r;
-  Body body = o.body == "chain" ? BuiltinBody("chain", o.chain_segments, o.chain_markers) : LoadBody(o.body);
+  Body body = NominalBody(o);
   if (o.perturb_anthropometry) {
     auto rng = StreamRng(o.seed, kAnthropometry);
     body = PerturbBody(body, o.anthropometry, rng());

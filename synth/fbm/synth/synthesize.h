@@ -58,6 +58,9 @@ struct SynthResult {
   Truth truth;
 };
 
+// The body `o` names, before the per-subject perturbation (the chain with its size).
+Body NominalBody(const SynthOptions& o);
+
 SynthResult Synthesize(const SynthOptions& options);
 
 // Writes DIR/<name>.c3d, DIR/<name>.trc, DIR/truth.json, DIR/joint_centres.csv and

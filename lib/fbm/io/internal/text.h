@@ -23,8 +23,6 @@ std::string Trim(std::string_view s);
 // "Subject:LASI" -> "LASI"; a label without ':' is returned as it is.
 std::string StripSubjectPrefix(const std::string& label);
 
-// Makes labels unique: the second "RKNE" becomes "RKNE_2", the third "RKNE_3"; each rename is
-// appended to `warnings`.
 // Labels as fbm keeps them: bytes that are not UTF-8 decoded as Latin-1 (what Windows
 // acquisition software writes: "\xC9paule" is "Épaule"), with one warning; then duplicates made
 // unique (a second "RKNE" becomes "RKNE_2", with a warning).
