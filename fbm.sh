@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
 # fbm set-up and entry point on Debian 12.
 #   ./fbm.sh demo   install what is missing, build, run the demo
-#   ./fbm.sh test   install what is missing, build everything, run every test (CTest)
+#   ./fbm.sh test   install what is missing, build everything (and a clang tree with ASan, UBSan
+#                   and the libFuzzer targets), run every test (CTest: unit, sanitize, fuzz, ...)
 #   ./fbm.sh build  install and build only; the binary is build/fbm
 set -euo pipefail
 cd "$(dirname "$0")"
 
 PACKAGES=(build-essential cmake libeigen3-dev libceres-dev libboost-math-dev libgtest-dev libgmock-dev
           libbenchmark-dev nlohmann-json3-dev libcli11-dev python3-matplotlib python3-numpy python3-scipy python3-sklearn)
+# For ./fbm.sh test only: clang with its sanitizer and libFuzzer runtimes.
+TEST_PACKAGES=(clang libclang-rt-14-dev)
 
 install_missing() {
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "${PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if [ ${#missing[@]} -gt 0 ]; then
@@ -36,6 +39,18 @@ build() {
   cmake --build "$dir" -j"$(nproc)"
 }
 
+# The second tree of ./fbm.sh test: the library, the unit tests, fbm and the fuzz targets built by
+# clang with AddressSanitizer and UndefinedBehaviorSanitizer; its tests run in the same ctest.
+build_sanitizer_tree() {
+  if ! command -v clang++ > /dev/null; then
+    echo "fbm.sh: clang++ not found: the sanitizer and fuzz tests will be reported as skipped" >&2
+    return
+  fi
+  echo "fbm.sh: building the sanitizer tree (clang, ASan + UBSan, libFuzzer) in build-sanitize"
+  build build-sanitize -DCMAKE_CXX_COMPILER=clang++ "-DFBM_SANITIZE=address;undefined" -DFBM_BUILD_FUZZERS=ON \
+        -DFBM_BUILD_BENCHMARKS=OFF -DFBM_BUILD_EXPERIMENT_DRIVERS=OFF -DFBM_TEST_PREFIX=sanitize.
+}
+
 cmd=${1:-demo}
 shift || true
 case "$cmd" in
@@ -45,8 +60,9 @@ case "$cmd" in
     ./build/fbm demo "$@"
     ;;
   test)
-    install_missing
-    build build -DFBM_BUILD_TESTS=ON -DFBM_BUILD_BENCHMARKS=ON
+    install_missing "${TEST_PACKAGES[@]}"
+    build build -DFBM_BUILD_TESTS=ON -DFBM_BUILD_BENCHMARKS=ON -DFBM_SANITIZER_TREE="$PWD/build-sanitize"
+    build_sanitizer_tree
     cd build && ctest --output-on-failure -j"$(nproc)" "$@"
     ;;
   build)

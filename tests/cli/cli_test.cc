@@ -13,25 +13,14 @@
 #include "fbm/io/file.h"
 #include "fbm/io/model_io.h"
 #include "fbm/synth/rigid_chain.h"
+#include "tests/cli/run_fbm.h"
 #include "tests/support/test_data.h"
 
 namespace fbm {
 namespace {
 
-struct RunResult {
-  int exit_code;
-  std::string out;  // stdout and stderr
-};
-
-RunResult RunFbm(const std::string& args) {
-  const std::string cmd = std::string(FBM_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using testing::RunFbm;
+using testing::RunResult;
 
 std::string Generated(const std::string& name) {
   const std::string path = testing::TempPath(name);

@@ -393,7 +393,7 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   std::vector<std::string> labels;
   for (std::size_t i = 0; i < num_points; ++i) {
     std::string label = i < raw_labels.size() ? internal::Trim(raw_labels[i]) : "";
-    if (label.empty()) label = "Point" + std::to_string(i + 1);
+    if (label.empty()) label = internal::UnnamedPointLabel(i);
     if (!options.keep_non_markers && non_markers.count(label) != 0) {
       src.excluded_points.push_back(label);
       continue;

@@ -55,14 +55,35 @@ Capture ParseTrc(std::string_view text, const std::string& name, const ReadOptio
   }
 
   // Marker names: line 4, "Frame#<TAB>Time<TAB>name<TAB><TAB><TAB>name ...".
-  std::vector<std::string> names;
-  for (auto field : internal::SplitKeepEmpty(lines[3], '\t')) {
-    std::string t = internal::Trim(field);
-    if (!t.empty()) names.push_back(t);
+  // A name stands over the first of its marker's three columns: marker k's is field 2 + 3k, so a
+  // marker without a name (an empty field there) keeps its columns and is named Point<k+1>. A row
+  // whose names are not on that grid (a writer that separates them by single tabs) is read name by
+  // name.
+  const auto fields4 = internal::SplitKeepEmpty(lines[3], '\t');
+  if (fields4.size() < 2 || internal::Trim(fields4[0]).rfind("Frame", 0) != 0) {
+    fail("line 4 is not the Frame#/Time/marker-name row");
   }
-  if (names.size() < 2 || names[0].rfind("Frame", 0) != 0) fail("line 4 is not the Frame#/Time/marker-name row");
-  names.erase(names.begin(), names.begin() + 2);
-  if (names.empty()) fail("no markers named on line 4");
+  std::vector<std::string> names;
+  std::size_t last_named = 0;
+  bool on_grid = true;
+  for (std::size_t f = 2; f < fields4.size(); ++f) {
+    if (internal::Trim(fields4[f]).empty()) continue;
+    last_named = f;
+    on_grid = on_grid && (f - 2) % 3 == 0;
+  }
+  if (last_named == 0) fail("no markers named on line 4");
+  int unnamed = 0;
+  for (std::size_t f = 2; f <= last_named; ++f) {
+    std::string t = internal::Trim(fields4[f]);
+    if (on_grid) {
+      if ((f - 2) % 3 != 0) continue;
+      if (t.empty()) t = internal::UnnamedPointLabel(names.size()), ++unnamed;
+    } else if (t.empty()) {
+      continue;
+    }
+    names.push_back(t);
+  }
+  if (unnamed > 0) cap.source.warnings.push_back(std::to_string(unnamed) + " markers have no name on line 4 and were named PointN");
   if (auto nm = number("NumMarkers"); nm && static_cast<std::size_t>(*nm) != names.size()) {
     cap.source.warnings.push_back("NumMarkers says " + std::to_string(static_cast<long>(*nm)) +
                                   " but line 4 names " + std::to_string(names.size()) + " markers");

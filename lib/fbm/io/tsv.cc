@@ -38,11 +38,15 @@ Capture ParseTsv(std::string_view text, const std::string& name, const ReadOptio
   }
   auto it = header.find("MARKER_NAMES");
   if (it == header.end()) fail("not a Qualisys TSV file: no MARKER_NAMES line");
-  std::vector<std::string> names;
-  for (auto& n : it->second) {
-    if (!n.empty()) names.push_back(n);
-  }
+  // One field per marker: an empty name inside the list keeps its place (and its columns) as
+  // Point<k+1>; empty fields after the last name are a trailing tab.
+  std::vector<std::string> names(it->second.begin(), it->second.end());
+  while (!names.empty() && internal::Trim(names.back()).empty()) names.pop_back();
   if (names.empty()) fail("MARKER_NAMES lists no markers");
+  int unnamed = 0;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (internal::Trim(names[k]).empty()) names[k] = internal::UnnamedPointLabel(k), ++unnamed;
+  }
   auto number = [&](const char* key) -> std::optional<double> {
     auto h = header.find(key);
     if (h == header.end() || h->second.empty()) return std::nullopt;
@@ -60,6 +64,7 @@ Capture ParseTsv(std::string_view text, const std::string& name, const ReadOptio
   const auto rate = number("FREQUENCY");
   if (!rate || !(*rate > 0)) fail("no valid FREQUENCY in the header");
   cap.rate_hz = *rate;
+  if (unnamed > 0) cap.source.warnings.push_back(std::to_string(unnamed) + " markers have no name in MARKER_NAMES and were named PointN");
   cap.labels = internal::MakeUnique(names, &cap.source.warnings);
 
   std::vector<std::string_view> rows;

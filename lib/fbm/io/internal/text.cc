@@ -111,6 +111,8 @@ std::string Latin1ToUtf8(std::string_view s) {
 
 std::string TextAsUtf8(std::string_view s) { return IsUtf8(s) ? std::string(s) : Latin1ToUtf8(s); }
 
+std::string UnnamedPointLabel(std::size_t k) { return "Point" + std::to_string(k + 1); }
+
 std::vector<std::string> MakeUnique(const std::vector<std::string>& raw_labels,
                                     std::vector<std::string>* warnings) {
   std::vector<std::string> labels;

@@ -29,6 +29,10 @@ std::string StripSubjectPrefix(const std::string& label);
 std::vector<std::string> MakeUnique(const std::vector<std::string>& labels,
                                     std::vector<std::string>* warnings);
 
+// The label of the k-th (0-based) point when its file gives none, as every reader names it:
+// "Point<k+1>" (the C3D convention for unlabelled points).
+std::string UnnamedPointLabel(std::size_t k);
+
 // Stores a sample a text reader parsed (mm): a gap when it is exactly (0,0,0) and
 // zero_is_missing, a gap counted in *beyond_float when not Trajectories::Storable.
 void StoreTextSample(Capture* capture, int marker, int frame, const Eigen::Vector3d& position_mm, bool zero_is_missing,
