@@ -36,14 +36,14 @@ case $kind in
   model_json)
     for b in chain human; do
       c3d=$(ls "$gen/$b"/*_*.c3d | head -1)
-      "$fbm" infer "$c3d" --method paper -o "$corpus/$b-paper.json" > /dev/null 2>&1
-      "$fbm" infer "$c3d" --method auto -o "$corpus/$b-auto.json" > /dev/null 2>&1
+      "$fbm" infer "$c3d" --method paper -o "$corpus/$b-paper.json" > /dev/null
+      "$fbm" infer "$c3d" --method auto -o "$corpus/$b-auto.json" > /dev/null
     done ;;
   truth_json) for b in chain human dog; do cp "$gen/$b/truth.json" "$corpus/$b-truth.json"; done
               cp "$src"/experiments/04_method_comparison/label_maps/*.json "$corpus"/ ;;
   body_json) for b in chain human dog; do cp "$gen/$b/body.json" "$corpus/$b-body.json"; done ;;
   values_csv)
-    "$fbm" infer "$(ls "$gen"/chain/*_*.c3d | head -1)" --matrices "$gen/chain/m" > /dev/null 2>&1
+    "$fbm" infer "$(ls "$gen"/chain/*_*.c3d | head -1)" --matrices "$gen/chain/m" > /dev/null
     for f in "$gen"/chain/m_*.csv; do printf '\002' | cat - "$f" > "$corpus/$(basename "$f")"; done
     printf '\001value\n1.5\n2.5\n\n3\nnan\n40\n41\n42.5\n' > "$corpus/plain.csv" ;;
   infer) cp "$gen"/chain/*_*.c3d "$corpus/chain.c3d"; cp "$gen/chain/capture.tsv" "$corpus/chain.tsv"

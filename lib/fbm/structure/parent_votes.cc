@@ -32,7 +32,8 @@ ParentVotesResult ComputeParentVotes(const std::vector<std::vector<int>>& groups
     for (int a : groups[g]) {
       int candidate = -1;
       for (int b = 0; b < re.rows(); ++b) {
-        if (excluded[group_of[b]] || std::isnan(re(a, b))) continue;
+        // Markers in no group (auto's unassigned ones) are no candidates.
+        if (group_of[b] < 0 || excluded[group_of[b]] || std::isnan(re(a, b))) continue;
         if (candidate < 0 || re(a, b) < re(a, candidate)) candidate = b;
       }
       if (candidate < 0) continue;  // abstains
