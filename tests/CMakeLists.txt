@@ -5,7 +5,7 @@ if(FBM_BUILD_TESTS)
   target_link_libraries(fbm_test_support PUBLIC fbm_io GTest::gtest)
 
   fbm_add_test(core_test
-    SOURCES core/trajectories_test.cc core/parameter_set_test.cc core/units_test.cc core/gaps_test.cc core/vector_math_test.cc
+    SOURCES core/trajectories_test.cc core/parameter_set_test.cc core/units_test.cc core/gaps_test.cc core/vector_math_test.cc core/parallel_test.cc
     DEPS fbm_core)
   fbm_add_test(io_test
     SOURCES io/binary_test.cc io/c3d_roundtrip_test.cc io/c3d_real_files_test.cc io/c3d_malformed_test.cc

@@ -6,7 +6,7 @@
 # inputs of KIND, and for the readers the real recordings under FBM_DATA_DIR (default
 # SOURCE_DIR/../shared/data/real; copied, never committed). A crash, hang (10 s) or memory use
 # beyond 2.5 GB fails the test; the input is kept as build/tests/fuzz/findings/KIND-* with the
-# command that reproduces it.
+# command that reproduces it. FBM_FUZZ_ARGS adds libFuzzer options (long runs: results/fuzzing/).
 set -euo pipefail
 fuzzer=$1 kind=$2 seconds=$3 fbm=$4 src=$5
 data=${FBM_DATA_DIR:-$src/../shared/data/real}
@@ -59,7 +59,7 @@ max_len=1048576
 [ "$kind" = infer ] && max_len=131072
 set +e
 "$fuzzer" -seed=1 -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2560 -max_len=$max_len -print_final_stats=1 \
-          -artifact_prefix="$findings/$kind-" "$corpus" 2>&1 | grep -v -E '^#[0-9]+\s+(NEW|REDUCE|pulse)' | tail -n 60
+          -artifact_prefix="$findings/$kind-" ${FBM_FUZZ_ARGS:-} "$corpus" 2>&1 | grep -v -E '^#[0-9]+\s+(NEW|REDUCE|pulse)' | tail -n 60
 rc=${PIPESTATUS[0]}
 set -e
 if [ "$rc" -ne 0 ]; then

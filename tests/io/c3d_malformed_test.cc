@@ -144,6 +144,25 @@ TEST(C3dMalformed, AbsurdParameterDimensionsAreRefused) {
   EXPECT_NE(e.find("claims"), std::string::npos) << e;
 }
 
+TEST(C3dMalformed, ParameterElementCountsThatWouldWrapAreRefused) {
+  // Found by fuzz_c3d: 9 dimensions of 128 int16 are 2^63 elements of 2 bytes, 2^64 bytes, which
+  // wrapped to 0 in the byte count, so the copy loop ran past an empty buffer.
+  Bytes b(3 * 512, 0);
+  b[0] = 2;
+  b[1] = 0x50;
+  b[512 + 1] = 0x50;
+  b[512 + 2] = 1;
+  b[512 + 3] = 84;
+  std::size_t p = 516;
+  const std::uint8_t group[] = {5, 0xFF, 'P', 'O', 'I', 'N', 'T', 3, 0, 0};
+  std::memcpy(&b[p], group, sizeof group);
+  p += sizeof group;
+  const std::uint8_t param[] = {4, 1, 'W', 'R', 'A', 'P', 0, 0, 2, 9, 128, 128, 128, 128, 128, 128, 128, 128, 128};
+  std::memcpy(&b[p], param, sizeof param);
+  const std::string e = ErrorOf(b);
+  EXPECT_NE(e.find("parameter 'WRAP' claims more elements than"), std::string::npos) << e;
+}
+
 TEST(C3dMalformed, RandomCorruptionNeverCrashes) {
   const Bytes good = Generated();
   std::mt19937_64 rng(2024);

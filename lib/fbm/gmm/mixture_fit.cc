@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "fbm/core/error.h"
+#include "fbm/core/internal/parallel.h"
 #include "fbm/gmm/figueiredo_jain.h"
 
 namespace fbm {
@@ -143,10 +144,7 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
   };
   const int threads = std::min(kmax, options.num_threads > 0 ? options.num_threads
                                                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
+  internal::RunOnThreads(threads, [&](int) { worker(); });
   double best = INFINITY;
   for (int k = 1; k <= kmax; ++k) {
     EmResult& r = fits[static_cast<std::size_t>(k - 1)];

@@ -159,6 +159,14 @@ ParameterSet ParseParameters(const Context& ctx, std::size_t start, const Decode
       for (std::size_t d = 0; d < ndims; ++d) {
         p.dimensions.push_back(b[q + d]);
         count *= b[q + d];
+        // Each element takes at least a byte: a count beyond the entry's bytes is refused here,
+        // before 255 dimensions of 255 could wrap the 64-bit product.
+        if (count > body_end - q) {
+          std::ostringstream m;
+          m << "parameter '" << name << "' claims more elements than the " << (body_end - q)
+            << " bytes before the next entry";
+          ctx.Fail(m.str());
+        }
       }
       q += ndims;
       const std::uint64_t width = static_cast<std::uint64_t>(std::abs(type));

@@ -84,8 +84,8 @@ Capture ParseTrc(std::string_view text, const std::string& name, const ReadOptio
     names.push_back(t);
   }
   if (unnamed > 0) cap.source.warnings.push_back(std::to_string(unnamed) + " markers have no name on line 4 and were named PointN");
-  if (auto nm = number("NumMarkers"); nm && static_cast<std::size_t>(*nm) != names.size()) {
-    cap.source.warnings.push_back("NumMarkers says " + std::to_string(static_cast<long>(*nm)) +
+  if (auto nm = number("NumMarkers"); nm && internal::CountDiffers(*nm, names.size())) {
+    cap.source.warnings.push_back("NumMarkers says " + internal::CountText(*nm) +
                                   " but line 4 names " + std::to_string(names.size()) + " markers");
   }
   const std::size_t nm = names.size();
@@ -100,8 +100,8 @@ Capture ParseTrc(std::string_view text, const std::string& name, const ReadOptio
     row_line.push_back(i + 1);
   }
   if (rows.empty()) fail("no data rows");
-  if (auto nf = number("NumFrames"); nf && static_cast<std::size_t>(*nf) != rows.size()) {
-    cap.source.warnings.push_back("NumFrames says " + std::to_string(static_cast<long>(*nf)) +
+  if (auto nf = number("NumFrames"); nf && internal::CountDiffers(*nf, rows.size())) {
+    cap.source.warnings.push_back("NumFrames says " + internal::CountText(*nf) +
                                   " but the file has " + std::to_string(rows.size()) + " rows");
   }
   if (rows.size() > 0x7FFFFFFF || nm > 0x7FFFFFFF) fail("absurd size");

@@ -57,8 +57,8 @@ Capture ParseTsv(std::string_view text, const std::string& name, const ReadOptio
   cap.source.path = name;
   cap.source.format = "tsv";
   cap.source.units_text = "mm";
-  if (auto nm = number("NO_OF_MARKERS"); nm && static_cast<std::size_t>(*nm) != names.size()) {
-    cap.source.warnings.push_back("NO_OF_MARKERS says " + std::to_string(static_cast<long>(*nm)) +
+  if (auto nm = number("NO_OF_MARKERS"); nm && internal::CountDiffers(*nm, names.size())) {
+    cap.source.warnings.push_back("NO_OF_MARKERS says " + internal::CountText(*nm) +
                                   " but MARKER_NAMES lists " + std::to_string(names.size()));
   }
   const auto rate = number("FREQUENCY");
@@ -75,8 +75,8 @@ Capture ParseTsv(std::string_view text, const std::string& name, const ReadOptio
     row_line.push_back(i + 1);
   }
   if (rows.empty()) fail("no data rows");
-  if (auto nf = number("NO_OF_FRAMES"); nf && static_cast<std::size_t>(*nf) != rows.size()) {
-    cap.source.warnings.push_back("NO_OF_FRAMES says " + std::to_string(static_cast<long>(*nf)) +
+  if (auto nf = number("NO_OF_FRAMES"); nf && internal::CountDiffers(*nf, rows.size())) {
+    cap.source.warnings.push_back("NO_OF_FRAMES says " + internal::CountText(*nf) +
                                   " but the file has " + std::to_string(rows.size()) + " rows");
   }
   const std::size_t nm = names.size();

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "fbm/core/error.h"
+#include "fbm/core/internal/parallel.h"
 #include "fbm/stats/internal/pair_kernels.h"
 #include "fbm/stats/streaming_tails.h"
 
@@ -265,10 +266,7 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
     }
   };
   const int threads = o.num_threads > 0 ? o.num_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < std::min<int>(threads, static_cast<int>(tile_pairs.size())); ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
+  internal::RunOnThreads(std::max(1, std::min<int>(threads, static_cast<int>(tile_pairs.size()))), [&](int) { worker(); });
 
   for (int m = 0; m < M; ++m) {
     r.distance_range(m, m) = 0.0;

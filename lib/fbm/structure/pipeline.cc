@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "fbm/core/error.h"
+#include "fbm/core/internal/parallel.h"
 #include "fbm/structure/range_threshold.h"
 #include "fbm/stats/quantile.h"
 #include "fbm/structure/parent_votes.h"
@@ -247,17 +248,13 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
 PaperMixtures FitPaperMixtures(const FbmOptions& options, const PairwiseRanges& ranges) {
   // The two mixtures are independent: fit them side by side.
   PaperMixtures m;
-  std::exception_ptr failure;
-  std::thread coherence_fit([&] {
-    try {
+  internal::RunOnThreads(2, [&](int t) {
+    if (t == 0) {
+      m.distance = FitRangeMixture("distance", options.gmm, ranges.distance_range);
+    } else {
       m.coherence = FitRangeMixture("coherence", options.gmm, ranges.coherence_range);
-    } catch (...) {
-      failure = std::current_exception();
     }
   });
-  m.distance = FitRangeMixture("distance", options.gmm, ranges.distance_range);
-  coherence_fit.join();
-  if (failure) std::rethrow_exception(failure);
   return m;
 }
 

@@ -5,11 +5,41 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <exception>
 #include <memory>
 #include <thread>
 #include <vector>
 
 namespace fbm::internal {
+
+// Calls fn(0) on the calling thread and fn(1) ... fn(threads - 1) on threads of their own, and
+// returns when all are done. An exception thrown by any call (std::bad_alloc, an fbm::Error) is
+// rethrown here after every thread has been joined (the first one thrown is kept): an exception
+// that escaped a thread, or left one unjoined, would end the program with an abort.
+template <typename Fn>
+void RunOnThreads(int threads, Fn fn) {
+  std::vector<std::exception_ptr> failures(static_cast<std::size_t>(std::max(1, threads)));
+  auto guarded = [&](int t) {
+    try {
+      fn(t);
+    } catch (...) {
+      failures[static_cast<std::size_t>(t)] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) {
+    try {
+      pool.emplace_back(guarded, t);
+    } catch (...) {  // no thread could be started: run the part here
+      guarded(t);
+    }
+  }
+  guarded(0);
+  for (auto& th : pool) th.join();
+  for (const auto& f : failures) {
+    if (f) std::rethrow_exception(f);
+  }
+}
 
 // Calls fn(begin, end) on disjoint parts of [0, n), on up to `max_threads` threads (0: all
 // hardware threads), serially when n is below `min_per_thread` per thread.
@@ -21,14 +51,11 @@ void ParallelFor(std::size_t n, Fn fn, std::size_t min_per_thread = 1, unsigned 
     fn(std::size_t{0}, n);
     return;
   }
-  std::vector<std::thread> pool;
   const std::size_t chunk = (n + threads - 1) / threads;
-  for (unsigned t = 1; t < threads; ++t) {
-    const std::size_t b = std::min(n, t * chunk), e = std::min(n, b + chunk);
-    pool.emplace_back([=, &fn] { fn(b, e); });
-  }
-  fn(std::size_t{0}, std::min(n, chunk));
-  for (auto& th : pool) th.join();
+  RunOnThreads(static_cast<int>(threads), [&](int t) {
+    const std::size_t b = std::min(n, static_cast<std::size_t>(t) * chunk), e = std::min(n, b + chunk);
+    fn(b, e);
+  });
 }
 
 // std::allocator that leaves trivially constructible elements uninitialised on resize, so a

@@ -1,7 +1,9 @@
 #include "fbm/io/internal/text.h"
 
 #include <charconv>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -110,6 +112,15 @@ std::string Latin1ToUtf8(std::string_view s) {
 }
 
 std::string TextAsUtf8(std::string_view s) { return IsUtf8(s) ? std::string(s) : Latin1ToUtf8(s); }
+
+bool CountDiffers(double header_value, std::size_t found) { return !(header_value == static_cast<double>(found)); }
+
+std::string CountText(double v) {
+  if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 9e15) return std::to_string(static_cast<long long>(v));
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 std::string UnnamedPointLabel(std::size_t k) { return "Point" + std::to_string(k + 1); }
 

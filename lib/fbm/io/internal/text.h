@@ -29,6 +29,11 @@ std::string StripSubjectPrefix(const std::string& label);
 std::vector<std::string> MakeUnique(const std::vector<std::string>& labels,
                                     std::vector<std::string>* warnings);
 
+// Whether a header count (NumFrames, NO_OF_MARKERS, ...) as parsed differs from the count found,
+// and the header's value as text for the warning: any double, never cast out of range.
+bool CountDiffers(double header_value, std::size_t found);
+std::string CountText(double header_value);
+
 // The label of the k-th (0-based) point when its file gives none, as every reader names it:
 // "Point<k+1>" (the C3D convention for unlabelled points).
 std::string UnnamedPointLabel(std::size_t k);
