@@ -160,7 +160,7 @@ TEST(C3dMalformed, ParameterElementCountsThatWouldWrapAreRefused) {
   const std::uint8_t param[] = {4, 1, 'W', 'R', 'A', 'P', 0, 0, 2, 9, 128, 128, 128, 128, 128, 128, 128, 128, 128};
   std::memcpy(&b[p], param, sizeof param);
   const std::string e = ErrorOf(b);
-  EXPECT_NE(e.find("parameter 'WRAP' claims more elements than"), std::string::npos) << e;
+  EXPECT_NE(e.find("parameter 'WRAP' claims"), std::string::npos) << e;
 }
 
 TEST(C3dMalformed, RandomCorruptionNeverCrashes) {

@@ -156,17 +156,12 @@ ParameterSet ParseParameters(const Context& ctx, std::size_t start, const Decode
       std::size_t q = body + 2;
       if (q + ndims > body_end) ctx.Fail("parameter '" + name + "' is cut short");
       std::uint64_t count = 1;
+      // The product saturates at 2^40 elements (far beyond any file) so that 255 dimensions of
+      // 255 cannot wrap it; a zero dimension makes it 0 wherever it comes.
+      constexpr std::uint64_t kSaturated = std::uint64_t{1} << 40;
       for (std::size_t d = 0; d < ndims; ++d) {
         p.dimensions.push_back(b[q + d]);
-        count *= b[q + d];
-        // Each element takes at least a byte: a count beyond the entry's bytes is refused here,
-        // before 255 dimensions of 255 could wrap the 64-bit product.
-        if (count > body_end - q) {
-          std::ostringstream m;
-          m << "parameter '" << name << "' claims more elements than the " << (body_end - q)
-            << " bytes before the next entry";
-          ctx.Fail(m.str());
-        }
+        count = std::min(kSaturated, count * b[q + d]);
       }
       q += ndims;
       const std::uint64_t width = static_cast<std::uint64_t>(std::abs(type));
