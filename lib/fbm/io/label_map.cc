@@ -6,7 +6,11 @@
 
 namespace fbm {
 
-bool IsLabelMap(const nlohmann::json& j) { return j.is_object() && j.value("schema", "") == "fbm-label-map"; }
+bool IsLabelMap(const nlohmann::json& j) {
+  if (!j.is_object()) return false;
+  const auto it = j.find("schema");  // any JSON value: only the string "fbm-label-map" says yes
+  return it != j.end() && it->is_string() && it->get_ref<const std::string&>() == "fbm-label-map";
+}
 
 ReferenceStructure ReferenceFromLabelMap(const nlohmann::json& j, const std::vector<std::string>& labels,
                                          const std::string& name) {
@@ -40,6 +44,11 @@ ReferenceStructure ReferenceFromLabelMap(const nlohmann::json& j, const std::vec
     std::vector<std::pair<std::regex, int>> rules;
     for (const auto& rule : j.at("rules")) {
       const std::string pattern = rule.at("match"), target = rule.at("segment");
+      // std::regex compiles and matches by recursion: a bounded pattern keeps the stack bounded.
+      constexpr std::size_t kMaxPattern = 256;
+      if (pattern.size() > kMaxPattern) {
+        throw Error(name + ": label map rule's pattern is longer than " + std::to_string(kMaxPattern) + " characters");
+      }
       try {
         rules.emplace_back(std::regex(pattern, std::regex::ECMAScript), target == "$1" ? -2 : segment(target));
       } catch (const std::regex_error&) {
