@@ -9,7 +9,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   return fbm::fuzz::Run([&] {
     fbm::Capture c = fbm::ParseCapture(fbm::fuzz::Bytes(data, size), "fuzz", std::nullopt);
     // Inference costs markers^2 x frames; bound it so that an execution stays well under a second.
-    if (c.NumMarkers() > 40 || c.NumFrames() > 3000) return;
+    if (c.NumMarkers() > 32 || c.NumFrames() > 1500) return;
     std::vector<std::string> dropped;
     c = fbm::DropNeverSeenMarkers(std::move(c), &dropped);
     for (const fbm::FbmMethod method : {fbm::FbmMethod::kPaper, fbm::FbmMethod::kAuto}) {

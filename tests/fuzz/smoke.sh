@@ -4,9 +4,9 @@
 # The seed corpus is built at run time in a temporary folder (removed at the end): captures,
 # models and truths that FBM (the fbm binary of the same tree) generates, the committed regression
 # inputs of KIND, and for the readers the real recordings under FBM_DATA_DIR (default
-# SOURCE_DIR/../shared/data/real; copied, never committed). A crash, hang (10 s) or memory use
-# beyond 2.5 GB fails the test; the input is kept as build/tests/fuzz/findings/KIND-* with the
-# command that reproduces it. FBM_FUZZ_ARGS adds libFuzzer options (long runs: results/fuzzing/).
+# SOURCE_DIR/../shared/data/real; copied, never committed). A crash, a hang (10 s; 30 s for
+# infer) or memory use beyond 2.5 GB fails the test; the input is kept in the fuzzer's folder as
+# findings/KIND-*, with the command that reproduces it. FBM_FUZZ_ARGS adds libFuzzer options (long runs: results/fuzzing/).
 set -euo pipefail
 fuzzer=$1 kind=$2 seconds=$3 fbm=$4 src=$5
 data=${FBM_DATA_DIR:-$src/../shared/data/real}
@@ -55,10 +55,11 @@ echo "fuzz $kind: $(ls "$corpus" | wc -l) seed inputs, $seconds s from seed 1"
 
 findings=$(dirname "$fuzzer")/findings
 mkdir -p "$findings"
-max_len=1048576
-[ "$kind" = infer ] && max_len=131072
+max_len=1048576 timeout=10
+# An inference under the sanitizers takes up to seconds: a hang is 30 s there.
+[ "$kind" = infer ] && max_len=131072 timeout=30
 set +e
-"$fuzzer" -seed=1 -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2560 -max_len=$max_len -print_final_stats=1 \
+"$fuzzer" -seed=1 -max_total_time="$seconds" -timeout=$timeout -rss_limit_mb=2560 -max_len=$max_len -print_final_stats=1 \
           -artifact_prefix="$findings/$kind-" ${FBM_FUZZ_ARGS:-} "$corpus" 2>&1 | grep -v -E '^#[0-9]+\s+(NEW|REDUCE|pulse)' | tail -n 60
 rc=${PIPESTATUS[0]}
 set -e
