@@ -126,8 +126,9 @@ TEST(C3dMalformed, AbsurdPointCountIsCheckedAgainstTheFileSize) {
   EXPECT_NE(e.find("truncated"), std::string::npos) << e;
 }
 
-TEST(C3dMalformed, AbsurdParameterDimensionsAreRefused) {
-  // A parameter of 255 x 255 x 255 floats in a file of a few kB.
+// A three-block C3D whose parameter section holds the group POINT and then `param` (name length,
+// group id, name, next-entry offset, type, dimensions...).
+Bytes FileWithOneParameter(const std::vector<std::uint8_t>& param) {
   Bytes b(3 * 512, 0);
   b[0] = 2;
   b[1] = 0x50;
@@ -138,28 +139,21 @@ TEST(C3dMalformed, AbsurdParameterDimensionsAreRefused) {
   const std::uint8_t group[] = {5, 0xFF, 'P', 'O', 'I', 'N', 'T', 3, 0, 0};
   std::memcpy(&b[p], group, sizeof group);
   p += sizeof group;
-  const std::uint8_t param[] = {4, 1, 'H', 'U', 'G', 'E', 0, 0, 4, 3, 255, 255, 255};
-  std::memcpy(&b[p], param, sizeof param);
-  const std::string e = ErrorOf(b);
+  std::memcpy(&b[p], param.data(), param.size());
+  return b;
+}
+
+TEST(C3dMalformed, AbsurdParameterDimensionsAreRefused) {
+  // A parameter of 255 x 255 x 255 floats in a file of a few kB.
+  const std::string e = ErrorOf(FileWithOneParameter({4, 1, 'H', 'U', 'G', 'E', 0, 0, 4, 3, 255, 255, 255}));
   EXPECT_NE(e.find("claims"), std::string::npos) << e;
 }
 
 TEST(C3dMalformed, ParameterElementCountsThatWouldWrapAreRefused) {
   // Found by fuzz_c3d: 9 dimensions of 128 int16 are 2^63 elements of 2 bytes, 2^64 bytes, which
   // wrapped to 0 in the byte count, so the copy loop ran past an empty buffer.
-  Bytes b(3 * 512, 0);
-  b[0] = 2;
-  b[1] = 0x50;
-  b[512 + 1] = 0x50;
-  b[512 + 2] = 1;
-  b[512 + 3] = 84;
-  std::size_t p = 516;
-  const std::uint8_t group[] = {5, 0xFF, 'P', 'O', 'I', 'N', 'T', 3, 0, 0};
-  std::memcpy(&b[p], group, sizeof group);
-  p += sizeof group;
-  const std::uint8_t param[] = {4, 1, 'W', 'R', 'A', 'P', 0, 0, 2, 9, 128, 128, 128, 128, 128, 128, 128, 128, 128};
-  std::memcpy(&b[p], param, sizeof param);
-  const std::string e = ErrorOf(b);
+  const std::string e =
+      ErrorOf(FileWithOneParameter({4, 1, 'W', 'R', 'A', 'P', 0, 0, 2, 9, 128, 128, 128, 128, 128, 128, 128, 128, 128}));
   EXPECT_NE(e.find("parameter 'WRAP' claims"), std::string::npos) << e;
 }
 
