@@ -107,5 +107,17 @@ TEST(ModelIo, RefusesGroupsThatAreNotOneTree) {
   EXPECT_NE(ErrorOfModel(j), "");
 }
 
+TEST(ModelIo, RefusesAMarkerInTwoGroupsAndAForeignInitialMarker) {
+  nlohmann::json j = ModelToJson(HandModel());
+  j["groups"][1]["markers"].push_back("A");
+  EXPECT_EQ(ErrorOfModel(j), "m.json: malformed fbm model: marker 'A' is in groups 0 and 1");
+  j = ModelToJson(HandModel());
+  j["groups"][1]["initial"] = "B";
+  EXPECT_EQ(ErrorOfModel(j), "m.json: malformed fbm model: the initial marker of group 1 is not one of its markers");
+  j = ModelToJson(HandModel());
+  j["groups"][1]["markers"] = nlohmann::json::array();  // an empty group
+  EXPECT_EQ(ErrorOfModel(j), "m.json: malformed fbm model: the initial marker of group 1 is not one of its markers");
+}
+
 }  // namespace
 }  // namespace fbm

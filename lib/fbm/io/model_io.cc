@@ -145,6 +145,22 @@ FbmModel ModelFromJson(const nlohmann::json& j, const std::string& name) {
       }
     }
     if (n > 0 && (m.root_group < 0 || m.root_group >= n)) throw Error(name + ": malformed fbm model: root_group out of range");
+    // Each marker in one group at most; a group's initial marker is one of its own.
+    std::vector<int> group_of(m.markers.size(), -1);
+    for (const FbmGroup& group : m.groups) {
+      for (const int k : group.markers) {
+        int& g = group_of[static_cast<std::size_t>(k)];
+        if (g >= 0) {
+          throw Error(name + ": malformed fbm model: marker '" + m.markers[static_cast<std::size_t>(k)] + "' is in groups " +
+                      std::to_string(g) + " and " + std::to_string(group.id));
+        }
+        g = group.id;
+      }
+      if (group_of[static_cast<std::size_t>(group.initial)] != group.id) {
+        throw Error(name + ": malformed fbm model: the initial marker of group " + std::to_string(group.id) +
+                    " is not one of its markers");
+      }
+    }
     m.distance_threshold = ThresholdFromJson(j.at("thresholds").at("distance"), "distance");
     m.coherence_threshold = ThresholdFromJson(j.at("thresholds").at("coherence"), "coherence");
     for (const auto& p : j.value("unknown_pairs", nlohmann::json::array())) m.unknown_pairs.emplace_back(index(p[0]), index(p[1]));
