@@ -1,6 +1,13 @@
-add_executable(fbm fbm/main.cc fbm/info_command.cc fbm/convert_command.cc fbm/demo_command.cc fbm/infer_command.cc fbm/synth_command.cc fbm/score_command.cc fbm/gmm_command.cc fbm/joints_command.cc)
+add_executable(fbm fbm/main.cc fbm/info_command.cc fbm/convert_command.cc fbm/demo_command.cc fbm/infer_command.cc fbm/infer_options.cc fbm/synth_command.cc fbm/score_command.cc fbm/gmm_command.cc fbm/joints_command.cc fbm/sweep_command.cc fbm/sweep_spec.cc fbm/sweep_merge.cc fbm/progress.cc)
 target_link_libraries(fbm PRIVATE fbm_io fbm_structure fbm_joints fbm_synth CLI11::CLI11)
 set_target_properties(fbm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The source revision `fbm sweep` records in every line: regenerated at each build.
+add_custom_target(fbm_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/generated/fbm_revision.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/WriteRevision.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/fbm_revision.h)
+add_dependencies(fbm fbm_revision)
+target_include_directories(fbm PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 # The sanitizer tree needs only the command line (its tests run it).
 if(NOT FBM_BUILD_EXPERIMENT_DRIVERS)
@@ -11,6 +18,7 @@ endif()
 # source revision at the start of the run (git describe --dirty) in its run.json.
 add_library(fbm_experiment_support STATIC common/experiment_support.cc)
 target_include_directories(fbm_experiment_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fbm_experiment_support PUBLIC fbm_stats)
 
 add_executable(fbm_exp01_gmm_selection 01_gmm_selection/main.cc)
 target_link_libraries(fbm_exp01_gmm_selection PRIVATE fbm_gmm fbm_io fbm_experiment_support CLI11::CLI11)

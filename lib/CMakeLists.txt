@@ -18,7 +18,8 @@ fbm_add_library(fbm_io
 
 fbm_add_library(fbm_stats
   SOURCES fbm/stats/quantile.cc fbm/stats/streaming_tails.cc fbm/stats/internal/pair_kernels.cc fbm/stats/pairwise_ranges.cc fbm/stats/partition_metrics.cc fbm/stats/marker_noise.cc fbm/stats/rigid_fit.cc
-  DEPS fbm_core Threads::Threads)
+          fbm/stats/confidence_intervals.cc fbm/stats/hypothesis_tests.cc
+  DEPS fbm_core Threads::Threads Boost::headers)
 
 fbm_add_library(fbm_gmm
   SOURCES fbm/gmm/gaussian_mixture.cc fbm/gmm/em.cc fbm/gmm/mixture_fit.cc fbm/gmm/threshold.cc fbm/gmm/figueiredo_jain.cc

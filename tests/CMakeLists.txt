@@ -14,7 +14,9 @@ if(FBM_BUILD_TESTS)
     DEPS fbm_io)
   fbm_add_test(stats_test
     SOURCES stats/quantile_test.cc stats/streaming_tails_test.cc stats/pairwise_ranges_test.cc stats/partition_metrics_test.cc stats/marker_noise_test.cc stats/rigid_fit_test.cc
+            stats/confidence_intervals_test.cc
     DEPS fbm_stats fbm_synth)
+  target_compile_definitions(stats_test PRIVATE FBM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   fbm_add_test(gmm_test SOURCES gmm/em_test.cc gmm/threshold_test.cc gmm/figueiredo_jain_test.cc DEPS fbm_gmm)
   fbm_add_test(structure_test
     SOURCES structure/tdcb_test.cc structure/sibling_clusters_test.cc structure/parent_votes_test.cc

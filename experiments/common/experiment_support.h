@@ -1,6 +1,7 @@
 #pragma once
-// Small statistics and bookkeeping shared by the experiment drivers: quantiles of a sample,
-// distribution-free confidence intervals, and the source revision recorded in every run.json.
+// Bookkeeping shared by the experiment drivers: the source revision recorded in every run.json,
+// trial seeds, and the statistics of lib/fbm/stats/confidence_intervals.h in the shape the
+// drivers print (pairs, finite values only).
 
 #include <cstdint>
 #include <string>
@@ -21,11 +22,12 @@ double Quantile(std::vector<double> v, double p);
 std::pair<double, double> Wilson(int k, int n);
 
 // Distribution-free 95 % confidence interval for the p-quantile of the finite values of v: the
-// order statistics at ranks n p -+ 1.96 sqrt(n p (1 - p)) (normal approximation to the binomial).
+// order statistics of equal binomial tails (fbm::QuantileConfidenceInterval; until issue 12 the
+// ranks n p -+ 1.96 sqrt(n p (1 - p)) of the normal approximation).
 std::pair<double, double> QuantileInterval(std::vector<double> v, double p);
 
-// Percentile bootstrap 95 % confidence interval for the mean of the finite values of v
-// (`resamples` resamples drawn with `seed`).
+// Percentile bootstrap 95 % confidence interval for the mean of the finite values of v, sorted
+// (`resamples` resamples drawn with `seed`; fbm::BootstrapReplicates and PercentileInterval).
 std::pair<double, double> BootstrapMeanInterval(const std::vector<double>& v, std::uint64_t seed, int resamples = 2000);
 
 // Mean of the finite values of v; NaN if none.

@@ -32,5 +32,6 @@ void AddConvertCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddInferCommand(CLI::App& app);
 void AddJointsCommand(CLI::App& app);
+void AddSweepCommand(CLI::App& app);
 
 }  // namespace fbm::cli

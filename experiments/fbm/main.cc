@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   fbm::cli::AddScoreCommand(app);
   fbm::cli::AddGmmCommand(app);
   fbm::cli::AddDemoCommand(app);
+  fbm::cli::AddSweepCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

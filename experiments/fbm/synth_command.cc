@@ -11,6 +11,14 @@
 namespace fbm::cli {
 
 void AddSynthOptions(CLI::App* cmd, synth::SynthOptions* o, std::string* motion) {
+  // First, so that the options after it change the preset (CLI11 applies options in the order
+  // they are declared).
+  cmd->add_option_function<std::string>(
+         "--artefacts",
+         [o](const std::string& preset) { o->artefacts = preset == "demo" ? synth::DemoArtefacts() : synth::ArtefactOptions{}; },
+         "start from no artefacts (none) or those of fbm demo (demo: 0.5 mm noise, 5 mm breathing, 10 mm/rad STA with "
+         "2 mm wobble, 2 % occlusion); the artefact options below change it")
+      ->check(CLI::IsMember({"none", "demo"}));
   cmd->add_option("--body", o->body, "human, human-dense, dog, chain, or a body JSON file")->capture_default_str();
   cmd->add_option("--motion", *motion, "rom, gait or static")->capture_default_str();
   cmd->add_option("--seconds", o->motion.seconds, "duration (s)")->capture_default_str();

@@ -1,0 +1,49 @@
+#pragma once
+// The options of `fbm infer` that choose the method and its settings (everything but the input
+// and output files), shared by `fbm infer` and `fbm sweep` (whose axes may be any of them).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "fbm/core/capture.h"
+#include "fbm/structure/pipeline.h"
+
+namespace fbm::cli {
+
+struct InferArgs {
+  std::optional<double> s, s_distance, s_coherence;
+  std::string up = "auto", root, gmm = "bic", gmm_transform = "identity", cosine = "product", quantile = "linear";
+  int gmm_kmax = 6;
+  double gmm_tolerance = EmOptions{}.tolerance;
+  double fj_tolerance = FigueiredoJainOptions{}.tolerance;
+  int min_common_frames = 20;
+  int gradient_lag = 1;
+  double auto_allowance = 0.08;
+  int threads = 0;
+  double min_motion_mm = 20.0;
+  std::uint64_t seed = 1;
+  std::string method = "paper";
+  std::string auto_gmm = "bic", auto_clustering = "complete", auto_parents = "votes", auto_transform = "log";
+  bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false, auto_no_rejoin = false;
+  double auto_veto = 1.0;
+  std::string auto_axis_markers = "off";
+  double auto_min_rotation = 3.0;
+  double auto_noise_floor = 1.25, auto_min_valid = 0.25;
+};
+
+
+// Registers every option of InferArgs on `cmd` with its help and default.
+void AddInferOptions(CLI::App* cmd, InferArgs* args);
+
+// The FbmOptions the arguments name, as far as they do not depend on the capture; throws
+// fbm::Error with the option's name for a value it does not know.
+FbmOptions InferOptionsFromArgs(const InferArgs& args);
+
+// The options that need the capture (`--up file`, `--root`), then the whole check; throws
+// fbm::Error naming `file` where the capture lacks what an option names.
+void ApplyCaptureInferOptions(const InferArgs& args, const Capture& capture, const std::string& file, FbmOptions* options);
+
+}  // namespace fbm::cli
