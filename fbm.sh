@@ -9,8 +9,9 @@ cd "$(dirname "$0")"
 
 PACKAGES=(build-essential cmake libeigen3-dev libceres-dev libboost-math-dev libgtest-dev libgmock-dev
           libbenchmark-dev nlohmann-json3-dev libcli11-dev python3-matplotlib python3-numpy python3-scipy python3-sklearn)
-# For ./fbm.sh test only: clang with its sanitizer and libFuzzer runtimes.
-TEST_PACKAGES=(clang libclang-rt-14-dev)
+# For ./fbm.sh test only: clang with its sanitizer and libFuzzer runtimes; Slurm and munge for
+# the test that runs a sweep on a one-node Slurm it starts itself (no service is enabled).
+TEST_PACKAGES=(clang libclang-rt-14-dev slurmctld slurmd slurm-client munge)
 
 install_missing() {
   local missing=()

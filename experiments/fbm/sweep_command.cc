@@ -64,6 +64,14 @@ std::string SharedKey(const FbmOptions& o) {
   return j.dump() + std::to_string(o.tdcb.up_direction.has_value());
 }
 
+// The options the paper's mixtures depend on besides the ranges.
+std::string MixtureKey(const FbmOptions& o) {
+  const nlohmann::json j = o.ToJson();
+  nlohmann::json k;
+  for (const char* key : {"gmm", "gmm_kmax", "gmm_min_values_per_component", "gmm_transform", "em", "fj_tolerance"}) k[key] = j[key];
+  return k.dump();
+}
+
 ordered_json Scores(const StructureScore& s, const FbmModel& m) {
   ordered_json j;
   j["ari"] = s.partition.adjusted_rand_index;
@@ -149,6 +157,7 @@ class Sweep {
     }
     const double synth_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::map<std::string, FbmResult> shared;
+    std::map<std::string, PaperMixtures> mixtures;
     for (long id : tasks) {
       const SweepTask t = TaskOf(spec_, id);
       ordered_json line;
@@ -177,7 +186,15 @@ class Sweep {
           } else {
             r = it->second;
             reused = true;
-            InferFbmStructure(o, cap, nullptr, &r);
+            // The paper's mixtures depend on the ranges and the mixture options only, not on s.
+            const PaperMixtures* m = nullptr;
+            if (o.method == FbmMethod::kPaper) {
+              const std::string mkey = key + MixtureKey(o);
+              auto mit = mixtures.find(mkey);
+              if (mit == mixtures.end()) mit = mixtures.emplace(mkey, FitPaperMixtures(o, r.ranges)).first;
+              m = &mit->second;
+            }
+            InferFbmStructure(o, cap, m, &r);
           }
           const StructureScore s = ScoreStructure(r.model, sr.truth.structure);
           line["scores"] = Scores(s, r.model);

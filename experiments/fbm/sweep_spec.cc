@@ -60,7 +60,7 @@ SweepAxis Resolve(const std::string& name, const std::string& where) {
   if (s == nullptr && i == nullptr) throw Error(where + ": '" + name + "' is not an option of fbm synth or fbm infer");
   a.synth = s != nullptr;
   a.option = option;
-  a.flag = (s != nullptr ? s : i)->get_type_size() == 0;
+  a.flag = (s != nullptr ? s : i)->get_expected_min() == 0;  // a flag takes no value
   return a;
 }
 
