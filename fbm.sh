@@ -4,6 +4,7 @@
 #   ./fbm.sh test   install what is missing, build everything (and a clang tree with ASan, UBSan
 #                   and the libFuzzer targets), run every test (CTest: unit, sanitize, fuzz, ...)
 #   ./fbm.sh build  install and build only; the binary is build/fbm
+#   ./fbm.sh figures  the seed paper's figures into results/figures/ (installs graphviz)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -70,8 +71,14 @@ case "$cmd" in
     install_missing
     build build "$@"
     ;;
+  figures)
+    # The seed paper's figures into results/figures/ (Graphviz renders the trees).
+    install_missing graphviz
+    build build -DFBM_BUILD_TESTS=OFF -DFBM_BUILD_BENCHMARKS=OFF
+    experiments/figures/make_all.sh build/fbm
+    ;;
   *)
-    echo "usage: ./fbm.sh demo|test|build" >&2
+    echo "usage: ./fbm.sh demo|test|build|figures" >&2
     exit 2
     ;;
 esac
