@@ -5,6 +5,7 @@
 #                   and the libFuzzer targets), run every test (CTest: unit, sanitize, fuzz, ...)
 #   ./fbm.sh build  install and build only; the binary is build/fbm
 #   ./fbm.sh figures  the seed paper's figures into results/figures/ (installs graphviz)
+#   ./fbm.sh paper    the write-up, paper/fbm.pdf, from results/ (installs texlive and latexmk)
 set -euo pipefail
 cd "$(dirname "$0")"
 
@@ -71,6 +72,15 @@ case "$cmd" in
     install_missing
     build build "$@"
     ;;
+  paper)
+    # The write-up: paper/fbm.pdf from paper/fbm.tex, its tables made from results/ first.
+    install_missing texlive-latex-base texlive-latex-recommended texlive-latex-extra texlive-fonts-recommended latexmk
+    /usr/bin/python3 paper/make_tables.py
+    (cd paper && latexmk -pdf -interaction=nonstopmode -halt-on-error fbm.tex > latexmk.log 2>&1) \
+      || { tail -n 30 paper/latexmk.log; exit 1; }
+    (cd paper && latexmk -c fbm.tex > /dev/null 2>&1)
+    echo "fbm.sh: wrote paper/fbm.pdf"
+    ;;
   figures)
     # The seed paper's figures into results/figures/ (Graphviz renders the trees).
     install_missing graphviz
@@ -78,7 +88,7 @@ case "$cmd" in
     experiments/figures/make_all.sh build/fbm
     ;;
   *)
-    echo "usage: ./fbm.sh demo|test|build|figures" >&2
+    echo "usage: ./fbm.sh demo|test|build|figures|paper" >&2
     exit 2
     ;;
 esac

@@ -34,7 +34,8 @@ if(FBM_BUILD_TESTS)
             joints/real_hip_test.cc
     DEPS fbm_joints fbm_synth)
   if(FBM_BUILD_EXPERIMENTS)
-    fbm_add_test(cli_test SOURCES cli/cli_test.cc cli/hostile_input_matrix_test.cc cli/sweep_test.cc DEPS fbm_io fbm_synth)
+    fbm_add_test(cli_test SOURCES cli/cli_test.cc cli/hostile_input_matrix_test.cc cli/sweep_test.cc DEPS fbm_io fbm_synth
+                 SANITIZE_FILTER "-SweepTest.SameTableWholeWithJobsInShardsAndResumed:SweepTest.ALineIsWhatTheCommandLineGives:SweepTest.PairedTableHolmIsNoSmallerThanTheRawP")
     target_compile_definitions(cli_test PRIVATE FBM_BINARY="$<TARGET_FILE:fbm>" FBM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(cli_test fbm)
     # The smoke sweep on a one-node Slurm it starts and stops itself (label slurm; skipped, exit 77,
