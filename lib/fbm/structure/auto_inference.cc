@@ -103,6 +103,7 @@ std::string_view AxisMarkerRuleName(AxisMarkerRule rule) {
     case AxisMarkerRule::kRigid: return "rigid";
     case AxisMarkerRule::kBetter: return "better";
     case AxisMarkerRule::kEvery: return "every";
+    case AxisMarkerRule::kRigidEvery: return "rigid-every";
   }
   return "?";
 }
@@ -425,7 +426,8 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   // 6. Markers on a joint's axis go to the proximal part (the parent).
   int axis_moves = 0;
   if (options.axis_markers != AxisMarkerRule::kOff) {
-    const Eigen::MatrixXd& d = options.axis_markers == AxisMarkerRule::kRigid ? z_rigid : z;
+    const bool rigid = options.axis_markers == AxisMarkerRule::kRigid || options.axis_markers == AxisMarkerRule::kRigidEvery;
+    const Eigen::MatrixXd& d = rigid ? z_rigid : z;
     std::vector<std::vector<int>> moved = groups;
     for (int g = 0; g < static_cast<int>(groups.size()); ++g) {
       const int p = parent[g];
@@ -434,7 +436,8 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
         // The mean known dissimilarity of m to the other members of a group; NaN: none known.
         auto mean_to = [&](const std::vector<int>& members) { return MeanBetween(d, {m}, members); };
         double to_parent = mean_to(groups[p]);
-        if (options.axis_markers == AxisMarkerRule::kEvery) {  // the largest, as complete linkage judges
+        if (options.axis_markers == AxisMarkerRule::kEvery || options.axis_markers == AxisMarkerRule::kRigidEvery) {
+          // the largest, as complete linkage judges
           for (int b : groups[p]) {
             if (!std::isnan(d(m, b))) to_parent = std::max(to_parent, d(m, b));
           }

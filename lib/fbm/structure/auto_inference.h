@@ -59,8 +59,11 @@ enum class ParentRule { kSpanningTree, kVotes };
 // malleoli, styloid processes), and marker-set conventions (Plug-in-Gait) count them with the
 // proximal segment, which in an FBM rooted at the head is the parent.
 // kEvery: the parent accepts it as complete linkage would, within its limit of every marker.
-enum class AxisMarkerRule { kOff, kAccepted, kRigid, kBetter, kEvery };
-std::string_view AxisMarkerRuleName(AxisMarkerRule rule);  // "off", "accepted", "rigid", "better", "every"
+// kRigidEvery: within the strict rigid limit (noise floor and mixture, no allowance) of every
+// marker of the parent: a marker on the axis of a joint that moves, which soft tissue does not
+// move off it (with soft tissue no marker passes and nothing moves).
+enum class AxisMarkerRule { kOff, kAccepted, kRigid, kBetter, kEvery, kRigidEvery };
+std::string_view AxisMarkerRuleName(AxisMarkerRule rule);  // "off", "accepted", "rigid", "better", "every", "rigid-every"
 
 struct AutoOptions {
   MarkerNoiseOptions noise;
