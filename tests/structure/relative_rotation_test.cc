@@ -81,5 +81,66 @@ TEST(RelativeDisplacement, ZeroOnTheClusterAndAChordAcrossAJoint) {
   EXPECT_TRUE(std::isnan(ComputeRelativeDisplacement(joint, {0, 1}, 4)));  // two markers give no frame
 }
 
+
+// Points over a spherical cap about `centre` (2-D spread, as a ball joint moves a marker).
+Eigen::Matrix3Xd Cap(const Eigen::Vector3d& centre, double radius, int n, double phase) {
+  Eigen::Matrix3Xd p(3, n);
+  for (int i = 0; i < n; ++i) {
+    const double a = 0.8 * std::sin(0.37 * i + phase), b = 0.6 * std::sin(0.23 * i + 2 * phase);
+    p.col(i) = centre + radius * Eigen::Vector3d(std::sin(a) * std::cos(b), std::sin(b), -std::cos(a) * std::cos(b));
+  }
+  return p;
+}
+
+TEST(CommonPivot, RecoversASharedCentreAndRefusesTwoCentres) {
+  const Eigen::Vector3d c(10, -20, 30);
+  const Eigen::Matrix3Xd a = Cap(c, 150, 200, 0.0), b = Cap(c, 320, 200, 1.0);
+  const CommonPivot shared = FitCommonPivot({&a, &b});
+  ASSERT_TRUE(shared.ok);
+  EXPECT_LT((shared.centre_mm - c).norm(), 1e-6);
+  EXPECT_NEAR(shared.radius_mm[0], 150, 1e-6);
+  EXPECT_NEAR(shared.radius_mm[1], 320, 1e-6);
+  EXPECT_LT(shared.radial_rms_mm, 1e-6);
+  // The same second path about a centre 60 mm away: one centre cannot fit both.
+  const Eigen::Matrix3Xd far = Cap(c + Eigen::Vector3d(60, 0, 0), 320, 200, 1.0);
+  const CommonPivot two = FitCommonPivot({&a, &far});
+  ASSERT_TRUE(two.ok);
+  EXPECT_GT(two.radial_rms_mm, 5.0);
+  // Each alone fits its own sphere exactly.
+  EXPECT_LT(FitCommonPivot({&far}).radial_rms_mm, 1e-6);
+  // Too few points.
+  const Eigen::Matrix3Xd few = a.leftCols(5);
+  EXPECT_FALSE(FitCommonPivot({&few, &b}).ok);
+}
+
+TEST(CommonPivot, AHingeFitsThoughItsCentreIsOnlyKnownUpToTheAxis) {
+  // Circles about the z axis at different heights: every point of the axis is a centre.
+  Eigen::Matrix3Xd a(3, 100), b(3, 100);
+  for (int i = 0; i < 100; ++i) {
+    const double t = 0.02 * i;
+    a.col(i) = Eigen::Vector3d(120 * std::cos(t), 120 * std::sin(t), 40);
+    b.col(i) = Eigen::Vector3d(90 * std::cos(t + 0.5), 90 * std::sin(t + 0.5), -70);
+  }
+  const CommonPivot h = FitCommonPivot({&a, &b});
+  ASSERT_TRUE(h.ok);
+  EXPECT_LT(h.radial_rms_mm, 1e-6);
+  EXPECT_LT(std::hypot(h.centre_mm.x(), h.centre_mm.y()), 1e-6);  // on the axis
+}
+
+TEST(ClusterFramePaths, AJointsMarkersTurnAboutItsCentreAndTheClustersOwnStayPut) {
+  const Trajectories joint = Scene(true, 3);  // B turns about A's origin, axis y (a hinge)
+  const ClusterFramePaths p = ComputeClusterFramePaths(joint, {0, 1, 2, 3}, {4, 5, 6, 3});
+  ASSERT_TRUE(p.ok);
+  ASSERT_EQ(p.paths.size(), 4u);
+  const CommonPivot pivot = FitCommonPivot({&p.paths[0], &p.paths[1], &p.paths[2]});
+  ASSERT_TRUE(pivot.ok);
+  EXPECT_LT(pivot.radial_rms_mm, 1e-3);
+  // On the y axis through A's origin, which the reference frame (frame 0) puts at (0, 0, 900).
+  EXPECT_LT(std::hypot(pivot.centre_mm.x(), pivot.centre_mm.z() - 900), 1e-2);
+  EXPECT_LT(PathExtent(p.paths[3]), 1e-3);                // marker 3 rides on A
+  EXPECT_NEAR(PathExtent(p.paths[0]), 150 * 15.0 * M_PI / 180, 10.0);  // an arc of 30 deg at 150 mm: half of it from the mean
+  EXPECT_FALSE(ComputeClusterFramePaths(joint, {0, 1}, {4}).ok);
+}
+
 }  // namespace
 }  // namespace fbm
