@@ -129,7 +129,6 @@ std::vector<Variant> AutoVariants() {
   with("auto-axis-rigid", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kRigid; });
   with("auto-axis-better", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kBetter; });
   with("auto-axis-every", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kEvery; });
-  with("auto-pivot-join", [](fbm::AutoOptions& a) { a.pivot_join = true; });
   with("auto-axis-rigid-every", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kRigidEvery; });
   with("auto-identity-mixture", [](fbm::AutoOptions& a) { a.gmm.transform = fbm::MixtureTransform::kIdentity; });
   with("auto-with-coherence", [](fbm::AutoOptions& a) { a.use_coherence = true; });

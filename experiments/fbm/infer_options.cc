@@ -41,7 +41,6 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   x.use_coherence = a.auto_coherence;
   x.refine = a.auto_refine;
   x.rejoin_pieces = !a.auto_no_rejoin;
-  x.pivot_join = a.auto_pivot_join;
   x.max_share_above = a.auto_veto;
   x.noise_floor_factor = a.auto_noise_floor;
   x.min_valid_fraction = a.auto_min_valid;
@@ -76,8 +75,6 @@ void AddInferOptions(CLI::App* cmd, InferArgs* args) {
       ->capture_default_str();
   cmd->add_flag("--auto-no-rejoin", args->auto_no_rejoin,
                 "auto: do not join pieces of one body part (clusters that turn or move against each other no more than the allowance explains)");
-  cmd->add_flag("--auto-pivot-join", args->auto_pivot_join,
-                "auto: join pieces of one or two markers that turn about one common centre in a large cluster's frame (issue 10, measured in README)");
   cmd->add_option("--auto-veto", args->auto_veto,
                   "auto: two clusters do not merge when more than this share of their pairs is above its limit; 1: off")
       ->capture_default_str()

@@ -118,10 +118,6 @@ bool AutoOptions::IsValid(std::string* error) const {
     *error = "auto: min_rotation_deg must be finite and >= 0";
     return false;
   }
-  if (!(pivot_residual_share > 0 && pivot_residual_share <= 10)) {
-    *error = "auto: pivot_residual_share must be in (0, 10]";
-    return false;
-  }
   if (!(deformation_allowance >= 0 && deformation_allowance < 1)) {
     *error = "auto: deformation_allowance must be in [0, 1)";
     return false;
@@ -156,8 +152,6 @@ nlohmann::json AutoOptions::ToJson() const {
           {"log_linkage", log_linkage},
           {"max_share_above", max_share_above},
           {"rejoin_pieces", rejoin_pieces},
-          {"pivot_join", pivot_join},
-          {"pivot_residual_share", pivot_residual_share},
           {"refine", refine},
           {"parents", parents == ParentRule::kSpanningTree ? "spanning_tree" : "votes"},
           {"axis_markers", std::string(AxisMarkerRuleName(axis_markers))},
@@ -242,7 +236,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   int moves = 0;
   std::vector<double> merge_heights;
   std::vector<int> core(M, -1);
-  int num_cores = 0, cores_unified = 0, pieces_rejoined = 0, pieces_pivot_joined = 0;
+  int num_cores = 0, cores_unified = 0, pieces_rejoined = 0;
   // Whether clusters a and b (one of three or more markers) are close on average (mean
   // dissimilarity <= cut) and turn against each other by no more than max(min_rotation_deg,
   // 3 noise sd) and, `with_allowance`, the rotation the allowance lets clusters of their
@@ -325,80 +319,6 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     }
     return joined;
   };
-  // Pieces (one or two markers) that turn about one common centre in some large cluster's frame.
-  auto PivotJoin = [&](std::vector<std::vector<int>>* cs) {
-    std::vector<std::vector<int>> anchors, pieces;
-    for (auto& c : *cs) (c.size() >= 3 ? anchors : pieces).push_back(c);
-    if (anchors.empty() || pieces.size() < 2) return 0;
-    std::vector<int> piece_markers;
-    for (const auto& p : pieces) piece_markers.insert(piece_markers.end(), p.begin(), p.end());
-    // Per anchor: each piece marker's path in its frame, and whether it moves there beyond the allowance.
-    std::vector<ClusterFramePaths> paths;
-    // A joint of a part attached to an anchor lies within the anchor's reach: no farther from
-    // its markers' centroid (in the reference frame) than its farthest marker plus the allowance.
-    std::vector<Eigen::Vector3d> centroid;
-    std::vector<double> reach;
-    for (const auto& a : anchors) {
-      paths.push_back(ComputeClusterFramePaths(t, a, a, tdcb.static_frame));
-      const ClusterFramePaths own = paths.back();
-      Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (const auto& p : own.paths) c += p.rowwise().mean() / static_cast<double>(own.paths.size());
-      double r = 0.0;
-      for (const auto& p : own.paths) r = std::max(r, (p.rowwise().mean() - c).norm());
-      centroid.push_back(c);
-      reach.push_back(r + allowance);
-      paths.back() = ComputeClusterFramePaths(t, a, piece_markers, tdcb.static_frame);
-    }
-    std::vector<int> index(M, -1);
-    for (std::size_t k = 0; k < piece_markers.size(); ++k) index[piece_markers[k]] = static_cast<int>(k);
-    auto core_of = [&](const std::vector<int>& c) {
-      for (int m : c) {
-        if (!core.empty() && core[m] >= 0) return core[m];
-      }
-      return -1;
-    };
-    const double limit = options.pivot_residual_share * allowance;
-    int joined = 0;
-    for (;;) {
-      double best = limit;
-      int bi = -1, bj = -1;
-      for (std::size_t i = 0; i < pieces.size(); ++i) {
-        for (std::size_t j = i + 1; j < pieces.size(); ++j) {
-          const int ci = core_of(pieces[i]), cj = core_of(pieces[j]);
-          if (ci >= 0 && cj >= 0 && ci != cj) continue;
-          for (std::size_t ai = 0; ai < paths.size(); ++ai) {
-            const ClusterFramePaths& p = paths[ai];
-            if (!p.ok) continue;
-            std::vector<const Eigen::Matrix3Xd*> union_paths;
-            bool moves = true;
-            for (const auto* piece : {&pieces[i], &pieces[j]}) {
-              for (int m : *piece) {
-                const Eigen::Matrix3Xd& path = p.paths[index[m]];
-                moves = moves && PathExtent(path) > allowance;  // NaN: too few points
-                union_paths.push_back(&path);
-              }
-            }
-            if (!moves) continue;
-            const CommonPivot pivot = FitCommonPivot(union_paths);
-            if (!pivot.ok || (pivot.centre_mm - centroid[ai]).norm() > reach[ai]) continue;
-            if (pivot.radial_rms_mm <= best) best = pivot.radial_rms_mm, bi = static_cast<int>(i), bj = static_cast<int>(j);
-          }
-        }
-      }
-      if (bi < 0) break;
-      pieces[bi].insert(pieces[bi].end(), pieces[bj].begin(), pieces[bj].end());
-      pieces.erase(pieces.begin() + bj);
-      ++joined;
-    }
-    if (joined == 0) return 0;
-    cs->clear();
-    for (auto& c : anchors) cs->push_back(std::move(c));
-    for (auto& c : pieces) {
-      std::sort(c.begin(), c.end());
-      cs->push_back(std::move(c));
-    }
-    return joined;
-  };
   if (options.clustering == AutoClustering::kLinkage) {
     LinkageOptions lo;
     lo.linkage = options.linkage;
@@ -435,7 +355,6 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     clusters = std::move(lc.clusters);
     merge_heights = std::move(lc.merge_heights);
     if (options.rejoin_pieces) pieces_rejoined = RejoinPieces(&clusters);
-    if (options.pivot_join) pieces_pivot_joined = PivotJoin(&clusters);
   } else {
     // The paper's scan on the ratios (a ratio <= 1 on both criteria is the paper's "both below").
     Eigen::MatrixXd ratio = options.log_linkage ? Eigen::MatrixXd(z.array().exp()) : z;
@@ -578,7 +497,6 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
                       {"rigid_cores", num_cores},
                       {"cores_joined_without_rotation", cores_unified},
                       {"pieces_rejoined", pieces_rejoined},
-                      {"pieces_pivot_joined", pieces_pivot_joined},
                       {"refinement_moves", moves},
                       {"axis_markers_to_parent", axis_moves},
                       {"clusters", clusters.size()},

@@ -115,16 +115,6 @@ struct AutoOptions {
   // (structure/relative_rotation.h). Complete linkage splits body parts with many skin markers
   // (each moves on its own, so some pair of a large part exceeds any limit); this joins them.
   bool rejoin_pieces = true;
-  // Pieces that turn about one joint (issue 10; off by default until measured): after rejoining,
-  // two pieces of one or two markers are one body part when, in the frame of some cluster of
-  // three or more markers, their markers move (each by more than the allowance) about one common
-  // centre (structure/relative_rotation.h FitCommonPivot) with a radial residual RMS within
-  // `pivot_residual_share` x the allowance: skin markers of a thigh, each moving on its own by
-  // its soft tissue, turn about the hip together against the pelvis, while a marker across the
-  // knee does not keep its distance to the hip. The pair with the smallest residual joins
-  // first, repeated while one passes; two different rigid cores never join.
-  bool pivot_join = false;
-  double pivot_residual_share = 0.33;
   // Off by default: in experiment 04 moving single markers to the cluster they fit best on
   // average lowered the ARI on Plug-in-Gait-like bodies (markers on joint axes fit both sides).
   bool refine = false;

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/QR>
-
 #include "fbm/stats/quantile.h"
 #include "fbm/stats/rigid_fit.h"
 
@@ -109,83 +107,6 @@ double ComputeRelativeDisplacement(const Trajectories& t, const std::vector<int>
   });
   if (moved.size() < 20) return NAN;
   return Percentile(moved, 99.0);
-}
-
-ClusterFramePaths ComputeClusterFramePaths(const Trajectories& t, const std::vector<int>& cluster,
-                                           const std::vector<int>& markers, int reference_frame, int max_frames) {
-  ClusterFramePaths r;
-  if (cluster.size() < 3) return r;
-  const int ref = ReferenceFrame(t, cluster, reference_frame);
-  if (ref < 0) return r;
-  const Eigen::Matrix3Xd c_ref = Positions(t, cluster, ref);
-  std::vector<std::vector<Eigen::Vector3d>> points(markers.size());
-  int frames = 0;
-  ForSampledValidFrames(t, cluster, max_frames, [&](int f) {
-    const RigidFit fit = FitRigidTransform(c_ref, Positions(t, cluster, f));
-    if (!fit.ok) return;
-    ++frames;
-    const Eigen::Isometry3d inverse = fit.b_from_a.inverse();
-    for (std::size_t k = 0; k < markers.size(); ++k) {
-      if (t.IsValid(markers[k], f)) points[k].push_back(inverse * Eigen::Vector3d(t.Position(markers[k], f)));
-    }
-  });
-  if (frames < 20) return r;
-  for (const auto& p : points) {
-    Eigen::Matrix3Xd m(3, static_cast<int>(p.size()));
-    for (std::size_t i = 0; i < p.size(); ++i) m.col(static_cast<int>(i)) = p[i];
-    r.paths.push_back(std::move(m));
-  }
-  r.ok = true;
-  return r;
-}
-
-CommonPivot FitCommonPivot(const std::vector<const Eigen::Matrix3Xd*>& paths) {
-  CommonPivot r;
-  const int K = static_cast<int>(paths.size());
-  int n = 0;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto* p : paths) {
-    if (p->cols() < 10) return r;
-    n += static_cast<int>(p->cols());
-    mean += p->rowwise().sum();
-  }
-  if (K == 0 || n < 4 + K) return r;
-  mean /= n;  // solved about the points' mean: better conditioned, and the least-norm centre is the nearest to it
-  // |q - c|^2 = rho_k  <=>  2 q.c + (rho_k - |c|^2) = |q|^2: linear in c and k_k = rho_k - |c|^2.
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, 3 + K);
-  Eigen::VectorXd b(n);
-  int row = 0;
-  for (int k = 0; k < K; ++k) {
-    for (int i = 0; i < paths[k]->cols(); ++i, ++row) {
-      const Eigen::Vector3d q = paths[k]->col(i) - mean;
-      a.block<1, 3>(row, 0) = 2.0 * q.transpose();
-      a(row, 3 + k) = 1.0;
-      b(row) = q.squaredNorm();
-    }
-  }
-  const Eigen::VectorXd x = a.completeOrthogonalDecomposition().solve(b);
-  const Eigen::Vector3d c = x.head<3>();
-  double sum = 0.0;
-  for (int k = 0; k < K; ++k) {
-    const double radius = std::sqrt(std::max(0.0, x(3 + k) + c.squaredNorm()));
-    r.radius_mm.push_back(radius);
-    for (int i = 0; i < paths[k]->cols(); ++i) {
-      const double e = (paths[k]->col(i) - mean - c).norm() - radius;
-      sum += e * e;
-    }
-  }
-  r.centre_mm = c + mean;
-  r.radial_rms_mm = std::sqrt(sum / n);
-  r.ok = std::isfinite(r.radial_rms_mm);
-  return r;
-}
-
-double PathExtent(const Eigen::Matrix3Xd& path) {
-  if (path.cols() < 10) return NAN;
-  const Eigen::Vector3d mean = path.rowwise().mean();
-  std::vector<double> d(static_cast<std::size_t>(path.cols()));
-  for (int i = 0; i < path.cols(); ++i) d[static_cast<std::size_t>(i)] = (path.col(i) - mean).norm();
-  return Percentile(d, 99.0);
 }
 
 }  // namespace fbm

@@ -16,8 +16,6 @@
 
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "fbm/core/trajectories.h"
 
 namespace fbm {
@@ -44,36 +42,5 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& trajectories, const
 // distance from the joint times the joint's rotation.
 double ComputeRelativeDisplacement(const Trajectories& trajectories, const std::vector<int>& cluster, int marker,
                                    int reference_frame = 0, int max_frames = 1000);
-
-// The paths of `markers` in the frame of `cluster` (three or more markers): the cluster's
-// reference shape is taken in its first complete frame from `reference_frame` on; in about
-// `max_frames` evenly spaced frames where the cluster is complete its pose is fitted (Kabsch) and
-// each marker valid there is mapped into the reference frame. paths[k] holds marker k's points
-// (3 x frames it was valid in). ok: the cluster has 3 markers and 20 usable frames.
-struct ClusterFramePaths {
-  bool ok = false;
-  std::vector<Eigen::Matrix3Xd> paths;
-};
-ClusterFramePaths ComputeClusterFramePaths(const Trajectories& trajectories, const std::vector<int>& cluster,
-                                           const std::vector<int>& markers, int reference_frame = 0, int max_frames = 1000);
-
-// The point the paths turn about, if they share one: c minimising sum over paths k and their
-// points q of (|q - c|^2 - rho_k)^2 (the algebraic sphere fit, one centre, one radius per path;
-// linear, least-norm where the motion is planar or a hinge and the centre is only known up to
-// the axis), and the geometric radial residual RMS of |q - c| - r_k over every point. Markers of
-// one body part that turns about a joint against `cluster` share its centre (radial residual:
-// their soft tissue); a marker across a further joint does not. ok: at least 10 points per path
-// and 4 + #paths points in all.
-struct CommonPivot {
-  bool ok = false;
-  Eigen::Vector3d centre_mm = Eigen::Vector3d::Zero();
-  std::vector<double> radius_mm;
-  double radial_rms_mm = 0.0;
-};
-CommonPivot FitCommonPivot(const std::vector<const Eigen::Matrix3Xd*>& paths);
-
-// The 99th percentile of the distance of a path's points from their mean (mm): how far the
-// marker moves in the cluster's frame. NaN for fewer than 10 points.
-double PathExtent(const Eigen::Matrix3Xd& path);
 
 }  // namespace fbm
