@@ -17,14 +17,17 @@ if(FBM_BUILD_TESTS)
             stats/confidence_intervals_test.cc
     DEPS fbm_stats fbm_synth)
   target_compile_definitions(stats_test PRIVATE FBM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  fbm_add_test(gmm_test SOURCES gmm/em_test.cc gmm/threshold_test.cc gmm/figueiredo_jain_test.cc DEPS fbm_gmm)
+  # The sanitizer tree leaves out the numerical-agreement tests that take 15-110 s each under
+  # ASan (the same code runs there in the other tests): 2.5 min of the CI's 30.
+  fbm_add_test(gmm_test SOURCES gmm/em_test.cc gmm/threshold_test.cc gmm/figueiredo_jain_test.cc DEPS fbm_gmm
+               SANITIZE_FILTER "-Em.BinnedFitsMatchRawFits:Em.SquaremReachesPlainEmsFixedPoint:FigueiredoJain.BinnedTwoDimensionalFitsRecoverWellSeparatedComponents:MixtureFit.BicChoosesTheTrueNumberWhenSeparated")
   fbm_add_test(structure_test
     SOURCES structure/tdcb_test.cc structure/sibling_clusters_test.cc structure/parent_votes_test.cc
             structure/pipeline_test.cc structure/score_test.cc
             structure/linkage_clusters_test.cc structure/auto_inference_test.cc structure/vertical_test.cc
             structure/paper_method_test.cc structure/relative_rotation_test.cc
             structure/rotation_invariance_test.cc
-    DEPS fbm_structure fbm_synth)
+    DEPS fbm_structure fbm_synth SANITIZE_FILTER "-RotationInvariance.SameGroupsAndTreeInAnyOrientation")
   target_compile_definitions(structure_test PRIVATE FBM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   fbm_add_test(synth_test
     SOURCES synth/rigid_chain_test.cc synth/body_test.cc synth/kinematics_test.cc synth/synthesize_test.cc
