@@ -41,7 +41,6 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   x.use_coherence = a.auto_coherence;
   x.refine = a.auto_refine;
   x.rejoin_pieces = !a.auto_no_rejoin;
-  x.allowance_cap_from_data = a.auto_allowance_cap;
   x.max_share_above = a.auto_veto;
   x.noise_floor_factor = a.auto_noise_floor;
   x.min_valid_fraction = a.auto_min_valid;
@@ -76,8 +75,6 @@ void AddInferOptions(CLI::App* cmd, InferArgs* args) {
       ->capture_default_str();
   cmd->add_flag("--auto-no-rejoin", args->auto_no_rejoin,
                 "auto: do not join pieces of one body part (clusters that turn or move against each other no more than the allowance explains)");
-  cmd->add_flag("--auto-allowance-cap", args->auto_allowance_cap,
-                "auto: the allowance is at most the largest R^E of a marker to its nearest partner (issue 10, measured in README)");
   cmd->add_option("--auto-veto", args->auto_veto,
                   "auto: two clusters do not merge when more than this share of their pairs is above its limit; 1: off")
       ->capture_default_str()

@@ -145,7 +145,6 @@ nlohmann::json AutoOptions::ToJson() const {
           {"use_coherence", use_coherence},
           {"noise_floor_factor", noise_floor_factor},
           {"deformation_allowance", deformation_allowance},
-          {"allowance_cap_from_data", allowance_cap_from_data},
           {"rigid_cores", rigid_cores},
           {"min_rotation_deg", min_rotation_deg},
           {"clustering", clustering == AutoClustering::kLinkage ? "linkage" : "scan"},
@@ -210,17 +209,6 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     if (!known.empty()) {
       std::nth_element(known.begin(), known.begin() + static_cast<long>(known.size() / 2), known.end());
       allowance = options.deformation_allowance * known[known.size() / 2];
-    }
-    if (options.allowance_cap_from_data) {
-      double largest_nearest = 0.0;
-      for (int a = 0; a < M; ++a) {
-        double nearest = NAN;
-        for (int b = 0; b < M; ++b) {
-          if (b != a && !std::isnan(RE(a, b)) && !(RE(a, b) >= nearest)) nearest = RE(a, b);
-        }
-        if (std::isfinite(nearest)) largest_nearest = std::max(largest_nearest, nearest);
-      }
-      allowance = std::min(allowance, largest_nearest);
     }
   }
   // 3. Dissimilarities (with and without the allowance) and clustering.

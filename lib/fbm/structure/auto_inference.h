@@ -86,11 +86,6 @@ struct AutoOptions {
   // change their distance by hundreds of mm over a full range of motion. See README for the
   // measurements behind it, the ablation and its failure on other captures.
   double deformation_allowance = 0.08;
-  // Issue 10 (off by default until measured): the allowance is at most the largest, over the
-  // markers, R^E to the marker's nearest partner: no marker needs more to join its closest
-  // partner, so a capture without soft tissue (every marker has a rigid partner) gets no
-  // allowance while one with 10-30 mm of it keeps the prior.
-  bool allowance_cap_from_data = false;
   // Rigid cores: clusters of two or more markers that are rigid at the noise edge (the limits
   // without the deformation allowance) are separate rigid bodies and never merge with each other;
   // the allowance only lets markers that have no rigid partner (soft-tissue markers, each
