@@ -24,7 +24,7 @@ void AddGmmCommand(CLI::App& app) {
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("gmm", "fit a Gaussian mixture to one column of a CSV file and show mu1 and o");
   cmd->add_option("VALUES", a->file, "CSV or plain text file of numbers (a header row is skipped)")->required();
-  cmd->add_option("--column", a->column, "1-based column to fit")->capture_default_str();
+  cmd->add_option("--column", a->column, "1-based column to fit")->capture_default_str()->check(CLI::Range(1, 1000000));
   cmd->add_option("--gmm", a->selector, "fj, bic, aic or fixed:K")->capture_default_str();
   cmd->add_option("--gmm-kmax", a->kmax, "largest number of components")->capture_default_str();
   cmd->add_option("--gmm-transform", a->transform, "identity or log")->capture_default_str();

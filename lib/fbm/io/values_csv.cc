@@ -8,7 +8,7 @@
 namespace fbm {
 
 ValuesColumn ParseValuesColumn(std::string_view text, const std::string& name, int column) {
-  if (column < 1) throw Error("--column: must be at least 1");
+  if (column < 1) throw Error(name + ": column " + std::to_string(column) + " does not exist (columns count from 1)");
   ValuesColumn out;
   const auto lines = internal::Lines(text);
   for (std::size_t i = 0; i < lines.size(); ++i) {
