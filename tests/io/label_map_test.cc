@@ -36,5 +36,30 @@ TEST(LabelMap, RefusesMalformedMaps) {
   EXPECT_THROW(ReferenceFromLabelMap(m, {}, "m.json"), Error);
 }
 
+
+// A repeated repetition takes exponential time in std::regex's backtracking (a fuzzing finding:
+// "[LR]****...PSI" hung fbm score); such rules are refused, the usual ones still pass.
+TEST(LabelMap, RefusesPatternsThatRepeatARepetition) {
+  for (const char* bad : {"^[LR]**PSI$", "^(a+)*$", "^(ab*)+$", "^a+{2}$", "^((a)*)+$", "^a*??$", "^(?:x+)+$"}) {
+    nlohmann::json m = kMap;
+    m["rules"][0]["match"] = bad;
+    try {
+      ReferenceFromLabelMap(m, {"LFHD"}, "m.json");
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("repeats a repetition"), std::string::npos) << e.what();
+    }
+  }
+  for (const char* good : {"^[LR](FHD|BHD)$", "^LTH[0-9]+$", "^(C7|T10|[LR]SHO)$", "^a*?b$", "^[*+?]x$", "^\\*+$",
+                           "^Skeleton_(Head|Chest)[0-9]+$", "^(a)(b)*$", "^a{2,3}b+$"}) {
+    nlohmann::json m = kMap;
+    m["rules"][0]["match"] = good;
+    EXPECT_NO_THROW(ReferenceFromLabelMap(m, {"LFHD"}, "m.json")) << good;
+  }
+  // A label far longer than any marker name matches no rule (and costs no deep recursion).
+  const ReferenceStructure r = ReferenceFromLabelMap(kMap, {"L" + std::string(100000, 'E') + "LB"}, "m.json");
+  EXPECT_EQ(r.marker_segment, (std::vector<int>{-1}));
+}
+
 }  // namespace
 }  // namespace fbm

@@ -1,10 +1,76 @@
 #include "fbm/io/label_map.h"
 
 #include <regex>
+#include <vector>
 
 #include "fbm/core/error.h"
 
 namespace fbm {
+namespace {
+
+// Whether a pattern repeats a repetition: a quantifier right after a quantifier ("a**", "a+{2}";
+// a lazy "?" after a quantifier is allowed once) or applied to a group that holds one
+// ("(a+)*"). std::regex matches by backtracking, and such patterns take time exponential in
+// the label's length (found by fuzzing: a label map with "[LR]****...PSI" hung `fbm score`).
+// Marker-name conventions need neither.
+bool RepeatsARepetition(const std::string& p) {
+  std::vector<bool> group_has_quantifier;  // per open group
+  enum class Last { kAtom, kQuantifier, kLazy, kGroupWithQuantifier, kNone } last = Last::kNone;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const char c = p[i];
+    const bool quantifier = c == '*' || c == '+' || c == '?' || c == '{';
+    if (quantifier) {
+      if (c == '?' && last == Last::kQuantifier) {
+        last = Last::kLazy;
+        continue;
+      }
+      if (last == Last::kQuantifier || last == Last::kLazy || last == Last::kGroupWithQuantifier) return true;
+      if (c == '{') {
+        const std::size_t close = p.find('}', i);
+        if (close != std::string::npos) i = close;
+      }
+      if (!group_has_quantifier.empty()) group_has_quantifier.back() = true;
+      last = Last::kQuantifier;
+      continue;
+    }
+    switch (c) {
+      case '\\':
+        ++i;  // the escaped character is an atom
+        last = Last::kAtom;
+        break;
+      case '[':  // a class is one atom: skip to its closing bracket
+        for (++i; i < p.size() && p[i] != ']'; ++i) {
+          if (p[i] == '\\') ++i;
+        }
+        last = Last::kAtom;
+        break;
+      case '(':
+        group_has_quantifier.push_back(false);
+        if (i + 1 < p.size() && p[i + 1] == '?') ++i;  // (?: (?= (?! : not a quantifier
+        last = Last::kNone;
+        break;
+      case ')': {
+        const bool had = !group_has_quantifier.empty() && group_has_quantifier.back();
+        if (!group_has_quantifier.empty()) group_has_quantifier.pop_back();
+        if (had && !group_has_quantifier.empty()) group_has_quantifier.back() = true;
+        last = had ? Last::kGroupWithQuantifier : Last::kAtom;
+        break;
+      }
+      case '|':
+        last = Last::kNone;
+        break;
+      default:
+        last = Last::kAtom;
+    }
+  }
+  return false;
+}
+
+// Labels longer than this match no rule (std::regex recurses once per character it repeats
+// over; marker names are a few characters).
+constexpr std::size_t kMaxMatchedLabel = 256;
+
+}  // namespace
 
 bool IsLabelMap(const nlohmann::json& j) {
   if (!j.is_object()) return false;
@@ -49,6 +115,10 @@ ReferenceStructure ReferenceFromLabelMap(const nlohmann::json& j, const std::vec
       if (pattern.size() > kMaxPattern) {
         throw Error(name + ": label map rule's pattern is longer than " + std::to_string(kMaxPattern) + " characters");
       }
+      if (RepeatsARepetition(pattern)) {
+        throw Error(name + ": label map rule '" + pattern +
+                    "' repeats a repetition (as in a** or (a+)*), which can take exponential time to match");
+      }
       try {
         rules.emplace_back(std::regex(pattern, std::regex::ECMAScript), target == "$1" ? -2 : segment(target));
       } catch (const std::regex_error&) {
@@ -60,6 +130,7 @@ ReferenceStructure ReferenceFromLabelMap(const nlohmann::json& j, const std::vec
       const std::string bare = colon == std::string::npos ? label : label.substr(colon + 1);
       int seg = -1;
       for (const auto& [re, s] : rules) {
+        if (bare.size() > kMaxMatchedLabel) break;
         std::smatch match;
         if (std::regex_match(bare, match, re)) {
           seg = s == -2 ? (match.size() > 1 ? segment(match[1].str()) : -1) : s;
