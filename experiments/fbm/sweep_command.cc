@@ -316,10 +316,9 @@ void AddSweepCommand(CLI::App& app) {
   cmd->add_flag("--resume", a->resume, "skip the tasks already written (a torn last line is cut off)");
   CLI::App* merge = AddSweepMergeCommand(cmd);
   cmd->require_subcommand(0, 1);
-  cmd->callback([a, merge, cmd] {
+  cmd->callback([a, merge] {
     if (merge->parsed()) return;
     if (a->spec.empty() || a->out.empty()) throw CLI::RequiredError(a->spec.empty() ? "SPEC" : "--out");
-    (void)cmd;
     RunSweep(*a);
   });
 }

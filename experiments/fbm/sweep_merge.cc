@@ -101,9 +101,10 @@ std::string Number(double v) {
 
 std::string ValueText(const nlohmann::ordered_json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
 
-std::uint64_t BootstrapSeed(long cell, int score, int table) {
-  std::uint64_t z = static_cast<std::uint64_t>(cell) * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(score) * 0xBF58476D1CE4E5B9ULL +
-                    static_cast<std::uint64_t>(table) * 0x94D049BB133111EBULL + 1;
+// The bootstrap seed of a score in a table: the same for every cell, so that the table does not
+// depend on how the sweep ran and cells with equal values get equal intervals.
+std::uint64_t BootstrapSeed(int score, int table) {
+  std::uint64_t z = static_cast<std::uint64_t>(score) * 0xBF58476D1CE4E5B9ULL + static_cast<std::uint64_t>(table) * 0x94D049BB133111EBULL + 1;
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
@@ -133,7 +134,6 @@ Summary Summarise(const std::vector<double>& v, bool proportion, std::uint64_t s
 
 struct Cell {
   long synth = 0, infer = 0;
-  long id(const SweepSpec& spec) const { return synth * spec.num_infer_combinations + infer; }
 };
 
 long TaskId(const SweepSpec& spec, const Cell& c, std::size_t seed) {
@@ -201,7 +201,7 @@ void Merge(const MergeArgs& a) {
       for (std::size_t k = 0; k < spec.axes.size(); ++k) table += internal::CsvField(ValueText(spec.axes[k].values[any.level[k]])) + ",";
       table += std::to_string(values[0].size()) + "," + std::to_string(missing) + "," + std::to_string(errors);
       for (int k = 0; k < kNumScores; ++k) {
-        const Summary s = Summarise(values[k], k == kExact, BootstrapSeed(0, k, 0), a.resamples);
+        const Summary s = Summarise(values[k], k == kExact, BootstrapSeed(k, 0), a.resamples);
         table += "," + Number(s.mean) + "," + Number(s.median) + "," + Number(s.low) + "," + Number(s.high);
       }
       table += "\n";
@@ -249,7 +249,7 @@ void Merge(const MergeArgs& a) {
               }
             }
             Row row{prefix, k, static_cast<int>(d.size()),
-                    Summarise(d, false, BootstrapSeed(0, k, 1), a.resamples),
+                    Summarise(d, false, BootstrapSeed(k, 1), a.resamples),
                     WilcoxonSignedRank(d)};
             if (d.empty()) row.test.p_value = NAN;
             rows.push_back(std::move(row));
