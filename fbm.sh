@@ -2,7 +2,8 @@
 # fbm set-up and entry point on Debian 12.
 #   ./fbm.sh demo   install what is missing, build, run the demo
 #   ./fbm.sh test   install what is missing, build everything (and a clang tree with ASan, UBSan
-#                   and the libFuzzer targets), run every test (CTest: unit, sanitize, fuzz, ...)
+#                   and the libFuzzer targets), run every test (CTest: unit, sanitize, fuzz,
+#                   slurm, browser, ...)
 #   ./fbm.sh build  install and build only; the binary is build/fbm
 #   ./fbm.sh figures  the seed paper's figures into results/figures/ (installs graphviz)
 #   ./fbm.sh paper    the write-up, paper/fbm.pdf, from results/ (installs texlive and latexmk)
@@ -13,7 +14,9 @@ PACKAGES=(build-essential cmake libeigen3-dev libceres-dev libboost-math-dev lib
           libbenchmark-dev nlohmann-json3-dev libcli11-dev python3-matplotlib python3-numpy python3-scipy python3-sklearn)
 # For ./fbm.sh test only: clang with its sanitizer and libFuzzer runtimes; Slurm and munge for
 # the test that runs a sweep on a one-node Slurm it starts itself (no service is enabled).
-TEST_PACKAGES=(clang libclang-rt-14-dev slurmctld slurmd slurm-client munge)
+# chromium: the browser the test of fbm view drives headless (playwright-core, from npm below,
+# uses it; nothing is downloaded at run time).
+TEST_PACKAGES=(clang libclang-rt-14-dev slurmctld slurmd slurm-client munge chromium)
 
 install_missing() {
   local missing=()
@@ -34,6 +37,23 @@ install_missing() {
     fi
     echo "fbm.sh: installed"
   fi
+}
+
+# fbm view's JavaScript from npm, pinned by experiments/fbm/view/package-lock.json: three.js (the
+# build inlines it into every page) and playwright-core (the browser test). Debian's nodejs and
+# npm when the machine has no npm. Skipped when node_modules already matches the lock file.
+install_view_modules() {
+  local dir=experiments/fbm/view stamp=experiments/fbm/view/node_modules/.fbm-package-lock.json
+  if [ -f "$stamp" ] && cmp -s "$stamp" "$dir/package-lock.json"; then return; fi
+  command -v npm > /dev/null || install_missing nodejs npm
+  mkdir -p build
+  echo "fbm.sh: installing three.js and playwright-core with npm (versions from $dir/package-lock.json); npm's output goes to build/npm.log"
+  if ! npm ci --prefix "$dir" --no-audit --no-fund > build/npm.log 2>&1; then
+    echo "fbm.sh: npm failed; the end of build/npm.log:" >&2
+    tail -n 20 build/npm.log >&2
+    exit 1
+  fi
+  cp "$dir/package-lock.json" "$stamp"
 }
 
 build() {
@@ -59,17 +79,20 @@ shift || true
 case "$cmd" in
   demo)
     install_missing
+    install_view_modules
     build build -DFBM_BUILD_TESTS=OFF -DFBM_BUILD_BENCHMARKS=OFF
     ./build/fbm demo "$@"
     ;;
   test)
     install_missing "${TEST_PACKAGES[@]}"
+    install_view_modules
     build build -DFBM_BUILD_TESTS=ON -DFBM_BUILD_BENCHMARKS=ON -DFBM_SANITIZER_TREE="$PWD/build-sanitize"
     build_sanitizer_tree
     cd build && ctest --output-on-failure -j"$(nproc)" "$@"
     ;;
   build)
     install_missing
+    install_view_modules
     build build "$@"
     ;;
   paper)

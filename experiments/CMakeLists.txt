@@ -1,6 +1,37 @@
-add_executable(fbm fbm/main.cc fbm/info_command.cc fbm/convert_command.cc fbm/demo_command.cc fbm/infer_command.cc fbm/infer_options.cc fbm/synth_command.cc fbm/score_command.cc fbm/gmm_command.cc fbm/joints_command.cc fbm/sweep_command.cc fbm/sweep_spec.cc fbm/sweep_merge.cc fbm/progress.cc)
+add_executable(fbm fbm/main.cc fbm/info_command.cc fbm/convert_command.cc fbm/demo_command.cc fbm/infer_command.cc fbm/infer_options.cc fbm/synth_command.cc fbm/score_command.cc fbm/gmm_command.cc fbm/joints_command.cc fbm/sweep_command.cc fbm/sweep_spec.cc fbm/sweep_merge.cc fbm/progress.cc
+               fbm/view_command.cc fbm/view_page.cc fbm/view_assets.cc)
 target_link_libraries(fbm PRIVATE fbm_io fbm_structure fbm_joints fbm_synth CLI11::CLI11)
 set_target_properties(fbm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# fbm view's page: the template and viewer (experiments/fbm/view/) and three.js from npm
+# (node_modules, installed by ./fbm.sh from the committed package-lock.json) are embedded into
+# the binary; without three.js fbm view says so and exits with 2.
+set(FBM_VIEW_DIR ${CMAKE_CURRENT_SOURCE_DIR}/fbm/view)
+set(FBM_THREE_DIR ${FBM_VIEW_DIR}/node_modules/three)
+set(view_files ${FBM_VIEW_DIR}/viewer.html ${FBM_VIEW_DIR}/viewer.js)
+set(view_defs FBM_VIEW_PAGE_HTML="${FBM_VIEW_DIR}/viewer.html" FBM_VIEW_VIEWER_JS="${FBM_VIEW_DIR}/viewer.js")
+set(three_files ${FBM_THREE_DIR}/build/three.core.js ${FBM_THREE_DIR}/build/three.module.js
+                ${FBM_THREE_DIR}/examples/jsm/controls/OrbitControls.js)
+set(three_found 1)
+foreach(f ${three_files} ${FBM_THREE_DIR}/package.json)
+  if(NOT EXISTS ${f})
+    set(three_found 0)
+  endif()
+endforeach()
+if(three_found)
+  file(READ ${FBM_THREE_DIR}/package.json three_package)
+  string(JSON three_version GET "${three_package}" version)
+  message(STATUS "fbm view: three.js ${three_version} from ${FBM_THREE_DIR}")
+  list(APPEND view_files ${three_files})
+  list(APPEND view_defs FBM_VIEW_HAS_THREE=1 FBM_VIEW_THREE_CORE_JS="${FBM_THREE_DIR}/build/three.core.js"
+       FBM_VIEW_THREE_MODULE_JS="${FBM_THREE_DIR}/build/three.module.js"
+       FBM_VIEW_ORBIT_CONTROLS_JS="${FBM_THREE_DIR}/examples/jsm/controls/OrbitControls.js"
+       FBM_VIEW_THREE_VERSION="${three_version}")
+else()
+  message(STATUS "fbm view: no three.js in ${FBM_THREE_DIR} (npm ci --prefix experiments/fbm/view); fbm view will refuse")
+  list(APPEND view_defs FBM_VIEW_HAS_THREE=0)
+endif()
+set_source_files_properties(fbm/view_assets.cc PROPERTIES OBJECT_DEPENDS "${view_files}" COMPILE_DEFINITIONS "${view_defs}")
+
 # The source revision `fbm sweep` records in every line: regenerated at each build.
 add_custom_target(fbm_revision
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/generated/fbm_revision.h

@@ -37,7 +37,7 @@ if(FBM_BUILD_TESTS)
             joints/real_hip_test.cc
     DEPS fbm_joints fbm_synth)
   if(FBM_BUILD_EXPERIMENTS)
-    fbm_add_test(cli_test SOURCES cli/cli_test.cc cli/hostile_input_matrix_test.cc cli/sweep_test.cc DEPS fbm_io fbm_synth
+    fbm_add_test(cli_test SOURCES cli/cli_test.cc cli/hostile_input_matrix_test.cc cli/sweep_test.cc cli/view_test.cc DEPS fbm_io fbm_synth
                  SANITIZE_FILTER "-SweepTest.SameTableWholeWithJobsInShardsAndResumed:SweepTest.ALineIsWhatTheCommandLineGives:SweepTest.PairedTableHolmIsNoSmallerThanTheRawP")
     target_compile_definitions(cli_test PRIVATE FBM_BINARY="$<TARGET_FILE:fbm>" FBM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(cli_test fbm)
@@ -46,6 +46,10 @@ if(FBM_BUILD_TESTS)
     if(FBM_TEST_PREFIX STREQUAL "")
       add_test(NAME slurm_sweep COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/slurm_sweep_test.sh $<TARGET_FILE:fbm> ${PROJECT_SOURCE_DIR})
       set_tests_properties(slurm_sweep PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 600)
+      # fbm view's pages in Debian's chromium, headless, through playwright-core (label browser;
+      # skipped, exit 77, without node, playwright-core or chromium).
+      add_test(NAME view_browser COMMAND bash ${PROJECT_SOURCE_DIR}/tests/view/view_browser_test.sh $<TARGET_FILE:fbm> ${PROJECT_SOURCE_DIR})
+      set_tests_properties(view_browser PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600)
     endif()
   endif()
   add_subdirectory(fuzz)

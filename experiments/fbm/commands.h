@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fbm/core/capture.h"
 #include "fbm/core/fbm_model.h"
 #include "fbm/io/read_options.h"
 #include "fbm/structure/score.h"
@@ -16,6 +17,10 @@ void AddReadOptions(CLI::App* app, ReadOptions* options);
 
 // The readable summary of `fbm infer`: thresholds, then one line per group.
 void PrintModelSummary(const FbmModel& model);
+
+// The capture's markers in the model's order (a model inferred with --drop-unseen lists fewer);
+// fbm::Error naming `file` when one is missing.
+Trajectories MarkersOfModel(const Capture& cap, const FbmModel& model, const std::string& file, const std::string& model_file);
 
 // The options of a synthetic capture (fbm synth and fbm demo), and their check.
 void AddSynthOptions(CLI::App* cmd, synth::SynthOptions* options, std::string* motion);
@@ -33,5 +38,6 @@ void AddDemoCommand(CLI::App& app);
 void AddInferCommand(CLI::App& app);
 void AddJointsCommand(CLI::App& app);
 void AddSweepCommand(CLI::App& app);
+void AddViewCommand(CLI::App& app);
 
 }  // namespace fbm::cli

@@ -1,12 +1,14 @@
 // fbm demo: the README's first command. Synthesizes a human range-of-motion capture with
 // realistic artefacts, infers its FBM with the paper's method, scores it against the truth and
 // fits the joint centres of the inferred groups (fbm joints) and writes the capture, the model,
-// the joints, the DOT tree and a short report into one folder.
+// the joints, the DOT tree, the 3-D page of fbm view and a short report into one folder.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 
 #include "experiments/fbm/commands.h"
+#include "experiments/fbm/view_assets.h"
+#include "experiments/fbm/view_page.h"
 #include "fbm/core/error.h"
 #include "fbm/io/capture_io.h"
 #include "fbm/io/file.h"
@@ -58,6 +60,25 @@ void AddDemoCommand(CLI::App& app) {
                                     " links usable; " + std::to_string(joints.flagged_groups.size()) +
                                     " voted links flagged by joint residual (" + joints_file + ")\n";
     const ReferenceStructure truth = sr.truth.structure;
+    // The page of fbm view: the capture in 3-D with the paper's groups, joints and the truth.
+    std::string view_text;
+    if (EmbeddedViewAssets().HasThree()) {
+      const nlohmann::json joints_json = ModelJointsToJson(joints, r.model, jo);
+      ViewInput vi;
+      vi.capture = &cap;
+      vi.capture_name = files[0];
+      vi.model = &r.model;
+      vi.model_name = model;
+      vi.joints = &joints_json;
+      vi.joints_name = joints_file;
+      vi.truth = &truth;
+      const ViewPage page = BuildViewPage(vi);
+      WriteFileAtomically(a->out_dir + "/view.html", page.html);
+      view_text = "3-D view          " + a->out_dir + "/view.html (open it in a browser; red halos: " +
+                  std::to_string(page.flagged) + " markers whose group disagrees with the truth)\n";
+    } else {
+      view_text = "3-D view          not written: this build has no three.js (./fbm.sh build installs it)\n";
+    }
     const StructureScore score = ScoreStructure(r.model, truth);
     const std::string report_text = ScoreReport(score, r.model, truth);
     // The tuning-free method on the same capture, scored side by side.
@@ -83,11 +104,11 @@ void AddDemoCommand(CLI::App& app) {
               " markers, " + std::to_string(cap.NumFrames()) + " frames at " + std::to_string(static_cast<int>(cap.rate_hz)) +
               " Hz), synthesized with `" + sr.truth.parameters.dump() + "`.\n\n";
     report += "FBM inferred with the paper's method (default options); model `" + model + "`, tree `" + dot + "`.\n\n";
-    report += "```\n" + report_text + joints_text + "```\n\n```\n" + side_text + "```\n";
+    report += "```\n" + report_text + joints_text + view_text + "```\n\n```\n" + side_text + "```\n";
     WriteFileAtomically(a->out_dir + "/report.md", report);
     PrintModelSummary(r.model);
-    std::printf("\nscore against the truth (%s/truth.json):\n%s%s\n%s\nwrote %s, model.json, model_auto.json, joints.json, tree.dot, report.md in %s (%.1f s)\n",
-                a->out_dir.c_str(), report_text.c_str(), joints_text.c_str(), side_text.c_str(), files[0].c_str(),
+    std::printf("\nscore against the truth (%s/truth.json):\n%s%s%s\n%s\nwrote %s, model.json, model_auto.json, joints.json, tree.dot, view.html, report.md in %s (%.1f s)\n",
+                a->out_dir.c_str(), report_text.c_str(), joints_text.c_str(), view_text.c_str(), side_text.c_str(), files[0].c_str(),
                 a->out_dir.c_str(), seconds);
   });
 }

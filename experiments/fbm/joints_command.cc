@@ -24,17 +24,6 @@ struct JointsArgs {
   ReadOptions read;
 };
 
-// The capture's markers in the model's order (a model inferred with --drop-unseen lists fewer).
-Trajectories MarkersOfModel(const Capture& cap, const FbmModel& model, const std::string& file, const std::string& model_file) {
-  std::vector<int> index;
-  for (const std::string& label : model.markers) {
-    const int m = cap.FindMarker(label);
-    if (m < 0) throw Error(file + ": no marker '" + label + "' of " + model_file);
-    index.push_back(m);
-  }
-  return cap.points.SelectMarkers(index);
-}
-
 std::string Mm(double x) {
   char b[32];
   std::snprintf(b, sizeof b, std::isfinite(x) ? "%.1f" : "-", x);
@@ -59,6 +48,16 @@ void PrintJoints(const ModelJoints& j) {
 }
 
 }  // namespace
+
+Trajectories MarkersOfModel(const Capture& cap, const FbmModel& model, const std::string& file, const std::string& model_file) {
+  std::vector<int> index;
+  for (const std::string& label : model.markers) {
+    const int m = cap.FindMarker(label);
+    if (m < 0) throw Error(file + ": no marker '" + label + "' of " + model_file);
+    index.push_back(m);
+  }
+  return cap.points.SelectMarkers(index);
+}
 
 void AddJointsCommand(CLI::App& app) {
   auto a = std::make_shared<JointsArgs>();

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   fbm::cli::AddGmmCommand(app);
   fbm::cli::AddDemoCommand(app);
   fbm::cli::AddSweepCommand(app);
+  fbm::cli::AddViewCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -179,6 +179,11 @@ TEST(CliDemo, RunsAndWritesItsFiles) {
   for (const char* f : {"human_rom.c3d", "human_rom.trc", "truth.json", "model.json", "joints.json", "tree.dot", "report.md"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
   }
+  // The 3-D page, unless the build has no three.js, which the demo then says.
+  EXPECT_TRUE(std::filesystem::exists(dir + "/view.html") || r.out.find("this build has no three.js") != std::string::npos) << r.out;
+  EXPECT_NE(ReadFileBytes(dir + "/report.md").size(), 0u);
+  const auto report = ReadFileBytes(dir + "/report.md");
+  EXPECT_NE(std::string(report.begin(), report.end()).find("3-D view"), std::string::npos);
   EXPECT_NE(r.out.find("partition        ARI"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("rooted accuracy"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("links usable"), std::string::npos) << r.out;
