@@ -69,8 +69,8 @@ void AddGmmCommand(CLI::App& app) {
     std::printf("%s: %d values, %s, %s\n", a->file.c_str(), fit.num_values, o.SelectorName().c_str(), o.TransformName().c_str());
     std::printf("%zu components:\n", fit.mixture.components.size());
     for (const auto& c : fit.mixture.components) std::printf("  weight %.4f  mean %.6g  sd %.6g\n", c.weight, c.mean, c.sd);
-    const char* what = o.selector == MixtureSelector::kFigueiredoJain ? "message length" : o.SelectorName().c_str();
-    std::printf("%s path:", what);
+    const std::string what = o.selector == MixtureSelector::kFigueiredoJain ? std::string("message length") : o.SelectorName();
+    std::printf("%s path:", what.c_str());
     for (std::size_t i = 0; i < fit.criterion.size(); ++i) std::printf(" k=%d: %.2f", fit.criterion_k[i], fit.criterion[i]);
     std::printf("\nmu1 = %.6g, o(g1, g2) = %.6g, T(s = %g) = %.6g%s%s\n", t.mu1, t.crossing, a->s, t.value,
                 j["note"].get<std::string>().empty() ? "" : "; ", j["note"].get<std::string>().c_str());

@@ -4,6 +4,7 @@
 
 #include "experiments/fbm/commands.h"
 #include "experiments/fbm/infer_options.h"
+#include "experiments/fbm/progress.h"
 #include "fbm/core/error.h"
 #include "fbm/io/capture_io.h"
 #include "fbm/io/file.h"
@@ -86,7 +87,12 @@ void AddInferCommand(CLI::App& app) {
     }
     ApplyCaptureInferOptions(a->infer, cap, a->file, &o);
 
+    // A bar over the pairs on a terminal when it takes more than a second; quiet otherwise.
+    const long markers = cap.NumMarkers();
+    Progress progress("fbm infer: pairwise ranges", markers * (markers - 1) / 2, "pairs", 0, Progress::Log::kQuiet);
+    o.ranges.on_pairs_done = [&progress](std::size_t n) { progress.Advance(static_cast<long>(n)); };
     FbmResult r = InferFbm(o, cap);
+    progress.Finish();
     r.model.unseen = dropped;
     if (!dropped.empty()) r.model.notes.push_back(std::to_string(dropped.size()) + " never-seen markers dropped (unseen)");
     if (!a->matrices_prefix.empty()) {

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "experiments/fbm/commands.h"
+#include "experiments/fbm/progress.h"
 #include "fbm/core/error.h"
 #include "fbm/io/capture_io.h"
 #include "fbm/io/csv_writer.h"
@@ -94,7 +95,11 @@ void AddJointsCommand(CLI::App& app) {
     o.num_threads = a->threads;
     std::string error;
     if (!o.IsValid(&error)) throw Error(error);
+    const long groups = static_cast<long>(model.groups.size());
+    Progress progress("fbm joints: pair fits", groups * (groups - 1) / 2, "pairs", 0, Progress::Log::kQuiet);
+    o.on_pair_fitted = [&progress] { progress.Advance(); };
     const ModelJoints j = FitModelJoints(o, points, model);
+    progress.Finish();
     if (!a->centres.empty()) {
       Capture out;
       out.rate_hz = cap.rate_hz;

@@ -22,9 +22,10 @@ std::string Duration(double seconds) {
 
 }  // namespace
 
-Progress::Progress(std::string what, long total, std::string unit, long already)
+Progress::Progress(std::string what, long total, std::string unit, long already, Log log)
     : what_(std::move(what)), unit_(std::move(unit)), total_(total), already_(already),
-      terminal_(isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()), last_draw_(start_) {}
+      terminal_(isatty(STDERR_FILENO) == 1), quiet_(!terminal_ && log == Log::kQuiet),
+      start_(std::chrono::steady_clock::now()), last_draw_(start_) {}
 
 Progress::~Progress() { Finish(); }
 
@@ -33,7 +34,9 @@ void Progress::Advance(long done) {
   done_ += done;
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_draw_).count();
-  if ((terminal_ && since >= 0.2) || (!terminal_ && since >= 60.0)) {
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  if (quiet_) return;
+  if ((terminal_ && since >= 0.2 && elapsed >= 1.0) || (!terminal_ && since >= 60.0)) {
     last_draw_ = now;
     Draw(false);
   }
@@ -43,10 +46,13 @@ void Progress::Finish() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (finished_) return;
   finished_ = true;
-  if (terminal_ || done_ > 0) Draw(true);
+  // A bar that was never drawn (the work took under a second) stays undrawn.
+  if (quiet_ || (terminal_ && !drawn_) || (!terminal_ && done_ == 0)) return;
+  Draw(true);
 }
 
 void Progress::Draw(bool final_line) {
+  drawn_ = true;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const long done = already_ + done_, left = total_ - done;
   const double rate = elapsed > 0 ? static_cast<double>(done_) / elapsed : 0.0;

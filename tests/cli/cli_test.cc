@@ -266,6 +266,20 @@ TEST(CliJoints, FitsTheJointsOfAnInferredChain) {
   EXPECT_EQ(std::string(csv.begin(), csv.begin() + 16), "frame,time,G1_X,");
 }
 
+// Progress bars are for terminals: through a pipe, as here, infer and joints print only their
+// results, however long they take.
+TEST(CliProgress, QuietWithoutATerminal) {
+  const std::string dir = testing::TempPath("progress_chain");
+  ASSERT_EQ(RunFbm("synth -o " + dir + " --body chain --chain-segments 14 --chain-markers 4 --motion rom --seconds 30 --seed 3").exit_code, 0);
+  const RunResult infer = RunFbm("infer " + dir + "/chain_rom.c3d -o " + dir + "/model.json");
+  ASSERT_EQ(infer.exit_code, 0) << infer.out;
+  EXPECT_EQ(infer.out, "wrote " + dir + "/model.json: 14 groups\n");
+  const RunResult joints = RunFbm("joints " + dir + "/chain_rom.c3d " + dir + "/model.json -o " + dir + "/joints.json");
+  ASSERT_EQ(joints.exit_code, 0) << joints.out;
+  EXPECT_EQ(joints.out.find("pair fits"), std::string::npos) << joints.out;
+  EXPECT_EQ(std::count(joints.out.begin(), joints.out.end(), '\n'), 1) << joints.out;
+}
+
 TEST(CliJoints, MismatchedOrBadInputExitsWith2AndWritesNothing) {
   const std::string in = testing::TempPath("jchain2.c3d"), other = testing::TempPath("jother.c3d");
   WriteCapture(synth::GenerateRigidChain({.num_segments = 3, .amplitude_deg = 30, .noise_mm = 0.3, .seconds = 10}), in);

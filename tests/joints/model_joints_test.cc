@@ -1,5 +1,7 @@
 #include "fbm/joints/model_joints.h"
 
+#include <atomic>
+
 #include <gtest/gtest.h>
 
 #include "fbm/core/error.h"
@@ -58,6 +60,17 @@ TEST(ModelJoints, CorrectTreeIsNotFlaggedAndCentresMatchTheTruth) {
     // Candidates exclude the group's own subtree.
     for (const JointCandidate& cand : l.candidates) EXPECT_LT(cand.group, s);
   }
+}
+
+TEST(ModelJoints, ProgressCountsEveryPairFit) {
+  const Chain c = MakeChain(5, 0.3, 2);
+  const FbmModel m = TruthModel(c.capture, c.truth);
+  ModelJointsOptions o;
+  std::atomic<int> fits{0};
+  o.on_pair_fitted = [&] { ++fits; };
+  const ModelJoints counted = FitModelJoints(o, c.capture.points, m), plain = FitModelJoints(ModelJointsOptions{}, c.capture.points, m);
+  EXPECT_EQ(fits.load(), 5 * 4 / 2);
+  EXPECT_EQ(ModelJointsToJson(counted, m, o).dump(), ModelJointsToJson(plain, m, o).dump());
 }
 
 TEST(ModelJoints, WrongLinksAreFlaggedAndRelinkRepairsThem) {

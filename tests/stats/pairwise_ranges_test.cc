@@ -1,6 +1,7 @@
 #include "fbm/stats/pairwise_ranges.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <random>
 
@@ -174,6 +175,24 @@ TEST(PairwiseRanges, ThreadCountDoesNotChangeTheResult) {
   one.num_threads = 1;
   two.num_threads = 2;
   const PairwiseRanges a = ComputePairwiseRanges(one, cap.points), b = ComputePairwiseRanges(two, cap.points);
+  EXPECT_EQ(a.distance_range, b.distance_range);
+  EXPECT_EQ(a.coherence_range, b.coherence_range);
+}
+
+// The progress callback counts every pair once, from whichever thread finished it, and does not
+// change the result.
+TEST(PairwiseRanges, ProgressCountsEveryPairOnce) {
+  const Capture cap = testing::MakeRandomCapture({.num_markers = 37, .num_frames = 300, .gap_fraction = 0.05, .seed = 14});
+  PairwiseRangeOptions quiet, counted;
+  std::atomic<std::size_t> pairs{0}, calls{0};
+  counted.num_threads = 2;
+  counted.on_pairs_done = [&](std::size_t n) {
+    pairs += n;
+    ++calls;
+  };
+  const PairwiseRanges a = ComputePairwiseRanges(quiet, cap.points), b = ComputePairwiseRanges(counted, cap.points);
+  EXPECT_EQ(pairs.load(), 37u * 36u / 2u);
+  EXPECT_EQ(calls.load(), 6u);  // tiles of 16: 3 tiles, 6 tile pairs
   EXPECT_EQ(a.distance_range, b.distance_range);
   EXPECT_EQ(a.coherence_range, b.coherence_range);
 }

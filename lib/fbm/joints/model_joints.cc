@@ -106,6 +106,7 @@ ModelJoints FitModelJoints(const ModelJointsOptions& options, const Trajectories
       const JointCentre j = FitJointCentre(screen, out.poses[static_cast<std::size_t>(pa)], out.poses[static_cast<std::size_t>(pb)], trajectories);
       status[i] = j.status;
       gap[i] = HasResidual(j.status) ? j.rms_gap_mm : kInf;
+      if (options.on_pair_fitted) options.on_pair_fitted();
     }
   }, 1, static_cast<unsigned>(options.num_threads));
   auto pair_index = [n](int a, int b) {

@@ -20,6 +20,7 @@
 // pose, too few frames, no relative motion) are kept (weight 0); a group that no fitted pair
 // reaches keeps its voted parent.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,9 @@ struct ModelJointsOptions {
   JointCentreOptions joint;
   bool relink = false;
   int num_threads = 0;  // pair fits in parallel; 0 = hardware concurrency
+  // Called after each pair fit (n (n - 1) / 2 for n groups), from the worker threads, so it must
+  // be thread-safe; for progress bars. Null: none.
+  std::function<void()> on_pair_fitted;
 
   bool IsValid(std::string* error) const;
   nlohmann::json ToJson() const;

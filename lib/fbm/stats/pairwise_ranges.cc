@@ -263,6 +263,7 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
         r.distance_range(a, b) = r.distance_range(b, a) = re;
         r.coherence_range(a, b) = r.coherence_range(b, a) = rc;
       }
+      if (o.on_pairs_done) o.on_pairs_done(pairs.size());
     }
   };
   const int threads = o.num_threads > 0 ? o.num_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -22,6 +22,8 @@
 // selection.
 
 #include <cmath>
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -56,6 +58,9 @@ struct PairwiseRangeOptions {
   int min_common_frames = 20;
   // 0: all hardware threads.
   int num_threads = 0;
+  // Called after each block of pairs with the number of pairs it finished (M (M - 1) / 2 in
+  // all), from the worker threads, so it must be thread-safe; for progress bars. Null: none.
+  std::function<void(std::size_t pairs_done)> on_pairs_done;
 
   bool IsValid(std::string* error) const;
 };
