@@ -113,6 +113,7 @@ function check(condition, what) {
     check(tooltip.includes('group G') || tooltip.includes('no group'), 'hover shows a marker: ' + JSON.stringify(tooltip.split('\n')[0]));
     await page.mouse.move(canvas.x + 2, canvas.y + 2);
     await page.locator('#legend .entry.selected').click();  // back to all groups for the picture
+    await page.mouse.move(canvas.x + 2, canvas.y + 2);
     await page.screenshot({ path: screenshot });
     check(fs.statSync(screenshot).size > 10000, 'screenshot ' + screenshot);
     check(requests.length === 0, 'nothing loaded from the network' + (requests.length ? ': ' + requests.join(' ') : ''));

@@ -204,7 +204,7 @@ export function start({ THREE, OrbitControls, meta, positions, joints }) {
     const b = bounds([state.frame]);
     const centre = (b.isEmpty() ? box : b).getCenter(new THREE.Vector3());
     const extent = Math.max((b.isEmpty() ? box : b).getSize(new THREE.Vector3()).length(), 100);
-    const distance = extent / (2 * Math.tan((camera.fov * Math.PI) / 360)) * 1.15;
+    const distance = extent / (2 * Math.tan((camera.fov * Math.PI) / 360)) * 0.85;
     // Obliquely from the side, a little above.
     const side = new THREE.Vector3().setComponent((upIndex + 1) % 3, 1);
     const other = new THREE.Vector3().setComponent((upIndex + 2) % 3, 1);
