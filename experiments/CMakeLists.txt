@@ -1,6 +1,6 @@
 add_executable(fbm fbm/main.cc fbm/info_command.cc fbm/convert_command.cc fbm/demo_command.cc fbm/infer_command.cc fbm/infer_options.cc fbm/synth_command.cc fbm/score_command.cc fbm/gmm_command.cc fbm/joints_command.cc fbm/sweep_command.cc fbm/sweep_spec.cc fbm/sweep_merge.cc fbm/progress.cc
-               fbm/view_command.cc fbm/view_page.cc fbm/view_assets.cc)
-target_link_libraries(fbm PRIVATE fbm_io fbm_structure fbm_joints fbm_synth CLI11::CLI11)
+               fbm/view_command.cc fbm/view_page.cc fbm/view_assets.cc fbm/fill_command.cc)
+target_link_libraries(fbm PRIVATE fbm_io fbm_structure fbm_joints fbm_signal fbm_synth CLI11::CLI11)
 set_target_properties(fbm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # fbm view's page: the template and viewer (experiments/fbm/view/) and three.js from npm
 # (node_modules, installed by ./fbm.sh from the committed package-lock.json) are embedded into

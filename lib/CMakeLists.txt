@@ -35,3 +35,7 @@ fbm_add_library(fbm_structure
 fbm_add_library(fbm_joints
   SOURCES fbm/joints/segment_poses.cc fbm/joints/joint_centre.cc fbm/joints/model_joints.cc
   DEPS fbm_structure Ceres::ceres)
+
+fbm_add_library(fbm_signal
+  SOURCES fbm/signal/gap_fill.cc
+  DEPS fbm_joints)

@@ -39,5 +39,6 @@ void AddInferCommand(CLI::App& app);
 void AddJointsCommand(CLI::App& app);
 void AddSweepCommand(CLI::App& app);
 void AddViewCommand(CLI::App& app);
+void AddFillCommand(CLI::App& app);
 
 }  // namespace fbm::cli

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   fbm::cli::AddDemoCommand(app);
   fbm::cli::AddSweepCommand(app);
   fbm::cli::AddViewCommand(app);
+  fbm::cli::AddFillCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
