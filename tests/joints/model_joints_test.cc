@@ -15,19 +15,7 @@ constexpr double kFloatMm = 2e-3;  // poses from float trajectories
 
 // The model the inference would give if it were right: one group per segment, the chain as tree.
 FbmModel TruthModel(const Capture& c, const synth::RigidChainTruth& truth) {
-  FbmModel m;
-  m.markers = c.labels;
-  const int segments = static_cast<int>(truth.segment_parent.size());
-  for (int s = 0; s < segments; ++s) {
-    FbmGroup g;
-    g.id = s;
-    g.parent = truth.segment_parent[static_cast<std::size_t>(s)];
-    g.markers = testing::IndicesOf(truth.marker_segment, s);
-    g.initial = g.markers.front();
-    m.groups.push_back(g);
-  }
-  m.root_group = 0;
-  return m;
+  return testing::ModelOfSegments(c.labels, truth.marker_segment, truth.segment_parent);
 }
 
 struct Chain {

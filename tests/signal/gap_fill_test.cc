@@ -13,17 +13,7 @@ namespace {
 
 // The model of a chain's truth: one group per segment, parents as the truth.
 FbmModel ChainModel(const Capture& cap, const synth::RigidChainTruth& truth) {
-  FbmModel m;
-  m.markers = cap.labels;
-  for (int s = 0; s < static_cast<int>(truth.segment_parent.size()); ++s) {
-    FbmGroup g;
-    g.id = s;
-    g.parent = truth.segment_parent[static_cast<std::size_t>(s)];
-    g.markers = testing::IndicesOf(truth.marker_segment, s);
-    g.initial = g.markers.front();
-    m.groups.push_back(g);
-  }
-  return m;
+  return testing::ModelOfSegments(cap.labels, truth.marker_segment, truth.segment_parent);
 }
 
 struct Case {

@@ -67,6 +67,22 @@ std::vector<int> IndicesOf(const std::vector<int>& values, int value) {
   return out;
 }
 
+FbmModel ModelOfSegments(const std::vector<std::string>& labels, const std::vector<int>& marker_segment,
+                         const std::vector<int>& segment_parent) {
+  FbmModel m;
+  m.markers = labels;
+  for (int s = 0; s < static_cast<int>(segment_parent.size()); ++s) {
+    FbmGroup g;
+    g.id = s;
+    g.parent = segment_parent[static_cast<std::size_t>(s)];
+    g.markers = IndicesOf(marker_segment, s);
+    g.initial = g.markers.front();
+    m.groups.push_back(g);
+  }
+  m.root_group = 0;
+  return m;
+}
+
 Capture MakeAnyFloatCapture() {
   Capture c = MakeRandomCapture({.num_markers = 5, .num_frames = 300, .gap_fraction = 0.1, .seed = 5});
   std::mt19937_64 rng(9);

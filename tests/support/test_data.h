@@ -11,6 +11,7 @@
 
 #include "fbm/core/capture.h"
 #include "fbm/core/data_dir.h"
+#include "fbm/core/fbm_model.h"
 
 namespace fbm::testing {
 
@@ -44,6 +45,11 @@ Capture MakeAnyFloatCapture();
 
 // The indices i with values[i] == value (the markers of one segment of a generated body).
 std::vector<int> IndicesOf(const std::vector<int>& values, int value);
+
+// The model an inference would give if it were right: one group per segment (markers in index
+// order, the first initial), parents as segment_parent, rooted at segment 0.
+FbmModel ModelOfSegments(const std::vector<std::string>& labels, const std::vector<int>& marker_segment,
+                         const std::vector<int>& segment_parent);
 
 // A fresh path under the test temporary directory.
 std::string TempPath(const std::string& name);
