@@ -142,12 +142,19 @@ export function start({ THREE, OrbitControls, meta, positions, joints }) {
   // ---- one frame
   const matrix = new THREE.Matrix4();
   const hidden = new THREE.Matrix4().makeScale(0, 0, 0);
+  const computedScale = new THREE.Vector3(0.55, 0.55, 0.55);
   const p = new THREE.Vector3();
   const centroids = meta.groups.map(() => new THREE.Vector3());
   const centroidSeen = new Array(G).fill(false);
   function showFrame(f) {
     for (let m = 0; m < M; ++m) {
-      markerMesh.setMatrixAt(m, seen(f, m) ? matrix.makeTranslation(p.fromArray(positions, at(f, m))) : hidden);
+      if (!seen(f, m)) {
+        markerMesh.setMatrixAt(m, hidden);
+        continue;
+      }
+      matrix.makeTranslation(p.fromArray(positions, at(f, m)));
+      if (meta.markers[m].role === 'computed') matrix.scale(computedScale);
+      markerMesh.setMatrixAt(m, matrix);
     }
     markerMesh.instanceMatrix.needsUpdate = true;
     markerMesh.computeBoundingSphere();
@@ -272,8 +279,9 @@ export function start({ THREE, OrbitControls, meta, positions, joints }) {
   const others = document.getElementById('others');
   if (unassigned || computed) {
     others.className = 'note';
-    others.textContent = [unassigned ? unassigned + ' unassigned (grey)' : '', computed ? computed + ' computed points (grey)' : '']
-                             .filter((s) => s).join(', ') + ': in no group.';
+    others.textContent = [unassigned ? unassigned + ' unassigned markers (grey): in no group.' : '',
+                          computed ? computed + ' computed points (model outputs; drawn smaller) ride with the group of the point they follow.' : '']
+                             .filter((s) => s).join(' ');
   }
   if (hasTruth) {
     const mode = document.getElementById('colour-mode');
@@ -368,13 +376,14 @@ export function start({ THREE, OrbitControls, meta, positions, joints }) {
     const pc = meta.range_percentiles;
     const lines = [e.label];
     if (e.group >= 0) {
-      lines.push('group G' + e.group + (e.initial === e.label ? ' (its initial marker)' : ''));
+      lines.push('group G' + e.group + (e.initial === e.label ? ' (its initial marker)' : '') +
+                 (e.role === 'computed' ? ', a computed point' : ''));
       if (e.initial !== e.label) {
         lines.push('to ' + e.initial + ': R^E ' + fmt(e.distance_range_mm, 1) + ' mm (P' + pc.distance[0] + '-P' + pc.distance[1] + ')');
         lines.push('            R^c ' + fmt(e.coherence_range, 3) + ' (P' + pc.coherence[0] + '-P' + pc.coherence[1] + ')');
       }
     } else {
-      lines.push(e.role === 'computed' ? 'computed point, in no group' : 'unassigned, in no group');
+      lines.push('unassigned, in no group');
     }
     if (hasTruth) {
       lines.push('true segment: ' + (e.segment >= 0 ? meta.truth.segments[e.segment] : 'none'));
