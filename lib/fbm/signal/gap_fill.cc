@@ -119,7 +119,8 @@ GapFillResult FillGaps(const GapFillOptions& o, const Trajectories& points, cons
       for (Track& k : JointTracks(*joints, g.id, N)) tracks.push_back(std::move(k));
     }
     for (int m : g.markers) {
-      for (const auto& [a, b] : gaps[static_cast<std::size_t>(m)]) {
+      for (const auto& gap : gaps[static_cast<std::size_t>(m)]) {
+        const int a = gap.first, b = gap.second;  // not a structured binding: the lambdas below capture them
         // Reference frames per donor set (most frames of a gap share one).
         struct References {
           std::vector<int> before, after;
