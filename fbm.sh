@@ -25,7 +25,7 @@ install_missing() {
   done
   if [ ${#missing[@]} -gt 0 ]; then
     mkdir -p build
-    local log=build/apt.log
+    local log=${APT_LOG:-build/apt.log}
     echo "fbm.sh: installing with apt (Debian packages): ${missing[*]}"
     echo "fbm.sh: apt's output goes to $log"
     local sudo=""
@@ -84,9 +84,14 @@ case "$cmd" in
     ./build/fbm demo "$@"
     ;;
   test)
-    install_missing "${TEST_PACKAGES[@]}"
+    install_missing
     install_view_modules
+    # The packages only the tests need (clang, Slurm, chromium) install while the main tree builds.
+    mkdir -p build
+    APT_LOG=build/apt-test.log install_missing "${TEST_PACKAGES[@]}" &
+    test_packages=$!
     build build -DFBM_BUILD_TESTS=ON -DFBM_BUILD_BENCHMARKS=ON -DFBM_SANITIZER_TREE="$PWD/build-sanitize"
+    wait "$test_packages" || exit 1
     build_sanitizer_tree
     cd build && ctest --output-on-failure -j"$(nproc)" "$@"
     ;;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <random>
 
+#include "fbm/core/internal/seed_mix.h"
 #include "fbm/stats/confidence_intervals.h"
 #include "fbm/stats/quantile.h"
 
@@ -48,10 +49,7 @@ std::string GitRevision(const std::string& source_dir) {
 }
 
 std::uint64_t TrialSeed(std::uint64_t seed, std::uint64_t condition, std::uint64_t trial) {
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + condition * 0xBF58476D1CE4E5B9ULL + trial * 0x94D049BB133111EBULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  return internal::MixSeed(seed * 0x9E3779B97F4A7C15ULL + condition * 0xBF58476D1CE4E5B9ULL + trial * 0x94D049BB133111EBULL);
 }
 
 }  // namespace fbm::experiments

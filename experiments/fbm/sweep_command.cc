@@ -107,20 +107,8 @@ std::vector<char> DoneTasks(const std::string& path, long num_tasks) {
     if (ec) throw Error(path + ": cannot cut the torn last line: " + ec.message());
     std::fprintf(stderr, "fbm: note: %s: a torn last line (%zu bytes) was cut off\n", path.c_str(), text.size() - keep);
   }
-  std::size_t start = 0;
-  for (int line = 1; start < keep; ++line) {
-    const std::size_t nl = text.find('\n', start);
-    const std::string_view l(text.data() + start, nl - start);
-    start = nl + 1;
-    if (l.empty()) continue;
-    nlohmann::json j = nlohmann::json::parse(l, nullptr, false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("task") || !j["task"].is_number_integer()) {
-      throw Error(path + ":" + std::to_string(line) + ": not a task line of fbm sweep");
-    }
-    const long id = j["task"];
-    if (id < 0 || id >= num_tasks) throw Error(path + ":" + std::to_string(line) + ": task " + std::to_string(id) + " is not in the spec");
-    done[static_cast<std::size_t>(id)] = 1;
-  }
+  ForEachTaskLine(std::string_view(text).substr(0, keep), path, num_tasks, "the spec",
+                  [&](const std::string&, long id, const nlohmann::json&) { done[static_cast<std::size_t>(id)] = 1; });
   return done;
 }
 

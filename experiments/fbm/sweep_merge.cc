@@ -8,6 +8,7 @@
 
 #include "experiments/fbm/sweep_spec.h"
 #include "fbm/core/error.h"
+#include "fbm/core/internal/seed_mix.h"
 #include "fbm/io/file.h"
 #include "fbm/io/internal/text.h"
 #include "fbm/stats/confidence_intervals.h"
@@ -47,33 +48,18 @@ std::vector<TaskRecord> ReadTasks(const std::string& dir, const SweepSpec& spec,
   for (const std::string& path : files) {
     const MappedFile f(path);
     const std::string_view text = f.text();
-    std::size_t start = 0;
-    for (int line = 1; start < text.size(); ++line) {
-      const std::size_t nl = text.find('\n', start);
-      if (nl == std::string_view::npos) {
-        std::fprintf(stderr, "fbm: note: %s: the torn last line is ignored\n", path.c_str());
-        break;
-      }
-      const std::string_view l = text.substr(start, nl - start);
-      start = nl + 1;
-      if (l.empty()) continue;
-      const std::string where = path + ":" + std::to_string(line);
-      const nlohmann::json j = nlohmann::json::parse(l, nullptr, false);
-      if (j.is_discarded() || !j.is_object() || !j.contains("task") || !j["task"].is_number_integer()) {
-        throw Error(where + ": not a task line of fbm sweep");
-      }
-      const long id = j["task"];
-      if (id < 0 || id >= spec.NumTasks()) throw Error(where + ": task " + std::to_string(id) + " is not in " + dir + "/spec.json");
+    if (!text.empty() && text.back() != '\n') std::fprintf(stderr, "fbm: note: %s: the torn last line is ignored\n", path.c_str());
+    ForEachTaskLine(text, path, spec.NumTasks(), dir + "/spec.json", [&](const std::string& where, long id, const nlohmann::json& j) {
       ++*lines_read;
       TaskRecord& t = tasks[static_cast<std::size_t>(id)];
       if (t.present) {
         ++*duplicates;
-        continue;
+        return;
       }
       t.present = true;
       if (j.contains("error") || !j.contains("scores") || !j["scores"].is_object()) {
         t.failed = true;
-        continue;
+        return;
       }
       const auto& s = j["scores"];
       for (int k = 0; k < kNumScores; ++k) {
@@ -87,7 +73,7 @@ std::vector<TaskRecord> ReadTasks(const std::string& dir, const SweepSpec& spec,
           throw Error(where + ": score '" + std::string(kScores[k]) + "' is not a number");
         }
       }
-    }
+    });
   }
   return tasks;
 }
@@ -104,10 +90,8 @@ std::string ValueText(const nlohmann::ordered_json& v) { return v.is_string() ? 
 // The bootstrap seed of a score in a table: the same for every cell, so that the table does not
 // depend on how the sweep ran and cells with equal values get equal intervals.
 std::uint64_t BootstrapSeed(int score, int table) {
-  std::uint64_t z = static_cast<std::uint64_t>(score) * 0xBF58476D1CE4E5B9ULL + static_cast<std::uint64_t>(table) * 0x94D049BB133111EBULL + 1;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
+  return internal::MixSeed(static_cast<std::uint64_t>(score) * 0xBF58476D1CE4E5B9ULL +
+                           static_cast<std::uint64_t>(table) * 0x94D049BB133111EBULL + 1);
 }
 
 // Mean, median and 95 % interval of one score's values.

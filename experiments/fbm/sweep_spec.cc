@@ -270,4 +270,25 @@ ordered_json TaskInputs(const SweepSpec& spec, const SweepTask& t) {
   return j;
 }
 
+void ForEachTaskLine(std::string_view text, const std::string& path, long num_tasks, const std::string& spec_name,
+                     const std::function<void(const std::string& where, long id, const nlohmann::json& line)>& fn) {
+  const std::size_t end = text.rfind('\n');
+  const std::size_t whole = end == std::string_view::npos ? 0 : end + 1;
+  std::size_t start = 0;
+  for (int line = 1; start < whole; ++line) {
+    const std::size_t nl = text.find('\n', start);
+    const std::string_view l = text.substr(start, nl - start);
+    start = nl + 1;
+    if (l.empty()) continue;
+    const std::string where = path + ":" + std::to_string(line);
+    const nlohmann::json j = nlohmann::json::parse(l, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("task") || !j["task"].is_number_integer()) {
+      throw Error(where + ": not a task line of fbm sweep");
+    }
+    const long id = j["task"];
+    if (id < 0 || id >= num_tasks) throw Error(where + ": task " + std::to_string(id) + " is not in " + spec_name);
+    fn(where, id, j);
+  }
+}
+
 }  // namespace fbm::cli

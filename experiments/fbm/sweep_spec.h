@@ -18,7 +18,9 @@
 // options from the artefacts of `fbm demo`.
 
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -71,5 +73,12 @@ InferArgs InferArgsOf(const SweepSpec& spec, const SweepTask& task);
 
 // The task's values by axis, in spec order.
 nlohmann::ordered_json TaskInputs(const SweepSpec& spec, const SweepTask& task);
+
+// The whole lines of a tasks-*.jsonl text (the bytes after its last newline, a torn line, are
+// not read), each as `fn(where, id, line)` with where = "PATH:LINE"; empty lines are skipped.
+// fbm::Error naming the line for one that is not a task line, or whose task is not among the
+// spec's `num_tasks` (named `spec_name` in the message).
+void ForEachTaskLine(std::string_view text, const std::string& path, long num_tasks, const std::string& spec_name,
+                     const std::function<void(const std::string& where, long id, const nlohmann::json& line)>& fn);
 
 }  // namespace fbm::cli
