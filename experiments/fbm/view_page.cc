@@ -108,7 +108,7 @@ std::string FillTemplate(std::string_view text, const std::map<std::string, std:
 nlohmann::json Finite(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 // The pairwise options the model recorded (fbm infer writes them all), defaults where absent.
-PairwiseRangeOptions RangeOptionsOfModel(const FbmModel& model) {
+PairwiseRangeOptions RangeOptionsOfModelUnchecked(const FbmModel& model) {
   PairwiseRangeOptions o;
   const nlohmann::json& j = model.options;
   if (!j.is_object()) return o;
@@ -155,7 +155,7 @@ struct JointTrack {
 // Joint centres in world coordinates per page frame: the centre in the parent's segment frame
 // carried by the parent's pose, else the centre in the child's frame by the child's pose, with
 // the reference shape joints.json states (the poses are those `fbm joints` fitted).
-std::vector<JointTrack> JointTracks(const nlohmann::json& j, const FbmModel& model, const Trajectories& points,
+std::vector<JointTrack> JointTracksUnchecked(const nlohmann::json& j, const FbmModel& model, const Trajectories& points,
                                     const std::vector<int>& page_frames, const std::string& name) {
   if (!j.is_object() || j.value("schema", std::string()) != "fbm-joints" || !j.contains("joints") ||
       !j["joints"].is_array() || !j.contains("groups") || !j["groups"].is_array()) {
@@ -238,6 +238,25 @@ std::vector<JointTrack> JointTracks(const nlohmann::json& j, const FbmModel& mod
   return tracks;
 }
 
+// A value of the wrong type in a user's file (a string where a number belongs, ...) is that
+// file's error, not fbm's.
+PairwiseRangeOptions RangeOptionsOfModel(const FbmModel& model, const std::string& name) {
+  try {
+    return RangeOptionsOfModelUnchecked(model);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(name + ": options: " + e.what());
+  }
+}
+
+std::vector<JointTrack> JointTracks(const nlohmann::json& j, const FbmModel& model, const Trajectories& points,
+                                    const std::vector<int>& page_frames, const std::string& name) {
+  try {
+    return JointTracksUnchecked(j, model, points, page_frames, name);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(name + ": not a joints.json of fbm joints: " + e.what());
+  }
+}
+
 }  // namespace
 
 std::vector<int> MarkersDisagreeingWithTruth(const FbmModel& model, const std::vector<int>& truth_segment) {
@@ -304,7 +323,7 @@ ViewPage BuildViewPage(const ViewInput& in) {
 
   // Per marker: its group, and R^E, R^c to the group's initial marker (the pair the paper's
   // clustering compared), with the options the model was inferred with.
-  const PairwiseRangeOptions range_options = RangeOptionsOfModel(model);
+  const PairwiseRangeOptions range_options = RangeOptionsOfModel(model, in.model_name);
   nlohmann::json markers = nlohmann::json::array();
   std::vector<int> truth_segment(static_cast<std::size_t>(num_markers), -1);
   if (in.truth != nullptr) {

@@ -211,6 +211,15 @@ TEST(CliView, BadInputIsOneLineExit2AndNoPage) {
   refused(c.capture + " " + c.model + " --joints " + c.model, c.model + ": not a joints.json");
   refused(c.capture + " " + c.model + " --truth " + c.model, c.model);               // not a truth
   refused(c.capture + " " + c.model + " --step -1", "--step");
+  // A joints.json whose values have the wrong types: the file's error, exit 2.
+  {
+    const auto bytes = ReadFileBytes(c.joints);
+    nlohmann::json j = nlohmann::json::parse(std::string(bytes.begin(), bytes.end()));
+    j["joints"][0]["usable"] = "yes";
+    const std::string bad = testing::TempPath("view_bad_joints.json");
+    WriteFileAtomically(bad, j.dump());
+    refused(c.capture + " " + c.model + " --joints " + bad, bad + ": not a joints.json of fbm joints");
+  }
   // joints.json of another model: a chain of 4 segments.
   const std::string dir4 = testing::TempPath("view_chain4");
   ASSERT_EQ(RunFbm("synth -o " + dir4 + " --body chain --chain-segments 4 --motion rom --seconds 10 --seed 2").exit_code, 0);
