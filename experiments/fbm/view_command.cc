@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "experiments/fbm/commands.h"
+#include "experiments/fbm/view_assets.h"
 #include "experiments/fbm/view_page.h"
 #include "fbm/core/error.h"
 #include "fbm/io/capture_io.h"
@@ -30,6 +31,9 @@ void AddViewCommand(CLI::App& app) {
       ->capture_default_str();
   AddReadOptions(cmd, &a->read);
   cmd->callback([a] {
+    if (!EmbeddedViewAssets().HasThree()) {
+      throw Error("fbm view: this build has no three.js (./fbm.sh build installs it with npm into experiments/fbm/view)");
+    }
     CheckOutputPath(a->out, {a->capture, a->model, a->joints, a->truth});
     const FbmModel model = ReadModelJson(a->model);
     const Capture cap = ReadCapture(a->capture, a->read);

@@ -58,6 +58,13 @@ std::vector<float> DecodeFloats(const std::string& b64) {
   return out;
 }
 
+// A build without three.js (npm ci not run) has no fbm view: its tests skip, saying so.
+#define SKIP_WITHOUT_VIEW()                                                                        \
+  do {                                                                                             \
+    const RunResult probe = RunFbm("view /nonexistent.c3d /nonexistent.json -o /nonexistent.html"); \
+    if (probe.out.find("this build has no three.js") != std::string::npos) GTEST_SKIP() << probe.out; \
+  } while (false)
+
 struct Chain {
   std::string dir, capture, model, joints;
 };
@@ -82,6 +89,7 @@ const Chain& ChainCase() {
 }
 
 TEST(CliView, PageHoldsTheCaptureModelTruthAndJoints) {
+  SKIP_WITHOUT_VIEW();
   const Chain& c = ChainCase();
   const std::string page = c.dir + "/view.html";
   const RunResult r = RunFbm("view " + c.capture + " " + c.model + " --joints " + c.joints + " --truth " + c.dir +
@@ -159,6 +167,7 @@ TEST(CliView, PageHoldsTheCaptureModelTruthAndJoints) {
 }
 
 TEST(CliView, StepKeepsEveryNthFrame) {
+  SKIP_WITHOUT_VIEW();
   const Chain& c = ChainCase();
   const std::string page = c.dir + "/view_step.html";
   ASSERT_EQ(RunFbm("view " + c.capture + " " + c.model + " --step 3 -o " + page).exit_code, 0);
@@ -176,6 +185,7 @@ TEST(CliView, StepKeepsEveryNthFrame) {
 }
 
 TEST(CliView, MarkersInTheWrongGroupAreFlagged) {
+  SKIP_WITHOUT_VIEW();
   const Chain& c = ChainCase();
   FbmModel model = ReadModelJson(c.model);
   ASSERT_EQ(model.groups.size(), 3u);
@@ -196,6 +206,7 @@ TEST(CliView, MarkersInTheWrongGroupAreFlagged) {
 }
 
 TEST(CliView, BadInputIsOneLineExit2AndNoPage) {
+  SKIP_WITHOUT_VIEW();
   const Chain& c = ChainCase();
   const std::string other = testing::TempPath("view_other.c3d"), page = testing::TempPath("never_view.html");
   WriteCapture(testing::MakeRandomCapture({.num_markers = 4, .num_frames = 50, .seed = 41}), other);
@@ -235,6 +246,7 @@ TEST(CliView, BadInputIsOneLineExit2AndNoPage) {
 
 // The size bound: a 43-marker 6 000-frame capture (the demo's human) well under 10 MB.
 TEST(CliView, DemoSizedPageIsWellUnder10Mb) {
+  SKIP_WITHOUT_VIEW();
   const std::string dir = testing::TempPath("view_human");
   ASSERT_EQ(RunFbm("synth -o " + dir + " --body human --motion rom --seconds 60 --seed 7").exit_code, 0);
   ASSERT_EQ(RunFbm("infer " + dir + "/human_rom.c3d -o " + dir + "/model.json").exit_code, 0);
