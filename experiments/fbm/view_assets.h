@@ -8,7 +8,7 @@
 namespace fbm::cli {
 
 struct ViewAssets {
-  std::string_view page_html;       // viewer.html, with the placeholders ViewPage fills
+  std::string_view page_html;       // viewer.html: a template whose @@FBM_KEY@@ markers BuildViewPage replaces with the data
   std::string_view viewer_js;       // viewer.js, an ES module
   std::string_view three_core_js;   // three/build/three.core.js
   std::string_view three_module_js; // three/build/three.module.js (imports ./three.core.js)
