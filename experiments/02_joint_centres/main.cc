@@ -18,7 +18,9 @@
 // each thigh and shank) and human-dense (120 markers), from their true marker groups (so that
 // joint fitting is measured apart from clustering), ROM motion, 0.5 mm noise, without and with
 // soft-tissue artefact (10 mm/rad + 2 mm wobble), `--bodies` subjects each. Elbows, knees and
-// ankles of these bodies are hinges: SCoRE reports them degenerate, as it should.
+// ankles of these bodies are hinges: fitted as hinges (issue 15, part 3), scored by the angle
+// between the fitted and the true axis (world, per frame, mean), the distance of the true centre
+// from the fitted axis, and whether the true angle lies within the fit's 95 % bootstrap interval.
 //
 // Table C, parent links on inferred models (default `fbm infer`) of the same captures: rooted
 // accuracy of the voted tree and of the relinked tree, and how the flags relate to wrong links.
@@ -173,7 +175,11 @@ struct BodyJointError {
   bool usable = false;
   double error_mm = NAN;
   double axis_error_mm = NAN;  // distance of the true centre from the line through the estimate
-                               // along the weak direction: what a hinge does identify
+                               // along the hinge axis (else the weak direction): what a hinge identifies
+  bool true_hinge = false;     // the body's joint is a hinge
+  bool hinge_fit = false;      // the fit reports a hinge
+  double axis_angle_deg = NAN; // hinge fits of true hinges: angle between fitted and true axis
+  double axis_ci_deg = NAN;    // the fit's 95 % interval of that angle
 };
 
 struct BodyOutcome {
@@ -222,20 +228,45 @@ BodyOutcome BodyTrial(const std::string& body, bool sta, std::uint64_t seed) {
     const fbm::JointCentre j = fbm::FitJointCentre(jo, poses[static_cast<std::size_t>(p)], poses[static_cast<std::size_t>(s)], points);
     std::vector<Eigen::Vector3d> true_world;
     for (const auto& frame : r.truth.world_from_segment) true_world.push_back(frame[static_cast<std::size_t>(s)].translation());
-    // The weak direction lives in the child frame (SCoRE, sphere in child) or the parent frame.
-    const fbm::SegmentPoses& frame_poses = poses[static_cast<std::size_t>(j.method == fbm::JointMethod::kSphereInParent ? p : s)];
-    double axis_sum = 0.0;
+    // The weak direction lives in the child frame (SCoRE, sphere in child) or the parent frame;
+    // a hinge's axis in the frame of a group with a pose (the child's for SCoRE).
+    const bool in_parent = j.method == fbm::JointMethod::kSphereInParent;
+    const fbm::SegmentPoses& frame_poses = poses[static_cast<std::size_t>(in_parent ? p : s)];
+    const Eigen::Vector3d axis = !j.IsHinge() ? j.weak_direction : in_parent ? j.axis_in_parent : j.axis_in_child;
+    const fbm::synth::Joint& true_joint = r.body.segments[static_cast<std::size_t>(s)].joint;
+    const bool true_hinge = true_joint.type == fbm::synth::JointType::kHinge;
+    // Compared in the true frame of the same segment, so that each frame's pose noise (common
+    // to every estimate) does not mask the estimate's own error: the estimated segment frame
+    // sits in the true one at a fixed transform (its reference shape), the mean of
+    // true_from_estimated over the frames (rotation: the nearest one to the mean).
+    const int g = in_parent ? p : s;
+    Eigen::Matrix3d rotation_sum = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d shift_sum = Eigen::Vector3d::Zero();
     int axis_n = 0;
     for (std::size_t f = 0; f < true_world.size(); ++f) {
-      if (!j.world_valid[f] || !frame_poses.valid[f]) continue;
-      const Eigen::Vector3d d = frame_poses.world_from_segment[f].linear() * j.weak_direction;
-      const Eigen::Vector3d e = true_world[f] - j.world_mm[f];
-      axis_sum += (e - d * d.dot(e)).norm();
+      if (!frame_poses.valid[f]) continue;
+      const Eigen::Isometry3d d = r.truth.world_from_segment[f][static_cast<std::size_t>(g)].inverse() * frame_poses.world_from_segment[f];
+      rotation_sum += d.linear();
+      shift_sum += d.translation();
       ++axis_n;
     }
+    double axis_distance = NAN, axis_angle = NAN;
+    const Eigen::Vector3d centre = in_parent ? j.centre_in_parent : j.centre_in_child;
+    if (axis_n > 0 && centre.allFinite() && axis.allFinite()) {
+      const Eigen::Matrix3d q = fbm::NearestRotation(rotation_sum / axis_n);
+      const Eigen::Vector3d a = (q * axis).normalized(), point = q * centre + shift_sum / axis_n;
+      // The true centre: the child's origin; in the parent's frame, where the body puts it. A
+      // hinge's axis is fixed in the parent's frame at rest (synth/body.h), and so in the child's.
+      const Eigen::Vector3d truth_point =
+          g == s ? Eigen::Vector3d::Zero() : Eigen::Vector3d(r.body.segments[static_cast<std::size_t>(s)].joint_in_parent_mm);
+      const Eigen::Vector3d e = truth_point - point;
+      axis_distance = (e - a * a.dot(e)).norm();
+      axis_angle = std::acos(std::clamp(std::abs(a.dot(true_joint.axis.normalized())), 0.0, 1.0)) / kDeg;
+    }
+    const bool scored = true_hinge && j.IsHinge() && std::isfinite(axis_angle);
     out.joints.push_back({truth.segment_names[static_cast<std::size_t>(s)], fbm::JointMethodName(j.method),
                           fbm::JointStatusName(j.status), j.IsUsable(), MeanWorldError(j, true_world),
-                          axis_n > 0 ? axis_sum / axis_n : NAN});
+                          axis_distance, true_hinge, j.IsHinge(), scored ? axis_angle : NAN, scored ? j.axis_ci_deg : NAN});
     if (std::getenv("FBM_EXP02_VERBOSE")) std::fprintf(stderr, "%s: %s %s\n", truth.segment_names[static_cast<std::size_t>(s)].c_str(), fbm::JointStatusName(j.status), (j.message + " cond " + std::to_string(j.conditioning) + " rom " + std::to_string(j.rom_deg) + " ratio " + std::to_string(j.weak_spread_ratio) + " gap " + std::to_string(j.rms_gap_mm) + " radii " + (j.radii_mm.empty() ? std::string("-") : std::to_string(j.radii_mm[0]) + "/" + std::to_string(j.radii_mm.back()))).c_str());
   }
 
@@ -322,7 +353,7 @@ int main(int argc, char** argv) {
   fbm::WriteFileAtomically(out + "/ehrig_protocol.csv", a_csv);
 
   // Tables B and C.
-  std::string b_csv = "condition,joint,method,statuses,bodies,usable_fraction,median_error_mm,median_ci_low,median_ci_high,p95_error_mm,median_error_usable_mm,median_axis_error_mm\n";
+  std::string b_csv = "condition,joint,method,statuses,bodies,usable_fraction,median_error_mm,median_ci_low,median_ci_high,p95_error_mm,median_error_usable_mm,median_axis_error_mm,true_hinge,hinge_fraction,median_axis_angle_deg,axis_angle_ci_low,axis_angle_ci_high,p95_axis_angle_deg,median_axis_ci_deg,axis_ci_coverage\n";
   std::string c_csv = "condition,bodies,links,voted_accuracy,voted_ci_low,voted_ci_high,relinked_accuracy,relinked_ci_low,relinked_ci_high,wrong_links,flagged,flagged_no_motion,flagged_and_wrong,wrong_flagged_fraction,flag_precision\n";
   for (int ci = 0; ci < 4; ++ci) {
     const std::string body = ci < 2 ? "human" : "human-dense";
@@ -341,14 +372,22 @@ int main(int argc, char** argv) {
       }
     }
     for (const std::string& name : order) {
-      std::vector<double> err, err_usable, axis;
-      int usable = 0;
+      std::vector<double> err, err_usable, axis, angle, angle_ci;
+      int usable = 0, hinge_fits = 0, covered = 0;
+      bool true_hinge = false;
       std::string method;
       std::map<std::string, int> statuses;
       for (const BodyJointError* j : by_joint[name]) {
         err.push_back(j->error_mm);
         axis.push_back(j->axis_error_mm);
         usable += j->usable;
+        true_hinge = j->true_hinge;
+        hinge_fits += j->hinge_fit;
+        if (std::isfinite(j->axis_angle_deg)) {
+          angle.push_back(j->axis_angle_deg);
+          angle_ci.push_back(j->axis_ci_deg);
+          covered += j->axis_angle_deg <= j->axis_ci_deg;
+        }
         if (j->usable) err_usable.push_back(j->error_mm);
         ++statuses[j->status];
         if (method.find(j->method) == std::string::npos) method += (method.empty() ? "" : "|") + j->method;
@@ -356,14 +395,20 @@ int main(int argc, char** argv) {
       std::string status_text;
       for (const auto& [st, count] : statuses) status_text += (status_text.empty() ? "" : "|") + st + ":" + std::to_string(count);
       const auto [lo, hi] = QuantileInterval(err, 0.5);
-      char line[512];
-      std::snprintf(line, sizeof line, "%s,%s,%s,%s,%zu,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", condition.c_str(), name.c_str(),
-                    method.c_str(), status_text.c_str(), err.size(), static_cast<double>(usable) / static_cast<double>(err.size()),
-                    Quantile(err, 0.5), lo, hi, Quantile(err, 0.95), Quantile(err_usable, 0.5), Quantile(axis, 0.5));
+      const auto [alo, ahi] = angle.empty() ? std::pair<double, double>(NAN, NAN) : QuantileInterval(angle, 0.5);
+      const double n_angle = static_cast<double>(angle.size());
+      char line[768];
+      std::snprintf(line, sizeof line, "%s,%s,%s,%s,%zu,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n",
+                    condition.c_str(), name.c_str(), method.c_str(), status_text.c_str(), err.size(),
+                    static_cast<double>(usable) / static_cast<double>(err.size()), Quantile(err, 0.5), lo, hi, Quantile(err, 0.95),
+                    Quantile(err_usable, 0.5), Quantile(axis, 0.5), true_hinge ? 1 : 0,
+                    static_cast<double>(hinge_fits) / static_cast<double>(err.size()), angle.empty() ? NAN : Quantile(angle, 0.5), alo,
+                    ahi, angle.empty() ? NAN : Quantile(angle, 0.95), angle_ci.empty() ? NAN : Quantile(angle_ci, 0.5),
+                    angle.empty() ? NAN : covered / n_angle);
       b_csv += line;
-      std::printf("B %-27s %-10s %-17s %-24s median %6.2f mm [%6.2f, %6.2f] usable-only %6.2f axis %6.2f\n", condition.c_str(),
-                  name.c_str(), method.c_str(), status_text.c_str(), Quantile(err, 0.5), lo, hi, Quantile(err_usable, 0.5),
-                  Quantile(axis, 0.5));
+      std::printf("B %-27s %-10s %-17s %-24s median %6.2f mm [%6.2f, %6.2f] usable-only %6.2f axis %6.2f mm %6.2f deg\n",
+                  condition.c_str(), name.c_str(), method.c_str(), status_text.c_str(), Quantile(err, 0.5), lo, hi,
+                  Quantile(err_usable, 0.5), Quantile(axis, 0.5), angle.empty() ? NAN : Quantile(angle, 0.5));
     }
     BodyOutcome sum;
     for (const auto& o : outcomes) {

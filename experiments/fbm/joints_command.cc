@@ -22,6 +22,7 @@ struct JointsArgs {
   int min_frames = 20;
   int threads = 0;
   bool relink = false;
+  bool no_hinges = false;
   ReadOptions read;
 };
 
@@ -32,15 +33,21 @@ std::string Mm(double x) {
 }
 
 void PrintJoints(const ModelJoints& j) {
-  std::printf("child parent voted method            status         gap_mm  rom_deg  cond    sd_mm  flag\n");
+  std::printf("child parent voted method            status         gap_mm  rom_deg  cond    sd_mm  axis (parent frame) +-deg  flag\n");
   for (const GroupLink& l : j.links) {
     if (l.parent < 0) continue;
     const JointCentre& c = l.joint;
     const Eigen::Matrix3d& cov = c.method == JointMethod::kSphereInChild ? c.covariance_child_mm2 : c.covariance_parent_mm2;
     const std::string sd = c.has_covariance ? Mm(std::sqrt(cov.trace())) : "-";
-    std::printf("G%-4d G%-5d G%-4d %-17s %-14s %6s %8.1f %6.3f %7s  %s\n", l.group, l.parent, l.voted_parent,
+    char axis[64] = "-";
+    const Eigen::Vector3d& ax = c.axis_in_parent.allFinite() ? c.axis_in_parent : c.axis_in_child;
+    if (ax.allFinite()) {
+      std::snprintf(axis, sizeof axis, "%s(%.2f %.2f %.2f) %s", c.axis_in_parent.allFinite() ? "" : "child ", ax.x(), ax.y(),
+                    ax.z(), Mm(c.axis_ci_deg).c_str());
+    }
+    std::printf("G%-4d G%-5d G%-4d %-17s %-14s %6s %8.1f %6.3f %7s  %-25s %s\n", l.group, l.parent, l.voted_parent,
                 JointMethodName(c.method), JointStatusName(c.status), Mm(c.rms_gap_mm).c_str(), c.rom_deg, c.conditioning,
-                sd.c_str(), l.flagged ? ("best G" + std::to_string(l.best_candidate)).c_str() : "");
+                sd.c_str(), axis, l.flagged ? ("best G" + std::to_string(l.best_candidate)).c_str() : "");
   }
   for (std::size_t g = 0; g < j.poses.size(); ++g) {
     if (!j.poses[g].IsUsable()) std::printf("note: G%zu has no pose: %s\n", g, j.poses[g].message.c_str());
@@ -75,6 +82,7 @@ void AddJointsCommand(CLI::App& app) {
   cmd->add_option("--min-rom", a->min_rom_deg, "smallest relative rotation that defines a joint, deg")->capture_default_str();
   cmd->add_option("--min-frames", a->min_frames, "frames a joint fit needs")->capture_default_str();
   cmd->add_option("--threads", a->threads, "threads for the pair fits (0: all)")->capture_default_str();
+  cmd->add_flag("--no-hinges", a->no_hinges, "report a hinge as degenerate, without its axis (before issue 15)");
   AddReadOptions(cmd, &a->read);
   cmd->callback([a] {
     CheckOutputPath(a->out, {a->file, a->model});
@@ -92,6 +100,7 @@ void AddJointsCommand(CLI::App& app) {
     o.joint.min_rom_deg = a->min_rom_deg;
     o.joint.min_frames = a->min_frames;
     o.relink = a->relink;
+    o.joint.fit_hinges = !a->no_hinges;
     o.num_threads = a->threads;
     std::string error;
     if (!o.IsValid(&error)) throw Error(error);

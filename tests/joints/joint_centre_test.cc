@@ -8,6 +8,7 @@
 
 #include "fbm/joints/cost_functions/joint_gap_cost.h"
 #include "fbm/joints/cost_functions/sphere_cost.h"
+#include "fbm/stats/rigid_fit.h"
 #include "fbm/synth/rigid_chain.h"
 #include "tests/support/test_data.h"
 
@@ -132,18 +133,50 @@ TEST(JointCentreScore, RecoversTheJointsOfAGeneratedChain) {
   }
 }
 
-TEST(JointCentreScore, HingeIsReportedAsDegenerate) {
+TEST(JointCentreScore, HingeWithoutHingeFitsIsDegenerate) {
   const Eigen::Vector3d axis = Eigen::Vector3d(1.0, 1.0, 0.0).normalized();
   const JointPoses j = MakeJoint(200, 40.0, 3, &axis);
-  const JointCentre r = FitJointCentreScore(JointCentreOptions{}, j.parent, j.child);
+  JointCentreOptions o;
+  o.fit_hinges = false;
+  const JointCentre r = FitJointCentreScore(o, j.parent, j.child);
   EXPECT_EQ(r.status, JointStatus::kDegenerate);
   EXPECT_FALSE(r.IsUsable());
   EXPECT_FALSE(r.message.empty());
   EXPECT_LT(r.conditioning, 1e-8);
+  EXPECT_TRUE(r.axis_in_child.hasNaN());
   // The free direction is the hinge axis, in the child frame (the axis is fixed by the rotation).
   EXPECT_GT(std::abs(r.weak_direction.dot(axis)), 1.0 - 1e-9);
   // The number kept for inspection lies on the axis: it is a joint point, just not a unique one.
   EXPECT_LT(r.rms_gap_mm, kExactMm);
+}
+
+TEST(JointCentreScore, HingeGivesItsAxisAndThePointNearestBothCentroids) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(1.0, 1.0, 0.0).normalized();
+  const JointPoses j = MakeJoint(200, 40.0, 3, &axis);
+  const JointCentre r = FitJointCentreScore(JointCentreOptions{}, j.parent, j.child);
+  ASSERT_EQ(r.status, JointStatus::kHinge) << r.message;
+  EXPECT_TRUE(r.IsUsable());
+  EXPECT_TRUE(r.IsHinge());
+  // MakeJoint turns the child about `axis` through c: the axis is the same line in both frames.
+  EXPECT_GT(std::abs(r.axis_in_child.dot(axis)), 1.0 - 1e-9);
+  EXPECT_GT(std::abs(r.axis_in_parent.dot(axis)), 1.0 - 1e-9);
+  EXPECT_NEAR(r.axis_in_child.norm(), 1.0, 1e-12);
+  // The expected point, by brute force: on the true axis through c_child, nearest the midpoint of
+  // the child's origin and the mean of the parent's origin seen from the child.
+  Eigen::Vector3d parent_origin = Eigen::Vector3d::Zero();
+  for (std::size_t f = 0; f < j.child.world_from_segment.size(); ++f) {
+    parent_origin += (j.child.world_from_segment[f].inverse() * j.parent.world_from_segment[f]).translation();
+  }
+  parent_origin /= static_cast<double>(j.child.world_from_segment.size());
+  const Eigen::Vector3d expected = j.c_child + axis * axis.dot(0.5 * parent_origin - j.c_child);
+  EXPECT_LT((r.centre_in_child - expected).norm(), kExactMm);
+  // The point is fixed in both segments: the same in the parent's frame, and no gap anywhere.
+  const Eigen::Vector3d expected_parent = j.c_parent + axis * axis.dot(expected - j.c_child);
+  EXPECT_LT((r.centre_in_parent - expected_parent).norm(), kExactMm);
+  EXPECT_LT(r.rms_gap_mm, kExactMm);
+  // Exact poses: every bootstrap replicate finds the same axis.
+  EXPECT_LT(r.axis_ci_deg, 1e-6);
+  EXPECT_TRUE(r.has_covariance);
 }
 
 TEST(JointCentreScore, IllPosedCasesAreUnusable) {
@@ -241,24 +274,59 @@ TEST(JointCentreSphere, RecoversAKnownSphere) {
   EXPECT_TRUE(r.has_covariance);
 }
 
-TEST(JointCentreSphere, PlanarArcAndStillMarkerAreUnusable) {
+TEST(JointCentreSphere, PlanarArcIsAHingeAndStillMarkerIsUnusable) {
   const int frames = 100;
   SegmentPoses posed;
   posed.valid.assign(frames, 1);
   posed.rms_mm.assign(frames, 0.0);
   posed.world_from_segment.assign(frames, Eigen::Isometry3d::Identity());
-  Trajectories arc(1, frames), still(1, frames);
+  Trajectories arc(2, frames), still(1, frames);
   for (int f = 0; f < frames; ++f) {
     const double a = 0.8 * std::sin(0.1 * f);
-    arc.SetPosition(0, f, Eigen::Vector3d(100.0 * std::sin(a), 0.0, -100.0 * std::cos(a)));
+    arc.SetPosition(0, f, Eigen::Vector3d(100.0 * std::sin(a), 30.0, -100.0 * std::cos(a)));
+    arc.SetPosition(1, f, Eigen::Vector3d(60.0 * std::sin(a + 0.3), 50.0, -60.0 * std::cos(a + 0.3)));
     still.SetPosition(0, f, Eigen::Vector3d(0.0, 0.0, -100.0));
   }
-  const JointCentre p = FitJointCentreSphere(JointCentreOptions{}, posed, arc, {0}, false);
+  JointCentreOptions off;
+  off.fit_hinges = false;
+  const JointCentre p = FitJointCentreSphere(off, posed, arc, {0, 1}, false);
   EXPECT_EQ(p.status, JointStatus::kDegenerate);
   EXPECT_GT(std::abs(p.weak_direction.y()), 0.999);
+  // Circles about the y axis through the origin; the point of the axis nearest the midpoint of
+  // the posed origin and the markers' mean point (y = 40) is (0, 20, 0).
+  const JointCentre h = FitJointCentreSphere(JointCentreOptions{}, posed, arc, {0, 1}, false);
+  ASSERT_EQ(h.status, JointStatus::kHinge) << h.message;
+  EXPECT_GT(std::abs(h.axis_in_parent.y()), 1.0 - 1e-9);
+  EXPECT_TRUE(h.axis_in_child.hasNaN());
+  EXPECT_LT((h.centre_in_parent - Eigen::Vector3d(0.0, 20.0, 0.0)).norm(), kFloatMm);
+  ASSERT_EQ(h.radii_mm.size(), 2u);
+  EXPECT_NEAR(h.radii_mm[0], 100.0, kFloatMm);
+  EXPECT_NEAR(h.radii_mm[1], 60.0, kFloatMm);
+  EXPECT_LT(h.rms_gap_mm, kFloatMm);
+  EXPECT_LT((h.world_mm[7] - Eigen::Vector3d(0.0, 20.0, 0.0)).norm(), kFloatMm);
   const JointCentre s = FitJointCentreSphere(JointCentreOptions{}, posed, still, {0}, false);
   EXPECT_FALSE(s.IsUsable());
   EXPECT_FALSE(s.message.empty());
+}
+
+TEST(JointCentreSphere, ShortCapOfASphereIsNoHinge) {
+  // A marker moving over a 2-D patch (3 deg either way) of a sphere of radius 100 mm: nearly
+  // planar, so the sphere fit is degenerate, but no circle about the normal fits the patch.
+  const int frames = 400;
+  SegmentPoses posed;
+  posed.valid.assign(frames, 1);
+  posed.rms_mm.assign(frames, 0.0);
+  posed.world_from_segment.assign(frames, Eigen::Isometry3d::Identity());
+  Trajectories cap(1, frames);
+  for (int f = 0; f < frames; ++f) {
+    const double a = 0.05 * std::sin(0.05 * f), b = 0.05 * std::sin(0.031 * f + 1.0);
+    cap.SetPosition(0, f, (Eigen::AngleAxisd(a, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(b, Eigen::Vector3d::UnitY())) *
+                              Eigen::Vector3d(0.0, 0.0, -100.0));
+  }
+  const JointCentre r = FitJointCentreSphere(JointCentreOptions{}, posed, cap, {0}, false);
+  EXPECT_EQ(r.status, JointStatus::kDegenerate) << r.message;
+  EXPECT_NE(r.message.find("not a hinge"), std::string::npos) << r.message;
+  EXPECT_TRUE(r.axis_in_parent.hasNaN());
 }
 
 TEST(JointCentre, ChoosesTheEstimatorByPoses) {
@@ -316,15 +384,63 @@ Trajectories JointMarkers(bool hinge, double amplitude_deg, double noise_mm, std
   return t;
 }
 
-TEST(JointCentreScore, NoisyHingeIsDegenerateAndNoisyBallIsNot) {
+// The true poses of JointMarkers' segments (origin at the joint).
+Eigen::Isometry3d TrueJointMarkersPose(bool child, bool hinge, double amplitude_deg, int f) {
+  const double a = amplitude_deg * M_PI / 180.0;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = Eigen::AngleAxisd(0.3 * std::sin(0.013 * f), Eigen::Vector3d::UnitY()).toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(200.0 * std::sin(0.01 * f), 0.0, 1000.0);
+  if (child) {
+    Eigen::Matrix3d rel = Eigen::AngleAxisd(a * std::sin(0.05 * f), Eigen::Vector3d::UnitX()).toRotationMatrix();
+    if (!hinge) rel = rel * Eigen::AngleAxisd(a * std::sin(0.031 * f), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    pose.linear() = pose.linear() * rel;
+  }
+  return pose;
+}
+
+// The fixed transform from a segment's estimated frame (its noisy reference shape's) to its true
+// one: the mean over frames of true^-1 * estimated, rotation projected to the nearest.
+Eigen::Isometry3d TrueFromEstimated(const SegmentPoses& est, bool child) {
+  Eigen::Matrix3d r = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  const int frames = static_cast<int>(est.valid.size());
+  for (int f = 0; f < frames; ++f) {
+    const Eigen::Isometry3d d = TrueJointMarkersPose(child, true, 40.0, f).inverse() * est.world_from_segment[static_cast<std::size_t>(f)];
+    r += d.linear();
+    t += d.translation();
+  }
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = NearestRotation(r / frames);
+  out.translation() = t / frames;
+  return out;
+}
+
+TEST(JointCentreScore, NoisyHingeIsAHingeAndNoisyBallIsNot) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const Trajectories hinge = JointMarkers(true, 40.0, 0.5, seed);
     const SegmentPoses hp = ComputeSegmentPoses(SegmentPosesOptions{}, hinge, {0, 1, 2, 3}, 0);
     const SegmentPoses hc = ComputeSegmentPoses(SegmentPosesOptions{}, hinge, {4, 5, 6, 7}, 0);
     const JointCentre h = FitJointCentreScore(JointCentreOptions{}, hp, hc);
-    EXPECT_EQ(h.status, JointStatus::kDegenerate) << "conditioning " << h.conditioning << " ratio " << h.weak_spread_ratio;
+    EXPECT_EQ(h.status, JointStatus::kHinge) << "conditioning " << h.conditioning << " ratio " << h.weak_spread_ratio;
     EXPECT_GT(h.conditioning, 0.0);  // noise makes it look constrained: the ratio catches it
     EXPECT_LT(h.weak_spread_ratio, 1.5);
+    // The hinge turns about x through the joint, 150 mm from each tetrahedron's centre; by
+    // symmetry the point nearest both centroids is the joint itself (the true frames' origin).
+    // Compared in the true frames: the estimated ones are the noisy reference shapes'.
+    const Eigen::Isometry3d child_true = TrueFromEstimated(hc, true), parent_true = TrueFromEstimated(hp, false);
+    const double child_deg = std::acos(std::min(1.0, std::abs((child_true.linear() * h.axis_in_child).x()))) * 180.0 / M_PI;
+    const double parent_deg = std::acos(std::min(1.0, std::abs((parent_true.linear() * h.axis_in_parent).x()))) * 180.0 / M_PI;
+    EXPECT_LT(child_deg, 0.1);
+    EXPECT_LT(parent_deg, 0.1);
+    EXPECT_LT((child_true * h.centre_in_child).norm(), 0.2);
+    EXPECT_LT((parent_true * h.centre_in_parent).norm(), 0.2);
+    // The interval is about the size of the error, neither zero nor degrees.
+    EXPECT_GT(h.axis_ci_deg, 0.005);
+    EXPECT_LT(h.axis_ci_deg, 0.5);
+    EXPECT_LT(child_deg, h.axis_ci_deg);  // the interval covers the error (3 of 3 here)
+    JointCentreOptions off;
+    off.fit_hinges = false;
+    EXPECT_EQ(FitJointCentreScore(off, hp, hc).status, JointStatus::kDegenerate);
 
     const Trajectories ball = JointMarkers(false, 10.0, 0.5, seed);
     const SegmentPoses bp = ComputeSegmentPoses(SegmentPosesOptions{}, ball, {0, 1, 2, 3}, 0);

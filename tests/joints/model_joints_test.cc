@@ -129,7 +129,7 @@ TEST(ModelJoints, JsonHasTheDocumentedFields) {
   ASSERT_EQ(js["joints"].size(), 2u);
   const auto& j = js["joints"][0];
   for (const char* key : {"child", "parent", "voted_parent", "method", "status", "usable", "centre_in_parent_mm",
-                          "centre_in_child_mm", "rms_gap_mm", "rom_deg", "conditioning", "covariance_child_mm2",
+                          "centre_in_child_mm", "axis_in_parent", "axis_in_child", "axis_ci_deg", "rms_gap_mm", "rom_deg", "conditioning", "covariance_child_mm2",
                           "candidates", "flagged"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }

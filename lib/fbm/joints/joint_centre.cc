@@ -4,8 +4,11 @@
 #include <cmath>
 #include <memory>
 
+#include <random>
+
 #include <ceres/covariance.h>
 #include <ceres/loss_function.h>
+#include <ceres/manifold.h>
 #include <ceres/problem.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -13,6 +16,7 @@
 #include "fbm/core/error.h"
 #include "fbm/joints/cost_functions/joint_gap_cost.h"
 #include "fbm/joints/cost_functions/sphere_cost.h"
+#include "fbm/stats/quantile.h"
 #include "fbm/stats/rigid_fit.h"
 
 namespace fbm {
@@ -67,6 +71,243 @@ void ComputeCovariance(ceres::Problem* problem, double* block_a, double* block_b
   result->has_covariance = true;
 }
 
+
+// ---- Hinges ----------------------------------------------------------------------------------
+
+// The blocks of a moving-block bootstrap over n time-ordered samples: n / 20 samples per block,
+// at least 10 (at most n), block starts uniform; returns the resampled indices (n of them).
+std::vector<std::size_t> BlockResample(std::size_t n, std::mt19937_64& rng) {
+  const std::size_t block = std::min(n, std::max<std::size_t>(10, n / 20));
+  std::uniform_int_distribution<std::size_t> start(0, n - block);
+  std::vector<std::size_t> idx;
+  idx.reserve(n + block);
+  while (idx.size() < n) {
+    const std::size_t s = start(rng);
+    for (std::size_t i = 0; i < block && idx.size() < n; ++i) idx.push_back(s + i);
+  }
+  return idx;
+}
+
+double LineAngleDeg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(std::abs(a.normalized().dot(b.normalized())), 0.0, 1.0)) * kRadToDeg;
+}
+
+// A unit vector's sign fixed so that its largest component is positive (axes are lines).
+Eigen::Vector3d CanonicalAxis(const Eigen::Vector3d& a) {
+  Eigen::Index k = 0;
+  a.cwiseAbs().maxCoeff(&k);
+  return a(k) < 0.0 ? Eigen::Vector3d(-a) : a;
+}
+
+struct ScoreHinge {
+  Eigen::Vector3d axis_child, axis_parent, c_child, c_parent;
+};
+
+// The hinge of the relative poses (R_t, p_t) (child in the parent frame) over the frames idx:
+// the axis a of least eigenvalue of M = sum (R_t - R_mean)^T (R_t - R_mean), the least-squares
+// centre in the two other directions, and along a the point nearest the midpoint of the child's
+// centroid (its origin) and the parent's centroid in the child frame, mean_t -R_t^T p_t.
+ScoreHinge FitScoreHinge(const std::vector<Eigen::Matrix3d>& rot, const std::vector<Eigen::Vector3d>& pos,
+                         const std::vector<std::size_t>& idx) {
+  const double n = static_cast<double>(idx.size());
+  Eigen::Matrix3d r_mean = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d p_mean = Eigen::Vector3d::Zero(), parent_origin = Eigen::Vector3d::Zero();
+  for (std::size_t i : idx) {
+    r_mean += rot[i];
+    p_mean += pos[i];
+    parent_origin -= rot[i].transpose() * pos[i];
+  }
+  r_mean /= n;
+  p_mean /= n;
+  parent_origin /= n;
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  for (std::size_t i : idx) {
+    const Eigen::Matrix3d dr = rot[i] - r_mean;
+    m += dr.transpose() * dr;
+    rhs -= dr.transpose() * (pos[i] - p_mean);
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+  ScoreHinge h;
+  h.axis_child = CanonicalAxis(eig.eigenvectors().col(0).normalized());
+  Eigen::Vector3d c0 = Eigen::Vector3d::Zero();
+  for (int k = 1; k < 3; ++k) {
+    if (eig.eigenvalues()(k) > 0.0) c0 += eig.eigenvectors().col(k) * (eig.eigenvectors().col(k).dot(rhs) / eig.eigenvalues()(k));
+  }
+  const Eigen::Vector3d midpoint = 0.5 * parent_origin;
+  h.c_child = c0 + h.axis_child * h.axis_child.dot(midpoint - c0);
+  h.c_parent = r_mean * h.c_child + p_mean;
+  h.axis_parent = CanonicalAxis((NearestRotation(r_mean) * h.axis_child).normalized());
+  return h;
+}
+
+// Sets the hinge of a SCoRE fit into *result (axis, centre, bootstrap interval and covariance).
+void SetScoreHinge(const JointCentreOptions& options, const std::vector<Eigen::Matrix3d>& rot,
+                   const std::vector<Eigen::Vector3d>& pos, JointCentre* result) {
+  std::vector<std::size_t> all(rot.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const ScoreHinge h = FitScoreHinge(rot, pos, all);
+  result->axis_in_child = h.axis_child;
+  result->axis_in_parent = h.axis_parent;
+  result->centre_in_child = h.c_child;
+  result->centre_in_parent = h.c_parent;
+  if (options.hinge_bootstrap <= 0) return;
+  std::mt19937_64 rng(options.bootstrap_seed);
+  std::vector<double> angles;
+  Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 6> sum_sq = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int b = 0; b < options.hinge_bootstrap; ++b) {
+    const ScoreHinge r = FitScoreHinge(rot, pos, BlockResample(rot.size(), rng));
+    angles.push_back(LineAngleDeg(r.axis_child, h.axis_child));
+    Eigen::Matrix<double, 6, 1> x;
+    x << r.c_parent - h.c_parent, r.c_child - h.c_child;
+    sum += x;
+    sum_sq += x * x.transpose();
+  }
+  const double nb = static_cast<double>(options.hinge_bootstrap);
+  result->axis_ci_deg = Percentile(angles, 95.0);
+  if (options.hinge_bootstrap >= 2) {
+    const Eigen::Matrix<double, 6, 6> cov = (sum_sq - sum * sum.transpose() / nb) / (nb - 1.0);
+    result->covariance_parent_mm2 = cov.topLeftCorner<3, 3>();
+    result->covariance_child_mm2 = cov.bottomRightCorner<3, 3>();
+    result->has_covariance = true;
+  }
+}
+
+// A planar arc of the sphere fit as a hinge: circles about one axis along the arc's normal w
+// (result->weak_direction, posed frame). Fits the circles' common centre in the plane (Kasa,
+// then Ceres with the centre held in the plane) and accepts by the two tests of
+// JointCentreOptions (min_hinge_explained, max_hinge_circle_ratio; point_noise_mm floors the
+// radial noise). On success sets *centre (the axis point nearest the
+// midpoint of the posed group's centroid, its origin, and the other group's mean point), the
+// circle radii, rms_gap_mm, the axis, its bootstrap interval and the centre's covariance;
+// otherwise says why in *why and leaves *result alone.
+bool FitSphereHinge(const JointCentreOptions& options, const std::vector<std::vector<Eigen::Vector3d>>& points,
+                    const Eigen::Matrix3d& noise, double point_noise_mm, bool child_is_posed, Eigen::Vector3d* centre,
+                    JointCentre* result, std::string* why) {
+  const Eigen::Vector3d w = result->weak_direction.normalized();
+  const Eigen::Vector3d u = w.unitOrthogonal(), v = w.cross(u);
+  const int k = static_cast<int>(points.size());
+  std::size_t total = 0;
+  double height = 0.0;
+  Eigen::Vector3d mean_point = Eigen::Vector3d::Zero();
+  for (const auto& pj : points) {
+    for (const auto& p : pj) {
+      height += w.dot(p);
+      mean_point += p;
+      ++total;
+    }
+  }
+  height /= static_cast<double>(total);
+  mean_point /= static_cast<double>(total);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(total), 2 + k);
+  Eigen::VectorXd b(static_cast<Eigen::Index>(total));
+  Eigen::Index row = 0;
+  for (int j = 0; j < k; ++j) {
+    for (const auto& p : points[static_cast<std::size_t>(j)]) {
+      const double x = u.dot(p), y = v.dot(p);
+      a(row, 0) = 2.0 * x;
+      a(row, 1) = 2.0 * y;
+      a(row, 2 + j) = 1.0;
+      b(row) = x * x + y * y;
+      ++row;
+    }
+  }
+  const Eigen::VectorXd x0 = a.colPivHouseholderQr().solve(b);
+  double c[3] = {x0(0), x0(1), 0.0};
+  std::vector<double> radii(static_cast<std::size_t>(k), 0.0);
+  ceres::Problem problem;
+  for (int j = 0; j < k; ++j) {
+    double& r = radii[static_cast<std::size_t>(j)];
+    r = std::sqrt(std::max(0.0, x0(2 + j) + c[0] * c[0] + c[1] * c[1]));
+    for (const auto& p : points[static_cast<std::size_t>(j)]) {
+      problem.AddResidualBlock(internal::SphereCost::Create(Eigen::Vector3d(u.dot(p), v.dot(p), 0.0)),
+                               MakeLoss(options.robust_loss_mm), c, &r);
+    }
+  }
+  problem.SetManifold(c, new ceres::SubsetManifold(3, {2}));
+  ceres::Solver::Summary summary;
+  ceres::Solve(options.solver, &problem, &summary);
+  if (!summary.IsSolutionUsable()) {
+    *why = "; no circle fit (ceres: " + summary.message + ")";
+    return false;
+  }
+  double sum_sq = 0.0;
+  std::vector<double> abs_residual;
+  abs_residual.reserve(total);
+  for (int j = 0; j < k; ++j) {
+    for (const auto& p : points[static_cast<std::size_t>(j)]) {
+      const Eigen::Vector3d radial = ((u.dot(p) - c[0]) * u + (v.dot(p) - c[1]) * v).normalized();
+      const double e = std::hypot(u.dot(p) - c[0], v.dot(p) - c[1]) - radii[static_cast<std::size_t>(j)];
+      sum_sq += e * e;
+      // In units of the noise along the point's radial direction (never below point_noise_mm).
+      abs_residual.push_back(std::abs(e) / std::max(point_noise_mm, std::sqrt(std::max(0.0, radial.dot(noise * radial)))));
+    }
+  }
+  const double rms = std::sqrt(sum_sq / static_cast<double>(total));
+  const double p95 = Percentile(abs_residual, 95.0);
+  // The share of the points' in-plane spread (about each marker's mean) that the circles explain.
+  double in_plane_sq = 0.0;
+  for (const auto& pj : points) {
+    if (pj.empty()) continue;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& p : pj) mean += Eigen::Vector2d(u.dot(p), v.dot(p));
+    mean /= static_cast<double>(pj.size());
+    for (const auto& p : pj) in_plane_sq += (Eigen::Vector2d(u.dot(p), v.dot(p)) - mean).squaredNorm();
+  }
+  const double explained = in_plane_sq > 0.0 ? 1.0 - sum_sq / in_plane_sq : 0.0;
+  if (!(explained >= options.min_hinge_explained)) {
+    *why = "; not a hinge: circles about the normal explain " + std::to_string(explained) +
+           " of the points' spread in its plane (RMS " + std::to_string(rms) + " mm; noise and a short cap look alike)";
+    return false;
+  }
+  if (!(p95 <= options.max_hinge_circle_ratio)) {
+    *why = "; not a hinge: 95 % of the points lie within " + std::to_string(p95) +
+           " x their radial noise of circles about the normal (RMS " + std::to_string(rms) + " mm)";
+    return false;
+  }
+  const Eigen::Vector3d in_plane = c[0] * u + c[1] * v + height * w;
+  *centre = in_plane + w * w.dot(0.5 * mean_point - in_plane);
+  result->radii_mm = radii;
+  result->rms_gap_mm = rms;
+  result->summary = summary;
+  (child_is_posed ? result->axis_in_child : result->axis_in_parent) = CanonicalAxis(w);
+  result->has_covariance = false;
+  result->covariance_parent_mm2.setZero();
+  result->covariance_child_mm2.setZero();
+  if (options.compute_covariance) {
+    const double dof = static_cast<double>(total) - 2.0 - k;
+    Eigen::Matrix3d cov_plane;
+    ComputeCovariance(&problem, c, nullptr, dof > 0.0 ? sum_sq / dof : 0.0, &cov_plane, nullptr, result);
+    if (result->has_covariance) {
+      Eigen::Matrix3d basis;
+      basis << u, v, w;
+      (child_is_posed ? result->covariance_child_mm2 : result->covariance_parent_mm2) = basis * cov_plane * basis.transpose();
+    }
+  }
+  if (options.hinge_bootstrap > 0) {
+    std::mt19937_64 rng(options.bootstrap_seed);
+    std::vector<double> angles;
+    for (int rep = 0; rep < options.hinge_bootstrap; ++rep) {
+      Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+      for (const auto& pj : points) {
+        if (pj.empty()) continue;
+        const std::vector<std::size_t> idx = BlockResample(pj.size(), rng);
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        for (std::size_t i : idx) mean += pj[i];
+        mean /= static_cast<double>(idx.size());
+        for (std::size_t i : idx) scatter += (pj[i] - mean) * (pj[i] - mean).transpose();
+      }
+      Eigen::Vector3d dir = w;
+      double largest = 0.0;
+      LeastSignalToNoise(scatter / static_cast<double>(total), noise, &dir, &largest);
+      angles.push_back(LineAngleDeg(dir, w));
+    }
+    result->axis_ci_deg = Percentile(angles, 95.0);
+  }
+  return true;
+}
+
 }  // namespace
 
 JointCentreOptions::JointCentreOptions() {
@@ -91,6 +332,10 @@ bool JointCentreOptions::IsValid(std::string* error) const {
     *error = "joint centre: min_frames must be >= 2";
     return false;
   }
+  if (hinge_bootstrap < 0 || !(max_hinge_circle_ratio > 0.0) || !(min_hinge_explained >= 0.0 && min_hinge_explained <= 1.0)) {
+    *error = "joint centre: hinge_bootstrap must be >= 0, max_hinge_circle_ratio > 0, min_hinge_explained in [0, 1]";
+    return false;
+  }
   if (!(min_rom_deg >= 0.0) || !(min_conditioning >= 0.0 && min_conditioning < 1.0) || !(min_weak_spread_ratio >= 0.0)) {
     *error = "joint centre: min_rom_deg and min_weak_spread_ratio must be >= 0, min_conditioning in [0, 1)";
     return false;
@@ -110,6 +355,7 @@ const char* JointMethodName(JointMethod method) {
 const char* JointStatusName(JointStatus status) {
   switch (status) {
     case JointStatus::kOk: return "ok";
+    case JointStatus::kHinge: return "hinge";
     case JointStatus::kNoPose: return "no_pose";
     case JointStatus::kTooFewFrames: return "too_few_frames";
     case JointStatus::kNoMotion: return "no_motion";
@@ -201,10 +447,19 @@ JointCentre FitJointCentreScore(const JointCentreOptions& options, const Segment
       result.message = "hinge-like motion: weak_direction (child frame) is not constrained (conditioning " +
                        std::to_string(result.conditioning) + ", spread " + std::to_string(result.weak_spread_ratio) +
                        " x its noise)";
+      if (options.fit_hinges) {
+        // The free direction of a rotation is its axis: the least-squares solution is a line.
+        result.status = JointStatus::kHinge;
+        result.message = "hinge: the motion turns about one axis (spread along it " +
+                         std::to_string(result.weak_spread_ratio) + " x its noise); the centre is its point nearest both centroids";
+        SetScoreHinge(options, rot, pos, &result);
+        c_parent = result.centre_in_parent;
+        c_child = result.centre_in_child;
+      }
     }
   }
 
-  if (result.IsUsable()) {
+  if (result.status == JointStatus::kOk) {
     ceres::Problem problem;
     for (std::size_t f : frames) {
       problem.AddResidualBlock(internal::JointGapCost::Create(parent.world_from_segment[f], child.world_from_segment[f]),
@@ -398,6 +653,18 @@ JointCentre FitJointCentreSphere(const JointCentreOptions& options, const Segmen
     result.message = "the points spread " + std::to_string(weak_spread_mm) + " mm along weak_direction, " +
                      std::to_string(result.weak_spread_ratio) + " x their noise " + std::to_string(noise_mm) +
                      " mm (a planar arc or a short cap)";
+    if (options.fit_hinges) {
+      std::string why;
+      const double point_noise_mm = std::max(weak_spread_mm, 0.1);
+      if (FitSphereHinge(options, points, noise, point_noise_mm, child_is_posed, &centre, &result, &why)) {
+        result.status = JointStatus::kHinge;
+        result.message = "hinge: the markers turn on circles about one axis (" + std::to_string(result.rms_gap_mm) +
+                         " mm RMS from them); the centre is its point nearest both centroids";
+        (child_is_posed ? result.centre_in_child : result.centre_in_parent) = centre;
+      } else {
+        result.message += why;
+      }
+    }
   }
   for (std::size_t f = 0; f < num_frames; ++f) {
     if (!posed.valid[f]) continue;

@@ -28,10 +28,34 @@
 //   plane free, and a short cap leaves the radial direction weak; both are caught by comparing
 //   the points' spread along the weakest direction with the noise (min_weak_spread_ratio).
 //
+// Hinges (issue 15, part 3): a motion that leaves one direction free is a rotation about one
+//   axis, and with fit_hinges (the default) its result is that axis (status kHinge, usable):
+//   SCoRE: the axis in the child frame is the eigenvector of M of least eigenvalue (R_t a = const
+//     for every t: the least-squares axis of the relative rotations, as SARA's, Ehrig et al. 2007),
+//     in the parent frame NearestRotation(R_mean) a; the centre is the point of the axis nearest
+//     the midpoint of both groups' centroids (the child's origin and the parent's centroid in the
+//     child frame, averaged over frames), the least-squares solution of the other two directions
+//     shifted along the axis; every point of the axis is fixed in both segments, so the centre
+//     is a joint point like any other and rms_gap_mm is the same minimum.
+//   Sphere fits: a planar arc is a hinge when the points lie on circles about one axis: the axis
+//     is the arc's normal (weak_direction), the circles' common centre comes from a geometric fit
+//     in the plane (Ceres, the centre held in the plane), and the arc counts as a hinge when the
+//     circles explain most of the points' spread in the plane (min_hinge_explained) and 95 % of
+//     the points lie within max_hinge_circle_ratio x their radial noise of their circle;
+//     otherwise (a short cap of a sphere, a 2-D patch on it, a cloud within noise) it stays
+//     kDegenerate with the reason. radii_mm are then the circles'.
+//   Intervals: a moving-block bootstrap over the fit's frames (blocks of n / 20 frames, at least
+//   10, so the motion's correlation over seconds is kept; hinge_bootstrap replicates, fixed seed):
+//   axis_ci_deg is the 95th percentile of the angle between a replicate's axis and the estimate,
+//   and covariance_*_mm2 the replicates' covariance of the centre (SCoRE; the sphere hinge keeps
+//   Ceres' covariance of the in-plane centre, the bootstrap gives its axis interval).
+//   fit_hinges = false gives kDegenerate with no axis, the behaviour before.
+//
 // Degenerate motion is an outcome, not an error: too few common frames, too little rotation,
-// a hinge-like motion or a planar arc set a status with a message; the numbers computed up to
-// that point stay in the result for inspection, but IsUsable() is false.
+// a planar arc that is no hinge (or any hinge with fit_hinges off) set a status with a message;
+// the numbers computed up to that point stay in the result for inspection, but IsUsable() is false.
 
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -72,6 +96,19 @@ struct JointCentreOptions {
   // (kNoMotion: two groups of one body part).
   double min_weak_spread_ratio = 1.5;
   bool compute_covariance = true;
+  // Hinges: see above. max_hinge_circle_ratio: the 95th percentile of a planar arc's absolute
+  // distance from its circles, each point's in units of its noise along its radius (the noise
+  // model above, at least the points' spread along the axis), at most this. 3: Gaussian noise
+  // gives 1.96; a 2-D patch on a sphere gives its width in noise units.
+  bool fit_hinges = true;
+  int hinge_bootstrap = 200;  // replicates for the axis interval; 0 = none
+  double max_hinge_circle_ratio = 3.0;
+  // ... and the circles must explain at least this share of the points' variance in the plane
+  // (1 - residual / in-plane spread, each marker about its mean): an arc of tens of degrees gives
+  // 0.99 and more, a cloud within a few noise widths (table A's one marker at 5 deg, whose
+  // radial noise is 4 mm from the posed group's rotation noise at a 300 mm lever) about 0.6.
+  double min_hinge_explained = 0.9;
+  std::uint64_t bootstrap_seed = 1;
 
   JointCentreOptions();
   bool IsValid(std::string* error) const;
@@ -80,7 +117,7 @@ struct JointCentreOptions {
 enum class JointMethod { kScore, kSphereInParent, kSphereInChild };
 const char* JointMethodName(JointMethod method);
 
-enum class JointStatus { kOk, kNoPose, kTooFewFrames, kNoMotion, kDegenerate, kSolverFailed };
+enum class JointStatus { kOk, kHinge, kNoPose, kTooFewFrames, kNoMotion, kDegenerate, kSolverFailed };
 const char* JointStatusName(JointStatus status);
 
 struct JointCentre {
@@ -105,7 +142,13 @@ struct JointCentre {
   double weak_spread_ratio = 0.0;  // see min_weak_spread_ratio; infinite for SCoRE when the poses carry no noise estimate
   Eigen::Vector3d weak_direction = Eigen::Vector3d::Zero();  // least-constrained direction, solving frame
   int frames_used = 0;
-  std::vector<double> radii_mm;  // sphere fits: one per marker
+  std::vector<double> radii_mm;  // sphere fits: one per marker (a hinge: the circle's, from the axis)
+
+  // Hinges: the axis (unit) in each frame where it is fixed; NaN where not defined (not a hinge,
+  // or the frame of a group without a pose), and its 95 % bootstrap interval, deg.
+  Eigen::Vector3d axis_in_parent = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Vector3d axis_in_child = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double axis_ci_deg = std::numeric_limits<double>::quiet_NaN();
 
   bool has_covariance = false;
   Eigen::Matrix3d covariance_parent_mm2 = Eigen::Matrix3d::Zero();
@@ -113,7 +156,9 @@ struct JointCentre {
 
   ceres::Solver::Summary summary;
 
-  bool IsUsable() const { return status == JointStatus::kOk; }
+  // A hinge is usable: its centre is a point fixed in both segments, its axis the rest.
+  bool IsUsable() const { return status == JointStatus::kOk || status == JointStatus::kHinge; }
+  bool IsHinge() const { return status == JointStatus::kHinge; }
 };
 
 JointCentre FitJointCentreScore(const JointCentreOptions& options, const SegmentPoses& parent, const SegmentPoses& child);

@@ -38,10 +38,13 @@ nlohmann::json Mat(const Eigen::Matrix3d& m) {
   return rows;
 }
 
-// A fit whose residual can be compared: a usable one, or a degenerate (hinge-like) one, whose
-// least-squares minimum is attained along a line but is well defined. Pairs that hardly move
+// A fit whose residual can be compared: a usable one (a hinge included: its least-squares
+// minimum is attained along its axis but is well defined), or a degenerate one (a hinge when
+// fit_hinges is off, a planar arc that is no hinge). Pairs that hardly move
 // relative to each other fit any point, and pairs without poses have no fit.
-bool HasResidual(JointStatus s) { return s == JointStatus::kOk || s == JointStatus::kDegenerate; }
+bool HasResidual(JointStatus s) {
+  return s == JointStatus::kOk || s == JointStatus::kHinge || s == JointStatus::kDegenerate;
+}
 
 nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
@@ -59,6 +62,10 @@ nlohmann::json ModelJointsOptions::ToJson() const {
           {"min_frames", joint.min_frames},
           {"min_rom_deg", joint.min_rom_deg},
           {"min_conditioning", joint.min_conditioning},
+          {"fit_hinges", joint.fit_hinges},
+          {"hinge_bootstrap", joint.hinge_bootstrap},
+          {"max_hinge_circle_ratio", joint.max_hinge_circle_ratio},
+          {"min_hinge_explained", joint.min_hinge_explained},
           {"relink", relink}};
 }
 
@@ -94,6 +101,7 @@ ModelJoints FitModelJoints(const ModelJointsOptions& options, const Trajectories
   // a sphere fit exists only in the frame of the group that has a pose.
   JointCentreOptions screen = options.joint;
   screen.compute_covariance = false;
+  screen.hinge_bootstrap = 0;  // intervals only for the links
   std::vector<std::pair<int, int>> pairs;
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) pairs.emplace_back(a, b);
@@ -238,6 +246,9 @@ nlohmann::json ModelJointsToJson(const ModelJoints& joints, const FbmModel& mode
                      {"message", j.message},
                      {"centre_in_parent_mm", Vec(j.centre_in_parent)},
                      {"centre_in_child_mm", Vec(j.centre_in_child)},
+                     {"axis_in_parent", Vec(j.axis_in_parent)},
+                     {"axis_in_child", Vec(j.axis_in_child)},
+                     {"axis_ci_deg", Num(j.axis_ci_deg)},
                      {"rms_gap_mm", Num(j.rms_gap_mm)},
                      {"rom_deg", j.rom_deg},
                      {"conditioning", j.conditioning},
