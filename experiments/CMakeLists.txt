@@ -1,5 +1,5 @@
 add_executable(fbm fbm/main.cc fbm/info_command.cc fbm/convert_command.cc fbm/demo_command.cc fbm/infer_command.cc fbm/infer_options.cc fbm/synth_command.cc fbm/score_command.cc fbm/gmm_command.cc fbm/joints_command.cc fbm/sweep_command.cc fbm/sweep_spec.cc fbm/sweep_merge.cc fbm/progress.cc
-               fbm/view_command.cc fbm/view_page.cc fbm/view_assets.cc fbm/fill_command.cc)
+               fbm/view_command.cc fbm/view_page.cc fbm/view_assets.cc fbm/fill_command.cc fbm/check_command.cc)
 target_link_libraries(fbm PRIVATE fbm_io fbm_structure fbm_joints fbm_signal fbm_synth CLI11::CLI11)
 set_target_properties(fbm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # fbm view's page: the template and viewer (experiments/fbm/view/) and three.js from npm
@@ -65,6 +65,11 @@ add_executable(fbm_exp03_selector_pipeline 03_selector_pipeline/main.cc)
 target_link_libraries(fbm_exp03_selector_pipeline PRIVATE fbm_structure fbm_synth fbm_io fbm_experiment_support CLI11::CLI11)
 target_compile_definitions(fbm_exp03_selector_pipeline PRIVATE FBM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(fbm_exp03_selector_pipeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+add_executable(fbm_exp07_artefact_check 07_artefact_check/main.cc)
+target_link_libraries(fbm_exp07_artefact_check PRIVATE fbm_signal fbm_structure fbm_synth fbm_io fbm_experiment_support CLI11::CLI11)
+target_compile_definitions(fbm_exp07_artefact_check PRIVATE FBM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(fbm_exp07_artefact_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 add_executable(fbm_exp04_method_comparison 04_method_comparison/main.cc)
 target_link_libraries(fbm_exp04_method_comparison PRIVATE fbm_structure fbm_synth fbm_io fbm_experiment_support CLI11::CLI11)

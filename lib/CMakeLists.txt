@@ -37,5 +37,5 @@ fbm_add_library(fbm_joints
   DEPS fbm_structure Ceres::ceres)
 
 fbm_add_library(fbm_signal
-  SOURCES fbm/signal/gap_fill.cc
+  SOURCES fbm/signal/gap_fill.cc fbm/signal/artefact_check.cc
   DEPS fbm_joints)

@@ -40,5 +40,6 @@ void AddJointsCommand(CLI::App& app);
 void AddSweepCommand(CLI::App& app);
 void AddViewCommand(CLI::App& app);
 void AddFillCommand(CLI::App& app);
+void AddCheckCommand(CLI::App& app);
 
 }  // namespace fbm::cli

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   fbm::cli::AddSweepCommand(app);
   fbm::cli::AddViewCommand(app);
   fbm::cli::AddFillCommand(app);
+  fbm::cli::AddCheckCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
