@@ -38,7 +38,7 @@ if(FBM_BUILD_TESTS)
     DEPS fbm_joints fbm_synth)
   fbm_add_test(signal_test SOURCES signal/gap_fill_test.cc signal/artefact_check_test.cc DEPS fbm_signal fbm_synth)
   if(FBM_BUILD_EXPERIMENTS)
-    fbm_add_test(cli_test SOURCES cli/cli_test.cc cli/hostile_input_matrix_test.cc cli/sweep_test.cc cli/view_test.cc cli/fill_test.cc DEPS fbm_io fbm_synth
+    fbm_add_test(cli_test SOURCES cli/cli_test.cc cli/hostile_input_matrix_test.cc cli/sweep_test.cc cli/view_test.cc cli/fill_test.cc cli/check_test.cc DEPS fbm_io fbm_synth
                  SANITIZE_FILTER "-SweepTest.SameTableWholeWithJobsInShardsAndResumed:SweepTest.ALineIsWhatTheCommandLineGives:SweepTest.PairedTableHolmIsNoSmallerThanTheRawP:CliProgress.QuietWithoutATerminal:CliView.DemoSizedPageIsWellUnder10Mb")
     target_compile_definitions(cli_test PRIVATE FBM_BINARY="$<TARGET_FILE:fbm>" FBM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(cli_test fbm)
