@@ -274,12 +274,18 @@ TEST(JointCentreSphere, RecoversAKnownSphere) {
   EXPECT_TRUE(r.has_covariance);
 }
 
+// A group that does not move: the identity pose in every frame, no noise estimate.
+SegmentPoses StillPoses(int frames) {
+  SegmentPoses posed;
+  posed.valid.assign(static_cast<std::size_t>(frames), 1);
+  posed.rms_mm.assign(static_cast<std::size_t>(frames), 0.0);
+  posed.world_from_segment.assign(static_cast<std::size_t>(frames), Eigen::Isometry3d::Identity());
+  return posed;
+}
+
 TEST(JointCentreSphere, PlanarArcIsAHingeAndStillMarkerIsUnusable) {
   const int frames = 100;
-  SegmentPoses posed;
-  posed.valid.assign(frames, 1);
-  posed.rms_mm.assign(frames, 0.0);
-  posed.world_from_segment.assign(frames, Eigen::Isometry3d::Identity());
+  const SegmentPoses posed = StillPoses(frames);
   Trajectories arc(2, frames), still(1, frames);
   for (int f = 0; f < frames; ++f) {
     const double a = 0.8 * std::sin(0.1 * f);
@@ -313,10 +319,7 @@ TEST(JointCentreSphere, ShortCapOfASphereIsNoHinge) {
   // A marker moving over a 2-D patch (3 deg either way) of a sphere of radius 100 mm: nearly
   // planar, so the sphere fit is degenerate, but no circle about the normal fits the patch.
   const int frames = 400;
-  SegmentPoses posed;
-  posed.valid.assign(frames, 1);
-  posed.rms_mm.assign(frames, 0.0);
-  posed.world_from_segment.assign(frames, Eigen::Isometry3d::Identity());
+  const SegmentPoses posed = StillPoses(frames);
   Trajectories cap(1, frames);
   for (int f = 0; f < frames; ++f) {
     const double a = 0.05 * std::sin(0.05 * f), b = 0.05 * std::sin(0.031 * f + 1.0);

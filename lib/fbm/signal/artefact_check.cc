@@ -282,27 +282,32 @@ ArtefactCheckResult CheckArtefacts(const ArtefactCheckOptions& options, const Tr
     ++result.checked_markers;
   }
 
-  // The statistics of a run of marker m, and a finding from it.
-  auto make = [&](ArtefactKind kind, std::vector<int> markers, const Run& run) {
+  // A finding from a run of markers[0]: its statistics from `deviation` and `z` (the global or
+  // the local test's), over the frames beyond the limits when `off_only`.
+  auto make = [&](ArtefactKind kind, std::vector<int> markers, const Run& run, const std::vector<float>& deviation,
+                  const std::vector<float>& z, bool off_only) {
     const int m = markers[0];
-    const Evidence& e = ev[static_cast<std::size_t>(m)];
     ArtefactFinding f;
     f.kind = kind;
     f.markers = std::move(markers);
     f.group = group_of[static_cast<std::size_t>(m)];
     f.first_frame = run.first;
     f.last_frame = run.last;
-    f.mates = static_cast<int>(e.mates.size());
+    f.mates = static_cast<int>(ev[static_cast<std::size_t>(m)].mates.size());
     std::vector<double> dev;
     for (int t = run.first; t <= run.last; ++t) {
-      const float d = e.deviation[static_cast<std::size_t>(t)], z = e.z[static_cast<std::size_t>(t)];
-      if (!std::isfinite(d) || !Off(options, d, z)) continue;
+      const float d = deviation[static_cast<std::size_t>(t)], zt = z[static_cast<std::size_t>(t)];
+      if (!std::isfinite(d) || (off_only && !Off(options, d, zt))) continue;
       dev.push_back(d);
       f.max_deviation_mm = std::max(f.max_deviation_mm, static_cast<double>(d));
-      f.max_z = std::max(f.max_z, static_cast<double>(z));
+      f.max_z = std::max(f.max_z, static_cast<double>(zt));
     }
     f.median_deviation_mm = Median(dev);
     return f;
+  };
+  auto make_global = [&](ArtefactKind kind, std::vector<int> markers, const Run& run) {
+    const Evidence& e = ev[static_cast<std::size_t>(markers[0])];
+    return make(kind, std::move(markers), run, e.deviation, e.z, true);
   };
   auto run_median = [&](int m, const Run& run) {
     std::vector<double> dev;
@@ -345,7 +350,7 @@ ArtefactCheckResult CheckArtefacts(const ArtefactCheckOptions& options, const Tr
           }
           if (judged == 0 || fits < options.swap_share * judged) continue;
           Run both{std::min(rm.first, rn.first), std::max(rm.last, rn.last)};
-          ArtefactFinding f = make(ArtefactKind::kSwap, {m, n}, both);
+          ArtefactFinding f = make_global(ArtefactKind::kSwap, {m, n}, both);
           f.evidence = "each fits the other's place in " + std::to_string(fits) + " of " + std::to_string(judged) +
                        " frames; off its own group by up to " + Fmt("%.1f mm (%.0f robust sd)", f.max_deviation_mm, f.max_z);
           result.findings.push_back(std::move(f));
@@ -384,7 +389,7 @@ ArtefactCheckResult CheckArtefacts(const ArtefactCheckOptions& options, const Tr
         const auto [fits_before, judged_before] = share_fitting(m, n, rm.first - 2 * length - 10, rm.first - 1);
         const auto [fits_after, judged_after] = share_fitting(m, n, rm.last + 1, rm.last + 2 * length + 10);
         if (judged_before + judged_after == 0 || fits_before + fits_after >= options.swap_share * (judged_before + judged_after)) continue;
-        ArtefactFinding f = make(ArtefactKind::kSwap, {m, n}, rm);
+        ArtefactFinding f = make_global(ArtefactKind::kSwap, {m, n}, rm);
         f.evidence = model.markers[static_cast<std::size_t>(n)] + " (no group mate) sits in " + model.markers[static_cast<std::size_t>(m)] +
                      "'s place in " + std::to_string(fits) + " of " + std::to_string(judged) + " frames and not around them; " +
                      model.markers[static_cast<std::size_t>(m)] + " off its group by up to " +
@@ -426,7 +431,7 @@ ArtefactCheckResult CheckArtefacts(const ArtefactCheckOptions& options, const Tr
                           StepAt(options, points, le, lead, span.last + 1, span.last - options.step_frames + 1, span.last, median);
         kind = step ? ArtefactKind::kJump : ArtefactKind::kSlide;
       }
-      ArtefactFinding f = make(kind, markers, span);
+      ArtefactFinding f = make_global(kind, markers, span);
       f.evidence = "off its group by up to " + Fmt("%.1f mm (%.0f robust sd), median %.1f mm", f.max_deviation_mm, f.max_z,
                                                     f.median_deviation_mm) +
                    " over " + std::to_string(f.mates) + (f.mates == 1 ? " mate" : " mates");
@@ -459,22 +464,7 @@ ArtefactCheckResult CheckArtefacts(const ArtefactCheckOptions& options, const Tr
         }
       }
       const Evidence& le = ev[static_cast<std::size_t>(markers[0])];
-      ArtefactFinding f;
-      f.kind = ArtefactKind::kSpike;
-      f.markers = markers;
-      f.group = group_of[static_cast<std::size_t>(markers[0])];
-      f.first_frame = run.first;
-      f.last_frame = run.last;
-      f.mates = static_cast<int>(le.mates.size());
-      std::vector<double> dev;
-      for (int t = run.first; t <= run.last; ++t) {
-        const float d = le.local_deviation[static_cast<std::size_t>(t)], z = le.local_z[static_cast<std::size_t>(t)];
-        if (!std::isfinite(d)) continue;
-        dev.push_back(d);
-        f.max_deviation_mm = std::max(f.max_deviation_mm, static_cast<double>(d));
-        f.max_z = std::max(f.max_z, static_cast<double>(z));
-      }
-      f.median_deviation_mm = Median(dev);
+      ArtefactFinding f = make(ArtefactKind::kSpike, markers, run, le.local_deviation, le.local_z, false);
       f.evidence = "leaves its mates' local course by up to " + Fmt("%.1f mm (%.0f robust sd of that course)", f.max_deviation_mm, f.max_z) +
                    " over " + std::to_string(f.mates) + (f.mates == 1 ? " mate (a pair: either marker may be the one)" : " mates") +
                    ", and returns";
