@@ -69,9 +69,11 @@ void AddFillCommand(CLI::App& app) {
     const Capture cap = ReadCapture(a->capture, a->read);
     const Trajectories points = MarkersOfModel(cap, model, a->capture, a->model);
     const double rate = cap.rate_hz > 0 ? cap.rate_hz : 100.0;
+    // The joints are donors only: a capture without a gap does not need them fitted.
+    const bool any_gap = points.NumValidSamples() < static_cast<std::int64_t>(points.NumMarkers()) * points.NumFrames();
     ModelJoints joints;
-    if (a->fill.use_joints) joints = FitModelJoints(ModelJointsOptions{}, points, model);
-    const GapFillResult r = FillGaps(a->fill, points, model, a->fill.use_joints ? &joints : nullptr, rate);
+    if (a->fill.use_joints && any_gap) joints = FitModelJoints(ModelJointsOptions{}, points, model);
+    const GapFillResult r = FillGaps(a->fill, points, model, a->fill.use_joints && any_gap ? &joints : nullptr, rate);
 
     // The output: the capture with the model's markers replaced by their filled trajectories.
     // C3D marks a filled sample as the specification allows: residual word 0 (camera mask 0,
