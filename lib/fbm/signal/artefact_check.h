@@ -36,7 +36,10 @@
 //          windows [t - 4S, t - S - 1] and [t + S + 1, t + 4S] (S = spike_max_frames), which
 //          follows slow motion and leaves a spike out, with the robust sd of those departures
 //          (none where the two windows differ by more than the departure: a step, not a spike);
-//          combined over mates as above, a run of at most S frames beyond both limits.
+//          combined over mates as above, a run of at most S frames beyond both limits. (The
+//          marker's 3-D offset from each mate instead of the distance sees any direction, but a
+//          segment turning within the window curves it: experiment 07, 65-140 false findings per
+//          minute on the humans; dropped.)
 //   jump   longer, and the deviation steps at the run's start or end: within `step_frames` it
 //          changes by at least `step_share` of the run's median deviation (a ghost taken over,
 //          a marker reattached elsewhere).
