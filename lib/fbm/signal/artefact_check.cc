@@ -34,6 +34,14 @@ struct Evidence {
   std::vector<float> local_deviation, local_z;  // the local test per frame (NaN where not judged)
 };
 
+// One value from the k > 0 values of a marker's mates, so that one bad mate does not condemn
+// it: the median of three or more, the smaller of two, the one of one. Sorts `values`.
+double CombineMates(double* values, int k) {
+  std::sort(values, values + k);
+  if (k < 3) return values[0];
+  return k % 2 ? values[k / 2] : 0.5 * (values[k / 2 - 1] + values[k / 2]);
+}
+
 // The local test for spikes: each mate distance against the line through the medians of the
 // windows [t - 4S, t - S - 1] and [t + S + 1, t + 4S] (S = spike_max_frames), which follows slow
 // changes (soft tissue, breathing) and leaves out a spike at t; its spread is the robust sd of
@@ -83,10 +91,8 @@ std::vector<Run> LocalSpikes(const ArtefactCheckOptions& o, const Trajectories& 
       ++k;
     }
     if (k == 0) continue;
-    std::sort(devs, devs + k);
-    std::sort(zs, zs + k);
-    const double dv = k < 3 ? devs[0] : (k % 2 ? devs[k / 2] : 0.5 * (devs[k / 2 - 1] + devs[k / 2]));
-    const double z = k < 3 ? zs[0] : (k % 2 ? zs[k / 2] : 0.5 * (zs[k / 2 - 1] + zs[k / 2]));
+    const double dv = CombineMates(devs, k);
+    const double z = CombineMates(zs, k);
     (*local_deviation)[static_cast<std::size_t>(f)] = static_cast<float>(dv);
     (*local_z)[static_cast<std::size_t>(f)] = static_cast<float>(z);
     if (!(z > o.z_limit && dv > o.min_deviation_mm)) continue;
@@ -140,15 +146,8 @@ int Judge(const Trajectories& t, const Eigen::Vector3d& p, int f, const std::vec
     ++k;
   }
   if (k == 0) return 0;
-  std::sort(dev, dev + k);
-  std::sort(zz, zz + k);
-  if (k < 3) {
-    *deviation_mm = dev[0];
-    *z = zz[0];
-  } else {
-    *deviation_mm = k % 2 ? dev[k / 2] : 0.5 * (dev[k / 2 - 1] + dev[k / 2]);
-    *z = k % 2 ? zz[k / 2] : 0.5 * (zz[k / 2 - 1] + zz[k / 2]);
-  }
+  *deviation_mm = CombineMates(dev, k);
+  *z = CombineMates(zz, k);
   return k;
 }
 
