@@ -48,6 +48,11 @@ endif()
 if(FBM_SANITIZE)
   string(REPLACE ";" "," _fbm_san "${FBM_SANITIZE}")
   add_compile_options(-fsanitize=${_fbm_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  if(FBM_SANITIZE MATCHES "address" AND FBM_SANITIZE MATCHES "undefined")
+    # UBSan's object-size check is a subset of what ASan checks (accesses beyond an object) and
+    # costs a fifth of the sanitizer tree's compile time (clang 14, Eigen- and Ceres-heavy files).
+    add_compile_options(-fno-sanitize=object-size)
+  endif()
   add_link_options(-fsanitize=${_fbm_san})
   if(FBM_SANITIZE MATCHES "address")
     # Eigen 3.4 stops trusting glibc's 16-byte malloc alignment under AddressSanitizer and

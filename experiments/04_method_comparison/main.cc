@@ -112,6 +112,8 @@ std::vector<Variant> AutoVariants() {
     std::snprintf(name, sizeof name, "auto-allowance-%.2f", f);
     with(name, [f](fbm::AutoOptions& a) { a.deformation_allowance = f; });
   }
+  // The local scale (issue 10, fourth session): each marker's smallest R^E added to its pairs' limits.
+  with("auto-no-local-scale", [](fbm::AutoOptions& a) { a.local_scale = false; });
   with("auto-no-rigid-cores", [](fbm::AutoOptions& a) { a.rigid_cores = false; });
   with("auto-no-rotation-test", [](fbm::AutoOptions& a) { a.min_rotation_deg = 0; });
   with("auto-no-noise-floor", [](fbm::AutoOptions& a) { a.noise_floor_factor = 0; });
@@ -260,8 +262,8 @@ int RunReal(const std::string& out, const std::string& revision) {
     }
     // auto with its defaults, and the clustering variants of the ablation.
     for (const Variant& v : AutoVariants()) {
-      if (v.name != "auto" && v.name != "auto-no-rejoin" && v.name != "auto-average-linkage" &&
-          v.name != "auto-average-veto-0.25" && v.name != "auto-no-computed")
+      if (v.name != "auto" && v.name != "auto-no-local-scale" && v.name != "auto-no-rejoin" &&
+          v.name != "auto-average-linkage" && v.name != "auto-average-veto-0.25" && v.name != "auto-no-computed")
         continue;
       fbm::InferFbmStructure(v.options, cap, nullptr, &shared);
       add(v.name, NAN);
@@ -288,6 +290,8 @@ int main(int argc, char** argv) {
   app.add_option("--conditions", conditions)->capture_default_str();
   app.add_option("--seed", seed)->capture_default_str();
   app.add_option("--threads", threads)->capture_default_str();
+  std::vector<std::string> variant_names;
+  app.add_option("--variants", variant_names, "the auto variants to run (default: all; auto itself always runs)");
   bool real = false;
   app.add_flag("--real", real, "score the labelled real recordings instead of the synthetic conditions");
   CLI11_PARSE(app, argc, argv);
@@ -303,7 +307,18 @@ int main(int argc, char** argv) {
     }
   }
 
-  const std::vector<Variant> autos = AutoVariants();
+  std::vector<Variant> autos;
+  for (Variant& v : AutoVariants()) {
+    if (v.name == "auto" || variant_names.empty() ||
+        std::find(variant_names.begin(), variant_names.end(), v.name) != variant_names.end())
+      autos.push_back(std::move(v));
+  }
+  for (const auto& name : variant_names) {
+    if (std::none_of(autos.begin(), autos.end(), [&](const Variant& v) { return v.name == name; })) {
+      std::fprintf(stderr, "fbm_exp04_method_comparison: unknown variant '%s'\n", name.c_str());
+      return 2;
+    }
+  }
   std::vector<std::string> methods;
   for (double s : kSGrid) {
     char name[32];

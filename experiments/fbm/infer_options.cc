@@ -19,7 +19,9 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   }
   if (a.auto_parents == "votes") {
     x.parents = ParentRule::kVotes;
-  } else if (a.auto_parents != "tree") {
+  } else if (a.auto_parents == "tree") {
+    x.parents = ParentRule::kSpanningTree;
+  } else {
     throw Error("--auto-parents: expected tree or votes, got '" + a.auto_parents + "'");
   }
   {
@@ -46,6 +48,7 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   x.min_valid_fraction = a.auto_min_valid;
   x.deformation_allowance = a.auto_allowance;
   x.rigid_cores = !a.auto_no_rigid_cores;
+  x.local_scale = !a.auto_no_local_scale;
   x.min_rotation_deg = a.auto_min_rotation;
   x.gmm.em.seed = a.seed;
 }
@@ -64,6 +67,8 @@ void AddInferOptions(CLI::App* cmd, InferArgs* args) {
       ->capture_default_str();
   cmd->add_option("--auto-gmm", args->auto_gmm, "auto: selector of the threshold mixture (bic, aic, fj, fixed:K)")
       ->capture_default_str();
+  cmd->add_flag("--auto-no-local-scale", args->auto_no_local_scale,
+                "auto: no local scale (a pair's limit not raised to the sum of its markers' smallest R^E)");
   cmd->add_flag("--auto-no-rigid-cores", args->auto_no_rigid_cores,
                 "auto: let rigid clusters merge through the deformation allowance");
   cmd->add_option("--auto-min-rotation", args->auto_min_rotation,

@@ -27,7 +27,8 @@ struct InferArgs {
   std::uint64_t seed = 1;
   std::string method = "paper";
   std::string auto_gmm = "bic", auto_clustering = "complete", auto_parents = "votes", auto_transform = "log";
-  bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false, auto_no_rejoin = false;
+  bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false, auto_no_rejoin = false,
+       auto_no_local_scale = false;
   double auto_veto = 1.0;
   std::string auto_axis_markers = "off";
   double auto_min_rotation = 3.0;

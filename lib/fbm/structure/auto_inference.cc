@@ -145,6 +145,7 @@ nlohmann::json AutoOptions::ToJson() const {
           {"use_coherence", use_coherence},
           {"noise_floor_factor", noise_floor_factor},
           {"deformation_allowance", deformation_allowance},
+          {"local_scale", local_scale},
           {"rigid_cores", rigid_cores},
           {"min_rotation_deg", min_rotation_deg},
           {"clustering", clustering == AutoClustering::kLinkage ? "linkage" : "scan"},
@@ -212,8 +213,22 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     }
   }
   // 3. Dissimilarities (with and without the allowance) and clustering.
+  // Each marker's local scale: its smallest R^E to any marker (0 without a known pair, and for
+  // a fragment seen in fewer than min_valid_fraction of the frames: its nearest partner is
+  // within its own scale by definition, and a fragment claims no body part).
+  std::vector<double> scale(M, 0.0);
+  if (options.local_scale) {
+    for (int a = 0; a < M; ++a) {
+      if (t.NumValid(a) < options.min_valid_fraction * t.NumFrames()) continue;
+      double best = INFINITY;
+      for (int b = 0; b < M; ++b) {
+        if (b != a && !std::isnan(RE(a, b))) best = std::min(best, RE(a, b));
+      }
+      scale[a] = std::isfinite(best) ? best : 0.0;
+    }
+  }
   Eigen::MatrixXd z = Eigen::MatrixXd::Constant(M, M, NAN), z_rigid = z;
-  int floor_wins = 0;
+  int floor_wins = 0, scale_wins = 0;
   auto dissimilarity = [&](double ratio) { return options.log_linkage ? std::log(std::max(ratio, 1e-12)) : ratio; };
   for (int a = 0; a < M; ++a) {
     for (int b = a + 1; b < M; ++b) {
@@ -221,7 +236,8 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       const double floor = options.noise_floor_factor * range_factor * std::hypot(sigma(a), sigma(b));
       double rigid_limit = std::isfinite(te) ? te : 0.0;
       if (std::isfinite(floor) && floor > rigid_limit) rigid_limit = floor, ++floor_wins;
-      const double limit = std::max(rigid_limit, allowance);
+      double limit = std::max(rigid_limit, allowance);
+      if (scale[a] + scale[b] > limit) limit = scale[a] + scale[b], ++scale_wins;
       double ratio = RE(a, b) / std::max(limit, 1e-9), rigid_ratio = RE(a, b) / std::max(rigid_limit, 1e-9);
       if (options.use_coherence && std::isfinite(tc) && !std::isnan(RC(a, b))) {
         ratio = std::max(ratio, RC(a, b) / std::max(tc, 1e-12));
@@ -493,6 +509,8 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
                       {"computed_points", model->computed.size()},
                       {"deformation_allowance_mm", allowance},
                       {"pairs_limited_by_noise_floor", floor_wins},
+                      {"pairs_limited_by_local_scale", scale_wins},
+                      {"local_scale_mm", scale},
                       {"merges", merge_heights.size()},
                       {"rigid_cores", num_cores},
                       {"cores_joined_without_rotation", cores_unified},

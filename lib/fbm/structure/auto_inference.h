@@ -15,6 +15,8 @@
 //     multiplicative scale, which the log makes additive. A pair's own limit is the larger of
 //     that threshold and `noise_floor_factor` times its noise floor, so a noisy marker is not
 //     split off its body part. The same for R^c when `use_coherence`.
+//     With `local_scale`, a pair's limit is also at least the sum of its markers' smallest R^E
+//     to any marker (each marker's own deformation scale).
 //  3. Clustering: the dissimilarity of a pair is its R^E over its limit (with R^c: the larger
 //     of the two ratios), in the log domain; complete-linkage agglomeration merges clusters while
 //     every log ratio between them is <= 0 (structure/linkage_clusters.h; average linkage, the
@@ -86,6 +88,16 @@ struct AutoOptions {
   // change their distance by hundreds of mm over a full range of motion. See README for the
   // measurements behind it, the ablation and its failure on other captures.
   double deformation_allowance = 0.08;
+  // Local scale (self-tuning, as Zelnik-Manor and Perona's local scaling): each marker's own
+  // scale is its smallest R^E to any other marker, the deformation its best partner shows
+  // against it, and a pair's limit is at least the sum of both markers' scales. A skin marker
+  // whose nearest partner on its body part moves by d against it is allowed d against the other
+  // markers of that part, however its body's size compares with the soft tissue's; rigid markers
+  // (scale at the noise floor) keep the limits above. Complete linkage still needs every pair
+  // between two clusters within its limit, and a marker far from every other (a ghost) is
+  // allowed its large scale only against markers that are themselves near something. false:
+  // the global limits alone (the default before issue 10's fourth session).
+  bool local_scale = true;
   // Rigid cores: clusters of two or more markers that are rigid at the noise edge (the limits
   // without the deformation allowance) are separate rigid bodies and never merge with each other;
   // the allowance only lets markers that have no rigid partner (soft-tissue markers, each
