@@ -127,9 +127,9 @@ std::vector<Variant> AutoVariants() {
   with("auto-no-computed", [](fbm::AutoOptions& a) { a.computed_max_range_mm = 0; });
   with("auto-refine", [](fbm::AutoOptions& a) { a.refine = true; });
   with("auto-spanning-tree", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kSpanningTree; });
+  with("auto-axis-off", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kOff; });
   with("auto-axis-accepted", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kAccepted; });
   with("auto-axis-rigid", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kRigid; });
-  with("auto-axis-better", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kBetter; });
   with("auto-axis-every", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kEvery; });
   with("auto-axis-rigid-every", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kRigidEvery; });
   with("auto-identity-mixture", [](fbm::AutoOptions& a) { a.gmm.transform = fbm::MixtureTransform::kIdentity; });
@@ -262,7 +262,7 @@ int RunReal(const std::string& out, const std::string& revision) {
     }
     // auto with its defaults, and the clustering variants of the ablation.
     for (const Variant& v : AutoVariants()) {
-      if (v.name != "auto" && v.name != "auto-no-local-scale" && v.name != "auto-no-rejoin" &&
+      if (v.name != "auto" && v.name != "auto-no-local-scale" && v.name != "auto-axis-off" && v.name != "auto-no-rejoin" &&
           v.name != "auto-average-linkage" && v.name != "auto-average-veto-0.25" && v.name != "auto-no-computed")
         continue;
       fbm::InferFbmStructure(v.options, cap, nullptr, &shared);

@@ -58,3 +58,33 @@ if os.path.exists(real):
         for fname in dict.fromkeys(r['file'] for r in rr):
             d = {r['method']: r for r in rr if r['file'] == fname}
             print('| %s | %.3f | ' % (fname, float(d['auto']['ari'])) + ' | '.join('%.3f' % float(d[v]['ari']) for v in others) + ' |')
+
+# Paired differences auto minus one variant (e.g. `summary.py DIR auto-no-local-scale`): per
+# condition the mean ARI and edge F1 difference over the same captures, with percentile bootstrap
+# 95 % intervals (10 000 resamples, fixed seed).
+if len(sys.argv) > 2:
+    import numpy as np
+    other = sys.argv[2]
+    caps = list(csv.DictReader(open(os.path.join(out, 'captures.csv'))))
+    rng = np.random.default_rng(4)
+    print()
+    print('| condition | %s ARI | auto ARI | auto - %s ARI [95 %% CI] | %s F1 | auto F1 | auto - %s F1 [95 %% CI] |' % (
+        other, other, other, other))
+    print('|---|---|---|---|---|---|---|')
+    for c in conds:
+        by = {}
+        for r in caps:
+            if r['condition'] == c and r['method'] in ('auto', other):
+                by.setdefault(r['capture'], {})[r['method']] = r
+        pairs = [v for v in by.values() if len(v) == 2]
+        if not pairs:
+            continue
+        cells = []
+        for key in ('ari', 'edge_f1'):
+            a = np.array([float(v['auto'][key]) for v in pairs])
+            b = np.array([float(v[other][key]) for v in pairs])
+            d = a - b
+            boot = d[rng.integers(0, len(d), size=(10000, len(d)))].mean(axis=1)
+            lo, hi = np.percentile(boot, [2.5, 97.5])
+            cells.append('%.3f | %.3f | %+.3f [%+.3f, %+.3f]' % (b.mean(), a.mean(), d.mean(), lo, hi))
+        print('| %s | %s |' % (c, ' | '.join(cells)))

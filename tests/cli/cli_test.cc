@@ -306,6 +306,26 @@ TEST(CliInfer, MixtureTolerancesAreUsedAndRecorded) {
   EXPECT_EQ(RunFbm("infer " + c3d + " --gmm-tolerance 0").exit_code, 2);
 }
 
+// Every --auto-* choice reaches the method and model.json (`--auto-parents tree` was once accepted
+// and ignored).
+TEST(CliInfer, AutoOptionsAreUsedAndRecorded) {
+  const std::string c3d = testing::TempPath("autoopt.c3d");
+  WriteCapture(testing::MakeRandomCapture({.num_markers = 12, .num_frames = 600, .seed = 46}), c3d);
+  const std::string model = testing::TempPath("autoopt.json");
+  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-parents tree --auto-no-local-scale")
+                .exit_code,
+            0);
+  auto j = nlohmann::json::parse(std::string(MappedFile(model).text()));
+  EXPECT_EQ(j.at("method").get<std::string>(), "auto");
+  EXPECT_EQ(j.at("options").at("auto").at("parents").get<std::string>(), "spanning_tree");
+  EXPECT_FALSE(j.at("options").at("auto").at("local_scale").get<bool>());
+  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto").exit_code, 0);
+  j = nlohmann::json::parse(std::string(MappedFile(model).text()));
+  EXPECT_EQ(j.at("options").at("auto").at("parents").get<std::string>(), "votes");
+  EXPECT_TRUE(j.at("options").at("auto").at("local_scale").get<bool>());
+  EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-parents forest").exit_code, 2);
+}
+
 // The numpy peer (experiments/peers/numpy_fbm.py, Debian's numpy) computes R^E and R^c its own
 // way (np.percentile, sorted rows with gaps): fbm's `--matrices` must agree on a chain with gaps
 // across tile and block edges (37 markers, 9 000 frames: fbm seeds its tails from a sample).

@@ -133,6 +133,47 @@ TEST(AutoInference, RejoinsPiecesOfOneBodyPart) {
   EXPECT_EQ(split.model.decisions["pieces_rejoined"].get<int>(), 0);
 }
 
+// Local scale: each marker's scale is its smallest R^E to any other marker (brute force over the
+// ranges). On the dog's gait (`fbm synth --body dog --motion gait --artefacts demo`, 30 s) the
+// thigh, crus and upper-arm markers carry 10 mm/rad of soft tissue on a body whose joints move
+// less than a human's: under the global limits (the 8 % allowance is about 7 mm there, while
+// their pairs on one bone vary by 9-15 mm) each is a group of its own; with the local scale
+// the bones are whole (measured over seeds 1-4: mean ARI 0.73 -> 0.93).
+TEST(AutoInference, LocalScaleKeepsSoftTissueMarkersOfOneBoneTogether) {
+  double sum_with = 0, sum_without = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    synth::SynthOptions so = DemoArtefacts("dog", seed);
+    so.motion.type = synth::MotionType::kGait;
+    so.motion.seconds = 30;
+    const synth::SynthResult s = synth::Synthesize(so);
+    FbmOptions o = AutoMethod();
+    const FbmResult with = InferFbm(o, s.capture);
+    o.automatic.local_scale = false;
+    FbmResult without = with;
+    InferFbmStructure(o, s.capture, nullptr, &without);
+
+    const Eigen::MatrixXd& RE = with.ranges.distance_range;
+    const auto scales = with.model.decisions["local_scale_mm"].get<std::vector<double>>();
+    ASSERT_EQ(scales.size(), s.capture.labels.size());
+    for (int a = 0; a < RE.rows(); ++a) {
+      double best = INFINITY;
+      for (int b = 0; b < RE.rows(); ++b) {
+        if (b != a && !std::isnan(RE(a, b))) best = std::min(best, RE(a, b));
+      }
+      EXPECT_DOUBLE_EQ(scales[a], best) << s.capture.labels[a];
+    }
+    EXPECT_GT(with.model.decisions["pairs_limited_by_local_scale"].get<int>(), 0);
+    EXPECT_EQ(without.model.decisions["pairs_limited_by_local_scale"].get<int>(), 0);
+    const double ari_with = ScoreStructure(with.model, s.truth.structure).partition.adjusted_rand_index;
+    const double ari_without = ScoreStructure(without.model, s.truth.structure).partition.adjusted_rand_index;
+    EXPECT_GT(ari_with, ari_without) << seed;
+    EXPECT_LT(with.model.groups.size(), without.model.groups.size()) << seed;
+    sum_with += ari_with, sum_without += ari_without;
+  }
+  EXPECT_GT(sum_with / 4, 0.90);
+  EXPECT_LT(sum_without / 4, 0.80);
+}
+
 // A copy of `cap` with model outputs appended as points, as Plug-in-Gait writes them: the head's
 // origin and three axis points (a frame built from the head markers, 100 mm axes) and a "joint
 // centre" 40 mm from LKNE towards LTHI. Every point is computed from the noisy markers in every

@@ -133,7 +133,10 @@ struct AutoOptions {
   // Votes by default: experiment 04 gives them the higher rooted accuracy and edge F1 on 8 of 10
   // conditions; the spanning tree wins on quadrupeds.
   ParentRule parents = ParentRule::kVotes;
-  AxisMarkerRule axis_markers = AxisMarkerRule::kOff;
+  // kBetter by default since the local scale (experiment 04, 50 captures per condition, paired
+  // against kOff: ARI +0.004 to +0.016 on 9 of 11 conditions, level on the dense human, gait and
+  // chain, edge F1 level everywhere, the real recordings unchanged).
+  AxisMarkerRule axis_markers = AxisMarkerRule::kBetter;
   // A marker alone in its cluster and valid in fewer than this share of the frames is
   // unassigned; [0, 1]. 0.25: a ghost or an unlabelled fragment is seen for moments; a body part
   // is not claimed on a quarter of a capture by one marker.
