@@ -126,6 +126,9 @@ std::vector<Variant> AutoVariants() {
        [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kAverage, a.rejoin_pieces = false, a.max_share_above = 0.25; });
   with("auto-no-computed", [](fbm::AutoOptions& a) { a.computed_max_range_mm = 0; });
   with("auto-refine", [](fbm::AutoOptions& a) { a.refine = true; });
+  // The votes' spatial tie-break (issue 10, fourth session): off, and at twice the default.
+  with("auto-vote-distance-0", [](fbm::AutoOptions& a) { a.vote_distance_weight = 0; });
+  with("auto-vote-distance-2", [](fbm::AutoOptions& a) { a.vote_distance_weight = 2; });
   with("auto-spanning-tree", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kSpanningTree; });
   with("auto-axis-off", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kOff; });
   with("auto-axis-accepted", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kAccepted; });
@@ -262,7 +265,7 @@ int RunReal(const std::string& out, const std::string& revision) {
     }
     // auto with its defaults, and the clustering variants of the ablation.
     for (const Variant& v : AutoVariants()) {
-      if (v.name != "auto" && v.name != "auto-no-local-scale" && v.name != "auto-axis-off" && v.name != "auto-no-rejoin" &&
+      if (v.name != "auto" && v.name != "auto-no-local-scale" && v.name != "auto-axis-off" && v.name != "auto-vote-distance-0" && v.name != "auto-no-rejoin" &&
           v.name != "auto-average-linkage" && v.name != "auto-average-veto-0.25" && v.name != "auto-no-computed")
         continue;
       fbm::InferFbmStructure(v.options, cap, nullptr, &shared);

@@ -50,6 +50,7 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   x.rigid_cores = !a.auto_no_rigid_cores;
   x.local_scale = !a.auto_no_local_scale;
   x.min_rotation_deg = a.auto_min_rotation;
+  x.vote_distance_weight = a.auto_vote_distance;
   x.gmm.em.seed = a.seed;
 }
 
@@ -71,6 +72,9 @@ void AddInferOptions(CLI::App* cmd, InferArgs* args) {
                 "auto: no local scale (a pair's limit not raised to the sum of its markers' smallest R^E)");
   cmd->add_flag("--auto-no-rigid-cores", args->auto_no_rigid_cores,
                 "auto: let rigid clusters merge through the deformation allowance");
+  cmd->add_option("--auto-vote-distance", args->auto_vote_distance,
+                  "auto: the votes' spatial tie-break, noise floors of R^E per median marker distance; 0: R^E alone")
+      ->capture_default_str();
   cmd->add_option("--auto-min-rotation", args->auto_min_rotation,
                   "auto: rigid cores turning less than this (deg, or 3 noise sd) against each other are one part; 0: never")
       ->capture_default_str();

@@ -32,6 +32,7 @@ struct InferArgs {
   double auto_veto = 1.0;
   std::string auto_axis_markers = "better";
   double auto_min_rotation = 3.0;
+  double auto_vote_distance = 1.0;
   double auto_noise_floor = 1.25, auto_min_valid = 0.25;
 };
 

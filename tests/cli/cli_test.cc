@@ -312,17 +312,21 @@ TEST(CliInfer, AutoOptionsAreUsedAndRecorded) {
   const std::string c3d = testing::TempPath("autoopt.c3d");
   WriteCapture(testing::MakeRandomCapture({.num_markers = 12, .num_frames = 600, .seed = 46}), c3d);
   const std::string model = testing::TempPath("autoopt.json");
-  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-parents tree --auto-no-local-scale")
+  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-parents tree --auto-no-local-scale --auto-vote-distance 0")
                 .exit_code,
             0);
   auto j = nlohmann::json::parse(std::string(MappedFile(model).text()));
   EXPECT_EQ(j.at("method").get<std::string>(), "auto");
   EXPECT_EQ(j.at("options").at("auto").at("parents").get<std::string>(), "spanning_tree");
   EXPECT_FALSE(j.at("options").at("auto").at("local_scale").get<bool>());
+  EXPECT_EQ(j.at("options").at("auto").at("vote_distance_weight").get<double>(), 0.0);
   ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto").exit_code, 0);
   j = nlohmann::json::parse(std::string(MappedFile(model).text()));
   EXPECT_EQ(j.at("options").at("auto").at("parents").get<std::string>(), "votes");
   EXPECT_TRUE(j.at("options").at("auto").at("local_scale").get<bool>());
+  EXPECT_EQ(j.at("options").at("auto").at("vote_distance_weight").get<double>(), 1.0);
+  EXPECT_EQ(j.at("options").at("auto").at("axis_markers").get<std::string>(), "better");
+  EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-vote-distance -1").exit_code, 2);
   EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-parents forest").exit_code, 2);
 }
 

@@ -174,6 +174,31 @@ TEST(AutoInference, LocalScaleKeepsSoftTissueMarkersOfOneBoneTogether) {
   EXPECT_LT(sum_without / 4, 0.80);
 }
 
+// The votes' spatial tie-break: a dog's gait moves its spine so little that R^E alone sends the
+// pelvis or a limb to a part farther along the body (measured over seeds 1-4, 30 s: rooted
+// accuracy 0.772 -> 0.865, edge F1 0.839 -> 0.909); the groups are the same with and without.
+TEST(AutoInference, VotesPreferTheNearerOfCandidatesAlikeInRange) {
+  double rooted_with = 0, rooted_without = 0, f1_with = 0, f1_without = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    synth::SynthOptions so = DemoArtefacts("dog", seed);
+    so.motion.type = synth::MotionType::kGait;
+    so.motion.seconds = 30;
+    const synth::SynthResult s = synth::Synthesize(so);
+    FbmOptions o = AutoMethod();
+    const FbmResult with = InferFbm(o, s.capture);
+    o.automatic.vote_distance_weight = 0;
+    FbmResult without = with;
+    InferFbmStructure(o, s.capture, nullptr, &without);
+    ASSERT_EQ(with.model.groups.size(), without.model.groups.size());
+    for (std::size_t g = 0; g < with.model.groups.size(); ++g) EXPECT_EQ(with.model.groups[g].markers, without.model.groups[g].markers);
+    const StructureScore a = ScoreStructure(with.model, s.truth.structure), b = ScoreStructure(without.model, s.truth.structure);
+    EXPECT_GE(a.edge_f1, b.edge_f1) << seed;
+    rooted_with += a.rooted_accuracy, rooted_without += b.rooted_accuracy, f1_with += a.edge_f1, f1_without += b.edge_f1;
+  }
+  EXPECT_GT(rooted_with, rooted_without + 0.2);  // summed over the 4 captures
+  EXPECT_GT(f1_with, f1_without + 0.2);
+}
+
 // A copy of `cap` with model outputs appended as points, as Plug-in-Gait writes them: the head's
 // origin and three axis points (a frame built from the head markers, 100 mm axes) and a "joint
 // centre" 40 mm from LKNE towards LTHI. Every point is computed from the noisy markers in every

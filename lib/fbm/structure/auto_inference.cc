@@ -118,6 +118,10 @@ bool AutoOptions::IsValid(std::string* error) const {
     *error = "auto: min_rotation_deg must be finite and >= 0";
     return false;
   }
+  if (!(vote_distance_weight >= 0) || !std::isfinite(vote_distance_weight)) {
+    *error = "auto: vote_distance_weight must be finite and >= 0";
+    return false;
+  }
   if (!(deformation_allowance >= 0 && deformation_allowance < 1)) {
     *error = "auto: deformation_allowance must be in [0, 1)";
     return false;
@@ -146,6 +150,7 @@ nlohmann::json AutoOptions::ToJson() const {
           {"noise_floor_factor", noise_floor_factor},
           {"deformation_allowance", deformation_allowance},
           {"local_scale", local_scale},
+          {"vote_distance_weight", vote_distance_weight},
           {"rigid_cores", rigid_cores},
           {"min_rotation_deg", min_rotation_deg},
           {"clustering", clustering == AutoClustering::kLinkage ? "linkage" : "scan"},
@@ -402,6 +407,37 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     model->unassigned.clear();
   }
 
+  // The votes' R^E with the spatial tie-break: plus vote_distance_weight times the rigid
+  // threshold (the R^E a rigid pair shows; the median marker's noise floor when there is none)
+  // per median inter-marker distance in the most static frame (pairs without a position there:
+  // R^E alone). Both scales are the capture's, not a pair's: the tie-break does not depend on
+  // the orientation (the per-marker noise estimates do, slightly).
+  Eigen::MatrixXd vote_range;
+  if (options.vote_distance_weight > 0) {
+    vote_range = RE;
+    const int f = tdcb.static_frame;
+    Eigen::MatrixXd d = Eigen::MatrixXd::Constant(M, M, NAN);
+    std::vector<double> all;
+    for (int a = 0; a < M; ++a) {
+      for (int b = a + 1; b < M; ++b) {
+        if (f < 0 || !t.IsValid(a, f) || !t.IsValid(b, f)) continue;
+        d(a, b) = d(b, a) = (t.Position(a, f) - t.Position(b, f)).norm();
+        all.push_back(d(a, b));
+      }
+    }
+    if (!all.empty()) {
+      std::nth_element(all.begin(), all.begin() + static_cast<long>(all.size() / 2), all.end());
+      const double median = std::max(all[all.size() / 2], 1e-9);
+      const double unit = std::isfinite(te) && te > 0 ? te : range_factor * std::sqrt(2.0) * noise.median_sigma_mm;
+      for (int a = 0; a < M; ++a) {
+        for (int b = 0; b < M; ++b) {
+          if (a == b || std::isnan(RE(a, b)) || std::isnan(d(a, b))) continue;
+          vote_range(a, b) = RE(a, b) + options.vote_distance_weight * unit * d(a, b) / median;
+        }
+      }
+    }
+  }
+
   // Ids and member order by TDCB, the root, and the parents (votes, or the spanning tree).
   std::vector<int> rank(M, 0);
   for (int k = 0; k < static_cast<int>(tdcb.order.size()); ++k) rank[tdcb.order[k]] = k;
@@ -421,7 +457,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       }
       if (best_rank < 0) break;
     }
-    votes = ComputeParentVotes(groups, RE, root);
+    votes = ComputeParentVotes(groups, options.vote_distance_weight > 0 ? vote_range : RE, root);
     parent = votes.parent;
     if (options.parents == ParentRule::kSpanningTree && G > 1) {
       Eigen::MatrixXd w = Eigen::MatrixXd::Constant(G, G, std::numeric_limits<double>::infinity());

@@ -133,6 +133,12 @@ struct AutoOptions {
   // Votes by default: experiment 04 gives them the higher rooted accuracy and edge F1 on 8 of 10
   // conditions; the spanning tree wins on quadrupeds.
   ParentRule parents = ParentRule::kVotes;
+  // Spatial tie-break of the votes: a candidate's R^E plus this many rigid thresholds (the R^E
+  // of a rigid pair, step 2) per median inter-marker distance in the most static frame. Differences of R^E below the
+  // noise edge carry no information (a gait moves the spine so little that the pelvis's
+  // markers are as close in R^E to the neck as to the thorax); adjacent parts meet at a joint,
+  // so among such candidates the one nearer in space wins. 0: the paper's votes on R^E alone.
+  double vote_distance_weight = 1.0;
   // kBetter by default since the local scale (experiment 04, 50 captures per condition, paired
   // against kOff: ARI +0.004 to +0.016 on 9 of 11 conditions, level on the dense human, gait and
   // chain, edge F1 level everywhere, the real recordings unchanged).
