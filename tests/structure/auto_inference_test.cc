@@ -119,6 +119,10 @@ TEST(AutoInference, RejoinsPiecesOfOneBodyPart) {
   const synth::SynthResult s = synth::Synthesize(DemoArtefacts("human-dense", 5));
   FbmOptions o = AutoMethod();
   o.automatic.linkage = Linkage::kComplete;
+  // The clustering alone, as measured: without the axis-marker step and the local scale (with
+  // it the joined ARI is 0.94-0.96 on this capture, by compiler: a knife-edge merge).
+  o.automatic.axis_markers = AxisMarkerRule::kOff;
+  o.automatic.local_scale = false;
   o.automatic.rejoin_pieces = false;
   FbmResult split = InferFbm(o, s.capture);
   o.automatic.rejoin_pieces = true;
@@ -176,7 +180,9 @@ TEST(AutoInference, LocalScaleKeepsSoftTissueMarkersOfOneBoneTogether) {
 
 // The votes' spatial tie-break: a dog's gait moves its spine so little that R^E alone sends the
 // pelvis or a limb to a part farther along the body (measured over seeds 1-4, 30 s: rooted
-// accuracy 0.772 -> 0.865, edge F1 0.839 -> 0.909); the groups are the same with and without.
+// accuracy 0.772 -> 0.865, edge F1 0.839 -> 0.909 with the default axis-marker step). The
+// clustering is the same with and without; the axis-marker step, which moves markers to the
+// parent, is off here so that the groups are too.
 TEST(AutoInference, VotesPreferTheNearerOfCandidatesAlikeInRange) {
   double rooted_with = 0, rooted_without = 0, f1_with = 0, f1_without = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
@@ -185,6 +191,7 @@ TEST(AutoInference, VotesPreferTheNearerOfCandidatesAlikeInRange) {
     so.motion.seconds = 30;
     const synth::SynthResult s = synth::Synthesize(so);
     FbmOptions o = AutoMethod();
+    o.automatic.axis_markers = AxisMarkerRule::kOff;
     const FbmResult with = InferFbm(o, s.capture);
     o.automatic.vote_distance_weight = 0;
     FbmResult without = with;
