@@ -137,6 +137,14 @@ TEST(AutoInference, RejoinsPiecesOfOneBodyPart) {
   EXPECT_EQ(split.model.decisions["pieces_rejoined"].get<int>(), 0);
 }
 
+// `fbm synth --body dog --motion gait --artefacts demo --seconds 30 --seed SEED`.
+synth::SynthOptions DogGait(std::uint64_t seed) {
+  synth::SynthOptions so = DemoArtefacts("dog", seed);
+  so.motion.type = synth::MotionType::kGait;
+  so.motion.seconds = 30;
+  return so;
+}
+
 // Local scale: each marker's scale is its smallest R^E to any other marker (brute force over the
 // ranges). On the dog's gait (`fbm synth --body dog --motion gait --artefacts demo`, 30 s) the
 // thigh, crus and upper-arm markers carry 10 mm/rad of soft tissue on a body whose joints move
@@ -146,10 +154,7 @@ TEST(AutoInference, RejoinsPiecesOfOneBodyPart) {
 TEST(AutoInference, LocalScaleKeepsSoftTissueMarkersOfOneBoneTogether) {
   double sum_with = 0, sum_without = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    synth::SynthOptions so = DemoArtefacts("dog", seed);
-    so.motion.type = synth::MotionType::kGait;
-    so.motion.seconds = 30;
-    const synth::SynthResult s = synth::Synthesize(so);
+    const synth::SynthResult s = synth::Synthesize(DogGait(seed));
     FbmOptions o = AutoMethod();
     const FbmResult with = InferFbm(o, s.capture);
     o.automatic.local_scale = false;
@@ -186,10 +191,7 @@ TEST(AutoInference, LocalScaleKeepsSoftTissueMarkersOfOneBoneTogether) {
 TEST(AutoInference, VotesPreferTheNearerOfCandidatesAlikeInRange) {
   double rooted_with = 0, rooted_without = 0, f1_with = 0, f1_without = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    synth::SynthOptions so = DemoArtefacts("dog", seed);
-    so.motion.type = synth::MotionType::kGait;
-    so.motion.seconds = 30;
-    const synth::SynthResult s = synth::Synthesize(so);
+    const synth::SynthResult s = synth::Synthesize(DogGait(seed));
     FbmOptions o = AutoMethod();
     o.automatic.axis_markers = AxisMarkerRule::kOff;
     const FbmResult with = InferFbm(o, s.capture);
