@@ -73,7 +73,7 @@ void AddInferOptions(CLI::App* cmd, InferArgs* args) {
   cmd->add_flag("--auto-no-rigid-cores", args->auto_no_rigid_cores,
                 "auto: let rigid clusters merge through the deformation allowance");
   cmd->add_option("--auto-vote-distance", args->auto_vote_distance,
-                  "auto: the votes' spatial tie-break, noise floors of R^E per median marker distance; 0: R^E alone")
+                  "auto: the votes' spatial tie-break, rigid thresholds of R^E per median marker distance; 0: R^E alone")
       ->capture_default_str();
   cmd->add_option("--auto-min-rotation", args->auto_min_rotation,
                   "auto: rigid cores turning less than this (deg, or 3 noise sd) against each other are one part; 0: never")
