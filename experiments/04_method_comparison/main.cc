@@ -39,6 +39,7 @@
 #include <filesystem>
 #include <map>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -130,6 +131,8 @@ std::vector<Variant> AutoVariants() {
   with("auto-vote-distance-0", [](fbm::AutoOptions& a) { a.vote_distance_weight = 0; });
   with("auto-vote-distance-2", [](fbm::AutoOptions& a) { a.vote_distance_weight = 2; });
   with("auto-spanning-tree", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kSpanningTree; });
+  // The default before the nearest-mean tree (issue 10, fifth session).
+  with("auto-votes", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kVotes; });
   with("auto-axis-off", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kOff; });
   with("auto-axis-accepted", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kAccepted; });
   with("auto-axis-rigid", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kRigid; });
@@ -264,10 +267,11 @@ int RunReal(const std::string& out, const std::string& revision) {
       add("paper", s);
     }
     // auto with its defaults, and the clustering variants of the ablation.
+    static const std::set<std::string> kRealVariants = {
+        "auto",           "auto-no-local-scale",  "auto-axis-off",          "auto-vote-distance-0", "auto-votes",
+        "auto-no-rejoin", "auto-average-linkage", "auto-average-veto-0.25", "auto-no-computed"};
     for (const Variant& v : AutoVariants()) {
-      if (v.name != "auto" && v.name != "auto-no-local-scale" && v.name != "auto-axis-off" && v.name != "auto-vote-distance-0" && v.name != "auto-no-rejoin" &&
-          v.name != "auto-average-linkage" && v.name != "auto-average-veto-0.25" && v.name != "auto-no-computed")
-        continue;
+      if (!kRealVariants.count(v.name)) continue;
       fbm::InferFbmStructure(v.options, cap, nullptr, &shared);
       add(v.name, NAN);
     }

@@ -21,8 +21,10 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
     x.parents = ParentRule::kVotes;
   } else if (a.auto_parents == "tree") {
     x.parents = ParentRule::kSpanningTree;
+  } else if (a.auto_parents == "nearest") {
+    x.parents = ParentRule::kNearestTree;
   } else {
-    throw Error("--auto-parents: expected tree or votes, got '" + a.auto_parents + "'");
+    throw Error("--auto-parents: expected nearest, tree or votes, got '" + a.auto_parents + "'");
   }
   {
     bool known = false;
@@ -62,7 +64,7 @@ void AddInferOptions(CLI::App* cmd, InferArgs* args) {
   cmd->add_option("--auto-clustering", args->auto_clustering,
                   "auto: complete|average|single linkage, or scan (the paper's first-marker scan)")
       ->capture_default_str();
-  cmd->add_option("--auto-parents", args->auto_parents, "auto: votes (the paper's) or tree (minimum spanning tree)")
+  cmd->add_option("--auto-parents", args->auto_parents, "auto: nearest (spanning tree of the groups by mean nearest R^E), votes (the paper's) or tree (spanning tree by the smallest R^E)")
       ->capture_default_str();
   cmd->add_option("--auto-transform", args->auto_transform, "auto: fit the threshold mixture to log or identity values")
       ->capture_default_str();

@@ -26,7 +26,7 @@ struct InferArgs {
   double min_motion_mm = 20.0;
   std::uint64_t seed = 1;
   std::string method = "paper";
-  std::string auto_gmm = "bic", auto_clustering = "complete", auto_parents = "votes", auto_transform = "log";
+  std::string auto_gmm = "bic", auto_clustering = "complete", auto_parents = "nearest", auto_transform = "log";
   bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false, auto_no_rejoin = false,
        auto_no_local_scale = false;
   double auto_veto = 1.0;

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "fbm/core/error.h"
+#include "fbm/structure/auto_inference.h"
 #include "fbm/structure/pipeline.h"
 #include "fbm/structure/score.h"
 #include "fbm/synth/rigid_chain.h"
@@ -194,6 +195,7 @@ TEST(AutoInference, VotesPreferTheNearerOfCandidatesAlikeInRange) {
     const synth::SynthResult s = synth::Synthesize(DogGait(seed));
     FbmOptions o = AutoMethod();
     o.automatic.axis_markers = AxisMarkerRule::kOff;
+    o.automatic.parents = ParentRule::kVotes;
     const FbmResult with = InferFbm(o, s.capture);
     o.automatic.vote_distance_weight = 0;
     FbmResult without = with;
@@ -206,6 +208,48 @@ TEST(AutoInference, VotesPreferTheNearerOfCandidatesAlikeInRange) {
   }
   EXPECT_GT(rooted_with, rooted_without + 0.2);  // summed over the 4 captures
   EXPECT_GT(f1_with, f1_without + 0.2);
+}
+
+// The nearest-mean weights against a hand computation: groups {0, 1}, {2}, {3, 4} with ranges
+// chosen so that each marker's nearest partner in the other group is plain to see.
+TEST(AutoInference, NearestMeanWeightsAverageEachMarkersNearestRangeOverBothGroups) {
+  Eigen::MatrixXd r = Eigen::MatrixXd::Constant(5, 5, NAN);
+  auto set = [&](int a, int b, double v) { r(a, b) = r(b, a) = v; };
+  set(0, 2, 4), set(1, 2, 8);                            // group 0 to 1: nearest 4 and 8; back: 4
+  set(0, 3, 10), set(0, 4, 2), set(1, 3, 6), set(1, 4, 12);  // group 0 to 2: 2, 6; back: 6, 2
+  // groups 1 and 2: no known range
+  const Eigen::MatrixXd w = NearestMeanWeights({{0, 1}, {2}, {3, 4}}, r);
+  EXPECT_DOUBLE_EQ(w(0, 1), 0.5 * ((4.0 + 8.0) / 2 + 4.0));
+  EXPECT_DOUBLE_EQ(w(1, 0), w(0, 1));
+  EXPECT_DOUBLE_EQ(w(0, 2), 0.5 * ((2.0 + 6.0) / 2 + (6.0 + 2.0) / 2));
+  EXPECT_TRUE(std::isinf(w(1, 2)));
+  EXPECT_TRUE(std::isinf(w(2, 1)));
+  EXPECT_TRUE(std::isinf(w(0, 0)));
+}
+
+// The nearest-mean tree against the votes on the dog's gait, the same groups (axis-marker step
+// off): the votes, cast from the last group in TDCB order up, let a hind paw that comes before
+// the pelvis in that order take the thorax and turn the whole hind leg around; the tree, which
+// has no order, links the leg through the pelvis (experiment 04, 50 captures: rooted accuracy
+// 0.772 -> 0.943).
+TEST(AutoInference, NearestTreeLinksWhatTheVotesTurnAround) {
+  double rooted_tree = 0, rooted_votes = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const synth::SynthResult s = synth::Synthesize(DogGait(seed));
+    FbmOptions o = AutoMethod();
+    o.automatic.axis_markers = AxisMarkerRule::kOff;
+    ASSERT_EQ(o.automatic.parents, ParentRule::kNearestTree);
+    const FbmResult tree = InferFbm(o, s.capture);
+    o.automatic.parents = ParentRule::kVotes;
+    FbmResult votes = tree;
+    InferFbmStructure(o, s.capture, nullptr, &votes);
+    ASSERT_EQ(tree.model.groups.size(), votes.model.groups.size());
+    for (std::size_t g = 0; g < tree.model.groups.size(); ++g) EXPECT_EQ(tree.model.groups[g].markers, votes.model.groups[g].markers);
+    const StructureScore a = ScoreStructure(tree.model, s.truth.structure), b = ScoreStructure(votes.model, s.truth.structure);
+    EXPECT_GE(a.rooted_accuracy, b.rooted_accuracy) << seed;
+    rooted_tree += a.rooted_accuracy, rooted_votes += b.rooted_accuracy;
+  }
+  EXPECT_GT(rooted_tree, rooted_votes + 0.2);  // summed over the 4 captures
 }
 
 // A copy of `cap` with model outputs appended as points, as Plug-in-Gait writes them: the head's

@@ -96,6 +96,44 @@ std::vector<int> FindComputedPoints(const AutoOptions& options, const Eigen::Mat
   return follows;
 }
 
+Eigen::MatrixXd NearestMeanWeights(const std::vector<std::vector<int>>& groups, const Eigen::MatrixXd& range) {
+  const int G = static_cast<int>(groups.size());
+  // n(g, h): the mean over g's markers of their smallest known range to h; NaN when none.
+  Eigen::MatrixXd n = Eigen::MatrixXd::Constant(G, G, NAN);
+  for (int g = 0; g < G; ++g) {
+    for (int h = 0; h < G; ++h) {
+      if (g == h) continue;
+      double sum = 0;
+      int count = 0;
+      for (int a : groups[g]) {
+        double nearest = INFINITY;
+        for (int b : groups[h]) {
+          if (!std::isnan(range(a, b))) nearest = std::min(nearest, range(a, b));
+        }
+        if (std::isfinite(nearest)) sum += nearest, ++count;
+      }
+      if (count > 0) n(g, h) = sum / count;
+    }
+  }
+  Eigen::MatrixXd w = Eigen::MatrixXd::Constant(G, G, std::numeric_limits<double>::infinity());
+  for (int g = 0; g < G; ++g) {
+    for (int h = 0; h < G; ++h) {
+      // Both directions are known or neither (a known range links a marker of each group).
+      if (g != h && !std::isnan(n(g, h))) w(g, h) = 0.5 * (n(g, h) + n(h, g));
+    }
+  }
+  return w;
+}
+
+std::string_view ParentRuleName(ParentRule rule) {
+  switch (rule) {
+    case ParentRule::kSpanningTree: return "spanning_tree";
+    case ParentRule::kVotes: return "votes";
+    case ParentRule::kNearestTree: return "nearest_tree";
+  }
+  return "?";
+}
+
 std::string_view AxisMarkerRuleName(AxisMarkerRule rule) {
   switch (rule) {
     case AxisMarkerRule::kOff: return "off";
@@ -159,7 +197,7 @@ nlohmann::json AutoOptions::ToJson() const {
           {"max_share_above", max_share_above},
           {"rejoin_pieces", rejoin_pieces},
           {"refine", refine},
-          {"parents", parents == ParentRule::kSpanningTree ? "spanning_tree" : "votes"},
+          {"parents", std::string(ParentRuleName(parents))},
           {"axis_markers", std::string(AxisMarkerRuleName(axis_markers))},
           {"min_valid_fraction", min_valid_fraction},
           {"computed_max_range_mm", computed_max_range_mm}};
@@ -438,7 +476,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     }
   }
 
-  // Ids and member order by TDCB, the root, and the parents (votes, or the spanning tree).
+  // Ids and member order by TDCB, the root, and the parents (votes, or a spanning tree).
   std::vector<int> rank(M, 0);
   for (int k = 0; k < static_cast<int>(tdcb.order.size()); ++k) rank[tdcb.order[k]] = k;
   int root = 0;
@@ -457,8 +495,10 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       }
       if (best_rank < 0) break;
     }
-    votes = ComputeParentVotes(groups, options.vote_distance_weight > 0 ? vote_range : RE, root);
+    const Eigen::MatrixXd& parent_range = options.vote_distance_weight > 0 ? vote_range : RE;
+    votes = ComputeParentVotes(groups, parent_range, root);
     parent = votes.parent;
+    if (options.parents == ParentRule::kNearestTree && G > 1) parent = SpanningTreeParents(NearestMeanWeights(groups, parent_range), root);
     if (options.parents == ParentRule::kSpanningTree && G > 1) {
       Eigen::MatrixXd w = Eigen::MatrixXd::Constant(G, G, std::numeric_limits<double>::infinity());
       for (int g = 0; g < G; ++g) {

@@ -26,10 +26,11 @@
 //  4. Unassigned: a marker alone in its cluster that is seen in fewer than
 //     `min_valid_fraction` of the frames, or has no known pair, claims no body part: it goes to
 //     the model's `unassigned` list (ghosts, unlabelled fragments).
-//  5. Parents: the minimum spanning tree of the groups with the smallest R^E between their
-//     markers as the weight (adjacent parts have markers near their joint, whose distance
-//     hardly changes), rooted at the group of the TDCB peak marker P0 as the paper roots it; or
-//     the paper's voting.
+//  5. Parents: the minimum spanning tree of the groups weighted by how near they are on average
+//     (each marker's smallest R^E to the other group, with the votes' spatial tie-break; adjacent
+//     parts have markers near their joint, whose distance hardly changes), rooted at the group
+//     of the TDCB peak marker P0 as the paper roots it; or the paper's voting, or the tree by
+//     the smallest R^E.
 // Group ids follow the TDCB order (a group's position is that of its first marker), markers in
 // a group in TDCB order, so ids and orientation mean what they mean for the paper's method.
 
@@ -50,7 +51,20 @@
 namespace fbm {
 
 enum class AutoClustering { kLinkage, kScan };  // kScan: the paper's first-marker scan
-enum class ParentRule { kSpanningTree, kVotes };
+// kVotes: the paper's votes (each group, in reverse TDCB order, takes the group most of its
+// markers are nearest to). kSpanningTree: the minimum spanning tree of the groups weighted by
+// their smallest R^E between markers. kNearestTree: the minimum spanning tree weighted by how
+// near the two groups are on average: per group, the mean over its markers of each one's
+// smallest R^E to the other group, averaged over the two groups (see NearestMeanWeights).
+enum class ParentRule { kSpanningTree, kVotes, kNearestTree };
+std::string_view ParentRuleName(ParentRule rule);  // "spanning_tree", "votes", "nearest_tree"
+
+// The weights of kNearestTree: w(g, h) = (n(g, h) + n(h, g)) / 2, n(g, h) the mean over the
+// markers of g of their smallest `range` to a marker of h (markers with no known range to h
+// skipped); infinite when no marker of one group has a known range to the other. Symmetric, with no
+// order among the groups: every marker of both groups counts, unlike the votes, which are cast
+// in TDCB order and let a group's nearest marker decide alone.
+Eigen::MatrixXd NearestMeanWeights(const std::vector<std::vector<int>>& groups, const Eigen::MatrixXd& range);
 // Markers on a joint's axis (an epicondyle, a malleolus) keep their distance to both parts the
 // joint links, so they are rigid with both and the clustering's choice between the two is noise.
 // kOff: left as clustered. kAccepted: a marker of a group whose parent group would accept it
@@ -130,14 +144,16 @@ struct AutoOptions {
   // Off by default: in experiment 04 moving single markers to the cluster they fit best on
   // average lowered the ARI on Plug-in-Gait-like bodies (markers on joint axes fit both sides).
   bool refine = false;
-  // Votes by default: experiment 04 gives them the higher rooted accuracy and edge F1 on 8 of 10
-  // conditions; the spanning tree wins on quadrupeds.
-  ParentRule parents = ParentRule::kVotes;
-  // Spatial tie-break of the votes: a candidate's R^E plus this many rigid thresholds (the R^E
+  // The nearest-mean spanning tree by default since issue 10's fifth session (experiment 04,
+  // paired against the votes: see README, step 7); before it the votes, which beat the smallest-
+  // R^E spanning tree on 8 of 10 conditions (that tree wins on quadrupeds).
+  ParentRule parents = ParentRule::kNearestTree;
+  // Spatial tie-break of the parents (the votes and the nearest-mean tree; not kSpanningTree,
+  // which keeps the smallest R^E): a candidate's R^E plus this many rigid thresholds (the R^E
   // of a rigid pair, step 2) per median inter-marker distance in the most static frame. Differences of R^E below the
   // noise edge carry no information (a gait moves the spine so little that the pelvis's
   // markers are as close in R^E to the neck as to the thorax); adjacent parts meet at a joint,
-  // so among such candidates the one nearer in space wins. 0: the paper's votes on R^E alone.
+  // so among such candidates the one nearer in space wins. 0: R^E alone (the paper's votes).
   double vote_distance_weight = 1.0;
   // kBetter by default since the local scale (experiment 04, 50 captures per condition, paired
   // against kOff: ARI +0.004 to +0.016 on 9 of 11 conditions, level on the dense human, gait and
