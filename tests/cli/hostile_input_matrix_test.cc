@@ -118,7 +118,9 @@ void ExpectOneLineError(const RunResult& r, const std::string& path, const std::
   EXPECT_EQ(r.out.rfind("fbm: error: " + path + ": ", 0), 0u) << r.out;
   EXPECT_NE(r.out.find(what), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "more than one line: " << r.out;
-  if (!output.empty()) EXPECT_FALSE(std::filesystem::exists(output)) << output;
+  if (!output.empty()) {
+    EXPECT_FALSE(std::filesystem::exists(output)) << output;
+  }
 }
 
 TEST(HostileInputMatrix, ChainBaseline) {

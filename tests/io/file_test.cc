@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include "fbm/core/error.h"
+#include "fbm/io/c3d_writer.h"
 #include "fbm/io/capture_io.h"
+#include "fbm/io/trc.h"
 #include "tests/support/test_data.h"
 
 namespace fbm {
@@ -31,6 +33,57 @@ TEST(File, WriteIntoMissingFolderFailsCleanly) {
     EXPECT_EQ(std::string(e.what()).rfind(path + ": cannot write", 0), 0u) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+// Pieces go to a temporary file beside the output; only Commit() puts them at the path, and a
+// writer abandoned before it (an exception on the way) leaves the earlier file as it was.
+TEST(File, AtomicWriterCommitsItsPiecesOrLeavesNothing) {
+  const std::string path = testing::TempPath("atomic_pieces.txt");
+  WriteFileAtomically(path, "earlier");
+  try {
+    AtomicFileWriter out(path);
+    out.Write("half ");
+    throw Error("stopped");
+  } catch (const Error&) {
+  }
+  auto b = ReadFileBytes(path);
+  EXPECT_EQ(std::string(b.begin(), b.end()), "earlier");
+  {
+    AtomicFileWriter out(path);
+    out.Write("one, ");
+    out.Write("");
+    out.Write("two");
+    b = ReadFileBytes(path);
+    EXPECT_EQ(std::string(b.begin(), b.end()), "earlier");  // not before Commit()
+    out.Commit();
+  }
+  b = ReadFileBytes(path);
+  EXPECT_EQ(std::string(b.begin(), b.end()), "one, two");
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(path).parent_path())) {
+    EXPECT_EQ(e.path().string().find(path + ".tmp"), std::string::npos);
+  }
+  try {
+    AtomicFileWriter out(testing::TempPath("no/such/dir/pieces.txt"));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pieces.txt: cannot write"), std::string::npos) << e.what();
+  }
+}
+
+// C3D and TRC are written piece by piece (about 1 MiB at a time): the file is byte for byte what
+// the whole-file encoders give, across several pieces.
+TEST(CaptureIo, StreamedFilesAreTheWholeFileEncodings) {
+  Capture cap = testing::MakeRandomCapture({.num_markers = 7, .num_frames = 20011, .gap_fraction = 0.1, .seed = 32});
+  const std::string c3d = testing::TempPath("streamed.c3d"), trc = testing::TempPath("streamed.trc");
+  WriteCapture(cap, c3d);
+  WriteCapture(cap, trc);
+  const auto c = ReadFileBytes(c3d), t = ReadFileBytes(trc);
+  const std::string whole_c3d = EncodeC3d(cap), whole_trc = EncodeTrc(cap, std::filesystem::path(trc).filename().string());
+  ASSERT_GT(whole_c3d.size(), 2u << 20);  // more than two pieces of each
+  ASSERT_GT(whole_trc.size(), 2u << 20);
+  EXPECT_TRUE(std::string(c.begin(), c.end()) == whole_c3d);
+  EXPECT_TRUE(std::string(t.begin(), t.end()) == whole_trc);
+  EXPECT_EQ(whole_c3d.size() % 512, 0u);
 }
 
 TEST(File, MissingFileIsAnError) {

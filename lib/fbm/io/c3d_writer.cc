@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <string_view>
 
 #include "fbm/core/error.h"
 #include "fbm/io/file.h"
@@ -50,8 +52,8 @@ std::string EncodeParameters(const ParameterSet& set, const std::string& name) {
       e.bytes.push_back(static_cast<char>(p.dimensions.size()));
       for (int d : p.dimensions) {
         if (d < 0 || d > 255) {
-          throw Error(name + ": parameter '" + g.name + ":" + p.name + "' has a dimension of " +
-                      std::to_string(d) + " (C3D allows 0-255)");
+          throw Error(name + ": parameter '" + g.name + ":" + p.name + "' has a dimension of " + std::to_string(d) +
+                      " (C3D allows 0-255)");
         }
         e.bytes.push_back(static_cast<char>(d));
       }
@@ -98,7 +100,12 @@ void EraseNumbered(ParameterGroup& g, const std::string& base) {
 
 }  // namespace
 
-std::string EncodeC3d(const Capture& cap, const C3dWriteOptions& options) {
+namespace {
+
+// The file's bytes, handed to `sink` in pieces: the header and parameter blocks, then the frames
+// in chunks of about 1 MiB, then the zeros that fill the last block.
+void EncodeC3dTo(const Capture& cap, const C3dWriteOptions& options,
+                 const std::function<void(std::string_view)>& sink) {
   const std::string& name = cap.source.path.empty() ? std::string("capture") : cap.source.path;
   const int nm = cap.NumMarkers();
   const int nf = cap.NumFrames();
@@ -115,7 +122,9 @@ std::string EncodeC3d(const Capture& cap, const C3dWriteOptions& options) {
     const float* d = cap.points.MarkerData(m);
     const std::uint8_t* v = cap.points.MarkerValidity(m);
     for (int f = 0; f < nf; ++f) {
-      if (v[f]) max_abs = std::max({max_abs, std::abs(double{d[3 * f]}), std::abs(double{d[3 * f + 1]}), std::abs(double{d[3 * f + 2]})});
+      if (v[f])
+        max_abs = std::max(
+            {max_abs, std::abs(double{d[3 * f]}), std::abs(double{d[3 * f + 1]}), std::abs(double{d[3 * f + 2]})});
     }
   }
   double abs_scale = cap.c3d_point_scale > 0 ? cap.c3d_point_scale : 0.1;
@@ -173,8 +182,8 @@ std::string EncodeC3d(const Capture& cap, const C3dWriteOptions& options) {
   const std::size_t frame_bytes = 4 * word * static_cast<std::size_t>(nm);
   const std::size_t data_bytes = frame_bytes * static_cast<std::size_t>(nf);
   const std::size_t data_blocks = (data_bytes + kBlock - 1) / kBlock;
-  std::string out((data_start - 1 + data_blocks) * kBlock, '\0');
-  auto* u = reinterpret_cast<std::uint8_t*>(out.data());
+  std::string head((data_start - 1) * kBlock, '\0');
+  auto* u = reinterpret_cast<std::uint8_t*>(head.data());
 
   // Header (1-based 16-bit words).
   auto put_word = [&](int w, std::uint16_t v) { PutUint16(u + 2 * (w - 1), v); };
@@ -199,43 +208,66 @@ std::string EncodeC3d(const Capture& cap, const C3dWriteOptions& options) {
   ps[3] = 84;  // Intel
   std::memcpy(ps + 4, body.data(), body.size());
 
-  // Data.
-  std::uint8_t* data = u + (data_start - 1) * kBlock;
-  for (int m = 0; m < nm; ++m) {
-    const float* d = cap.points.MarkerData(m);
-    const std::uint8_t* v = cap.points.MarkerValidity(m);
-    for (int f = 0; f < nf; ++f) {
-      std::uint8_t* w = data + static_cast<std::size_t>(f) * frame_bytes + static_cast<std::size_t>(m) * 4 * word;
-      int residual_word = -1;
-      if (v[f]) {
-        residual_word = 0;
-        if (has_quality) {
-          const std::size_t i = static_cast<std::size_t>(m) * nf + f;
-          const double r = same_residual_unit ? cap.residual_steps[i] : std::round(cap.residual_steps[i] * residual_rescale);
-          residual_word = ((cap.camera_masks[i] & 0x7F) << 8) | static_cast<int>(std::clamp(r, 0.0, 255.0));
+  sink(head);
+  head = std::string();
+
+  // Data, frames [f0, f1) at a time.
+  const int chunk_frames =
+      static_cast<int>(std::max<std::size_t>(1, (std::size_t{1} << 20) / std::max<std::size_t>(frame_bytes, 1)));
+  std::string chunk;
+  for (int f0 = 0; f0 < nf; f0 += chunk_frames) {
+    const int f1 = std::min(nf, f0 + chunk_frames);
+    chunk.assign(static_cast<std::size_t>(f1 - f0) * frame_bytes, '\0');
+    std::uint8_t* data = reinterpret_cast<std::uint8_t*>(chunk.data());
+    for (int m = 0; m < nm; ++m) {
+      const float* d = cap.points.MarkerData(m);
+      const std::uint8_t* v = cap.points.MarkerValidity(m);
+      for (int f = f0; f < f1; ++f) {
+        std::uint8_t* w =
+            data + static_cast<std::size_t>(f - f0) * frame_bytes + static_cast<std::size_t>(m) * 4 * word;
+        int residual_word = -1;
+        if (v[f]) {
+          residual_word = 0;
+          if (has_quality) {
+            const std::size_t i = static_cast<std::size_t>(m) * nf + f;
+            const double r =
+                same_residual_unit ? cap.residual_steps[i] : std::round(cap.residual_steps[i] * residual_rescale);
+            residual_word = ((cap.camera_masks[i] & 0x7F) << 8) | static_cast<int>(std::clamp(r, 0.0, 255.0));
+          }
         }
-      }
-      for (int c = 0; c < 3; ++c) {
-        const double x = v[f] ? double{d[3 * f + c]} : 0.0;
+        for (int c = 0; c < 3; ++c) {
+          const double x = v[f] ? double{d[3 * f + c]} : 0.0;
+          if (is_float) {
+            PutFloat(w + 4 * c, static_cast<float>(x));
+          } else {
+            const double q = std::clamp(std::round(x / abs_scale), -32768.0, 32767.0);
+            PutUint16(w + 2 * c, static_cast<std::uint16_t>(static_cast<std::int16_t>(q)));
+          }
+        }
         if (is_float) {
-          PutFloat(w + 4 * c, static_cast<float>(x));
+          PutFloat(w + 12, static_cast<float>(residual_word));
         } else {
-          const double q = std::clamp(std::round(x / abs_scale), -32768.0, 32767.0);
-          PutUint16(w + 2 * c, static_cast<std::uint16_t>(static_cast<std::int16_t>(q)));
+          PutUint16(w + 6, static_cast<std::uint16_t>(static_cast<std::int16_t>(residual_word)));
         }
-      }
-      if (is_float) {
-        PutFloat(w + 12, static_cast<float>(residual_word));
-      } else {
-        PutUint16(w + 6, static_cast<std::uint16_t>(static_cast<std::int16_t>(residual_word)));
       }
     }
+    sink(chunk);
   }
+  sink(std::string(data_blocks * kBlock - data_bytes, '\0'));
+}
+
+}  // namespace
+
+std::string EncodeC3d(const Capture& cap, const C3dWriteOptions& options) {
+  std::string out;
+  EncodeC3dTo(cap, options, [&](std::string_view piece) { out.append(piece); });
   return out;
 }
 
 void WriteC3d(const Capture& capture, const std::string& path, const C3dWriteOptions& options) {
-  WriteFileAtomically(path, EncodeC3d(capture, options));
+  AtomicFileWriter out(path);
+  EncodeC3dTo(capture, options, [&](std::string_view piece) { out.Write(piece); });
+  out.Commit();
 }
 
 }  // namespace fbm

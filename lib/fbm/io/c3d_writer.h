@@ -32,7 +32,7 @@ struct C3dWriteOptions {
 // 65535 points, a label longer than 255 characters).
 std::string EncodeC3d(const Capture& capture, const C3dWriteOptions& options = {});
 
-// EncodeC3d, written atomically to `path`.
+// EncodeC3d, written atomically to `path` piece by piece (the file is never whole in memory).
 void WriteC3d(const Capture& capture, const std::string& path, const C3dWriteOptions& options = {});
 
 }  // namespace fbm

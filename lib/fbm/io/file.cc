@@ -90,22 +90,38 @@ MappedFile::~MappedFile() {
   if (data_ != nullptr) ::munmap(const_cast<std::uint8_t*>(data_), size_);
 }
 
+AtomicFileWriter::AtomicFileWriter(const std::string& path)
+    : path_(path), tmp_(path + ".tmp-" + std::to_string(::getpid())) {
+  file_ = std::fopen(tmp_.c_str(), "wb");
+  if (file_ == nullptr) throw Error(path_ + ": cannot write: " + std::strerror(errno));
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (committed_) return;
+  if (file_ != nullptr) std::fclose(file_);
+  std::remove(tmp_.c_str());
+}
+
+void AtomicFileWriter::Write(std::string_view bytes) {
+  FBM_CHECK(file_ != nullptr && !committed_);
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size()) {
+    throw Error(path_ + ": cannot write: " + std::strerror(errno));
+  }
+}
+
+void AtomicFileWriter::Commit() {
+  FBM_CHECK(file_ != nullptr && !committed_);
+  std::FILE* f = file_;
+  file_ = nullptr;
+  if (std::fclose(f) != 0) throw Error(path_ + ": cannot write: " + std::strerror(errno));  // the destructor removes tmp_
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) throw Error(path_ + ": cannot write: " + std::strerror(errno));
+  committed_ = true;
+}
+
 void WriteFileAtomically(const std::string& path, std::string_view contents) {
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) throw Error(path + ": cannot write: " + std::strerror(errno));
-  const bool ok = std::fwrite(contents.data(), 1, contents.size(), f) == contents.size();
-  const int saved_errno = errno;
-  const bool closed = std::fclose(f) == 0;
-  if (!ok || !closed) {
-    std::remove(tmp.c_str());
-    throw Error(path + ": cannot write: " + std::strerror(saved_errno));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    std::remove(tmp.c_str());
-    throw Error(path + ": cannot write: " + std::strerror(e));
-  }
+  AtomicFileWriter out(path);
+  out.Write(contents);
+  out.Commit();
 }
 
 void CheckOutputPath(const std::string& path, const std::vector<std::string>& inputs) {

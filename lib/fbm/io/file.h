@@ -1,8 +1,10 @@
 #pragma once
 // Whole-file input and all-or-nothing output. Every fbm writer goes through
-// WriteFileAtomically, so a failed or interrupted run never leaves a half-written file.
+// WriteFileAtomically or AtomicFileWriter, so a failed or interrupted run never leaves a
+// half-written file.
 
 #include <cstdint>
+#include <cstdio>
 #include <span>
 #include <string>
 #include <string_view>
@@ -32,6 +34,27 @@ class MappedFile {
  private:
   const std::uint8_t* data_ = nullptr;
   std::size_t size_ = 0;
+};
+
+// All-or-nothing output written piece by piece, for outputs too large to build in memory first:
+// the pieces go to "PATH.tmp-<pid>" next to `path`, which Commit() renames onto `path`. A writer
+// destroyed before Commit() (an error, an exception anywhere in between) removes the temporary
+// file, so `path` is never half-written and an earlier file there is kept. Failures throw
+// fbm::Error naming the path and the reason.
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(const std::string& path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  void Write(std::string_view bytes);
+  void Commit();
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* file_ = nullptr;
+  bool committed_ = false;
 };
 
 // Writes `contents` to "PATH.tmp-<pid>" next to `path`, then renames it onto `path`. On failure

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 
 #include "fbm/core/error.h"
@@ -158,12 +159,14 @@ Capture ParseTrc(std::string_view text, const std::string& name, const ReadOptio
   return cap;
 }
 
-std::string EncodeTrc(const Capture& cap, const std::string& file_name) {
+namespace {
+
+// The file's text, handed to `sink` in pieces of about 1 MiB.
+void EncodeTrcTo(const Capture& cap, const std::string& file_name, const std::function<void(std::string_view)>& sink) {
   internal::RequireTabSafeLabels(cap.labels, "TRC");
   const int nm = cap.NumMarkers();
   const int nf = cap.NumFrames();
   std::string out;
-  out.reserve(static_cast<std::size_t>(nm) * nf * 36 + 4096);
   auto rate = [&] {
     std::string s;
     internal::AppendNumber(&s, cap.rate_hz);  // shortest round trip
@@ -181,12 +184,27 @@ std::string EncodeTrc(const Capture& cap, const std::string& file_name) {
     out += "\tX" + k + "\tY" + k + "\tZ" + k;
   }
   out += "\n\n";
-  for (int f = 0; f < nf; ++f) internal::AppendFrameRow(&out, cap, f, '\t');
+  constexpr std::size_t kPiece = std::size_t{1} << 20;
+  for (int f = 0; f < nf; ++f) {
+    internal::AppendFrameRow(&out, cap, f, '\t');
+    if (out.size() >= kPiece) sink(out), out.clear();
+  }
+  sink(out);
+}
+
+}  // namespace
+
+std::string EncodeTrc(const Capture& cap, const std::string& file_name) {
+  std::string out;
+  out.reserve(static_cast<std::size_t>(cap.NumMarkers()) * cap.NumFrames() * 36 + 4096);
+  EncodeTrcTo(cap, file_name, [&](std::string_view piece) { out.append(piece); });
   return out;
 }
 
 void WriteTrc(const Capture& capture, const std::string& path) {
-  WriteFileAtomically(path, EncodeTrc(capture, std::filesystem::path(path).filename().string()));
+  AtomicFileWriter out(path);
+  EncodeTrcTo(capture, std::filesystem::path(path).filename().string(), [&](std::string_view piece) { out.Write(piece); });
+  out.Commit();
 }
 
 }  // namespace fbm

@@ -135,7 +135,8 @@ SynthResult Synthesize(const SynthOptions& o) {
   auto breathing_rng = StreamRng(o.seed, kBreathing);
   const double breathing_phase = std::uniform_real_distribution<double>(0, 2 * kPi)(breathing_rng);
 
-  std::vector<std::vector<Eigen::Vector3d>> positions(nb, std::vector<Eigen::Vector3d>(nf));
+  // The segments' poses, frame by frame (the truth); the markers are placed from them below, one
+  // marker at a time, so that no double-precision copy of the capture is held.
   const Eigen::Matrix3d posture = PostureRotation(o.motion.posture);
   for (int f = 0; f < nf; ++f) {
     auto w = ForwardKinematics(body, poses[f]);
@@ -145,36 +146,52 @@ SynthResult Synthesize(const SynthOptions& o) {
       for (const Marker& mk : body.markers) lowest = std::min(lowest, (w[mk.segment] * mk.offset_in_segment_mm).z());
       for (auto& x : w) x.pretranslate(Eigen::Vector3d(0, 0, o.motion.floor_clearance_mm - lowest));
     }
-    truth.world_from_segment[f] = w;
+    truth.world_from_segment[f] = std::move(w);
     for (int s = 0; s < ns; ++s) truth.joint_angle_rad[s][f] = JointAngleFromRest(body.segments[s].joint, poses[f].angles_rad[s]);
-    const double t = f * dt;
-    for (int m = 0; m < nb; ++m) {
-      const Marker& mk = body.markers[m];
-      const Segment& seg = body.segments[mk.segment];
-      Eigen::Vector3d offset = mk.offset_in_segment_mm;
-      if (seg.sta && (a.sta_mm_per_rad > 0 || a.sta_wobble_mm > 0)) {
-        offset += a.sta_mm_per_rad * truth.joint_angle_rad[mk.segment][f] * sta_direction[m];
-        for (int k = 0; k < 3; ++k) offset[k] += a.sta_wobble_mm * std::sin(2 * kPi * wobble[m][2 * k] * t + wobble[m][2 * k + 1]);
-      }
-      if (seg.chest && a.breathing_mm > 0) {
-        const double share = mk.offset_in_segment_mm.x() > 0 ? 1.0 : 0.1;  // anterior chest wall, or back
-        offset.x() += share * a.breathing_mm * std::sin(2 * kPi * a.breathing_hz * t + breathing_phase);
-      }
-      positions[m][f] = w[mk.segment] * offset;
-    }
   }
+  // Where marker m is in frame f without noise: its offset in its segment, moved by soft tissue
+  // and breathing.
+  auto clean_position = [&](int m, int f) -> Eigen::Vector3d {
+    const double t = f * dt;
+    const Marker& mk = body.markers[m];
+    const Segment& seg = body.segments[mk.segment];
+    Eigen::Vector3d offset = mk.offset_in_segment_mm;
+    if (seg.sta && (a.sta_mm_per_rad > 0 || a.sta_wobble_mm > 0)) {
+      offset += a.sta_mm_per_rad * truth.joint_angle_rad[mk.segment][f] * sta_direction[m];
+      for (int k = 0; k < 3; ++k) offset[k] += a.sta_wobble_mm * std::sin(2 * kPi * wobble[m][2 * k] * t + wobble[m][2 * k + 1]);
+    }
+    if (seg.chest && a.breathing_mm > 0) {
+      const double share = mk.offset_in_segment_mm.x() > 0 ? 1.0 : 0.1;  // anterior chest wall, or back
+      offset.x() += share * a.breathing_mm * std::sin(2 * kPi * a.breathing_hz * t + breathing_phase);
+    }
+    return truth.world_from_segment[f][mk.segment] * offset;
+  };
 
-  // Noise, white or AR(1).
-  if (a.noise_mm > 0) {
+  // The capture: each marker's positions with noise (white or AR(1)), in the noise stream's
+  // order (marker by marker).
+  const int total = nb + a.ghosts;
+  Capture& cap = r.capture;
+  cap.labels = truth.structure.marker_labels;
+  cap.rate_hz = o.motion.rate_hz;
+  cap.first_frame = 1;
+  cap.source.format = "synthetic";
+  cap.source.path = body.name + "_" + std::string(MotionName(o.motion.type));
+  cap.points = Trajectories(total, nf);
+  {
     auto rng = StreamRng(o.seed, kNoise);
     std::normal_distribution<double> n;
     const double rho = a.noise_correlation_s > 0 ? std::exp(-dt / a.noise_correlation_s) : 0.0;
     const double innovation = std::sqrt(1 - rho * rho);
     for (int m = 0; m < nb; ++m) {
-      Eigen::Vector3d e(n(rng), n(rng), n(rng));
+      Eigen::Vector3d e = Eigen::Vector3d::Zero();
+      if (a.noise_mm > 0) e = Eigen::Vector3d(n(rng), n(rng), n(rng));
       for (int f = 0; f < nf; ++f) {
-        if (f > 0) e = rho * e + innovation * Eigen::Vector3d(n(rng), n(rng), n(rng));
-        positions[m][f] += a.noise_mm * e;
+        Eigen::Vector3d p = clean_position(m, f);
+        if (a.noise_mm > 0) {
+          if (f > 0) e = rho * e + innovation * Eigen::Vector3d(n(rng), n(rng), n(rng));
+          p += a.noise_mm * e;
+        }
+        cap.points.SetPosition(m, f, p);
       }
     }
   }
@@ -192,51 +209,35 @@ SynthResult Synthesize(const SynthOptions& o) {
       } while (s.marker_b == s.marker_a);
       s.first_frame = start(rng);
       s.last_frame = std::min(nf - 1, s.first_frame + static_cast<int>(length(rng) * o.motion.rate_hz));
-      for (int f = s.first_frame; f <= s.last_frame; ++f) std::swap(positions[s.marker_a][f], positions[s.marker_b][f]);
+      for (int f = s.first_frame; f <= s.last_frame; ++f) {
+        const Eigen::Vector3d pa = cap.points.Position(s.marker_a, f);
+        cap.points.SetPosition(s.marker_a, f, cap.points.Position(s.marker_b, f));
+        cap.points.SetPosition(s.marker_b, f, pa);
+      }
       truth.swaps.push_back(s);
     }
   }
 
-  // Ghost markers: short stretches near the body's centroid.
+  // Ghost markers: short stretches near the body's centroid (from the body markers as written).
   auto ghost_rng = StreamRng(o.seed, kGhosts);
-  std::vector<std::vector<char>> ghost_valid;
   for (int g = 0; g < a.ghosts; ++g) {
-    std::vector<Eigen::Vector3d> path(nf);
-    std::vector<char> valid(nf, 0);
     std::normal_distribution<double> n(0, 300.0);
     std::uniform_int_distribution<int> start(0, std::max(0, nf - 1));
     std::uniform_int_distribution<int> length(5, 50);
+    for (int f = 0; f < nf; ++f) cap.points.SetMissing(nb + g, f);
     for (int stretch = 0; stretch < 5; ++stretch) {
       const int s0 = start(ghost_rng), len = length(ghost_rng);
       Eigen::Vector3d p(n(ghost_rng), n(ghost_rng), n(ghost_rng));
       for (int f = s0; f < std::min(nf, s0 + len); ++f) {
         Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-        for (int m = 0; m < nb; ++m) centroid += positions[m][f];
-        path[f] = centroid / std::max(1, nb) + p;
-        valid[f] = 1;
+        for (int m = 0; m < nb; ++m) centroid += cap.points.Position(m, f);
+        cap.points.SetPosition(nb + g, f, centroid / std::max(1, nb) + p);
       }
     }
-    positions.push_back(path);
-    ghost_valid.push_back(valid);
     truth.structure.marker_labels.push_back("GHOST" + std::to_string(g + 1));
     truth.structure.marker_segment.push_back(-1);
   }
-
-  // The capture, with occlusion.
-  const int total = nb + a.ghosts;
-  Capture& cap = r.capture;
   cap.labels = truth.structure.marker_labels;
-  cap.rate_hz = o.motion.rate_hz;
-  cap.first_frame = 1;
-  cap.source.format = "synthetic";
-  cap.source.path = body.name + "_" + std::string(MotionName(o.motion.type));
-  cap.points = Trajectories(total, nf);
-  for (int m = 0; m < total; ++m) {
-    for (int f = 0; f < nf; ++f) {
-      if (m >= nb && !ghost_valid[m - nb][f]) continue;
-      cap.points.SetPosition(m, f, positions[m][f]);
-    }
-  }
   auto occ_rng = StreamRng(o.seed, kOcclusion);
   if (a.occluded_fraction > 0) {
     const double p_off = 1.0 / a.mean_gap_frames;
@@ -305,14 +306,16 @@ std::vector<std::string> WriteSynthOutput(const SynthResult& r, const std::strin
   std::filesystem::create_directories(dir, ec);
   if (ec) throw Error(dir + ": cannot create the folder: " + ec.message());
   const std::string c3d = dir + "/" + name + ".c3d", trc = dir + "/" + name + ".trc";
-  Capture cap = r.capture;
-  cap.source.path = name;
-  WriteCapture(cap, c3d);
-  WriteCapture(cap, trc);
+  // Each file is written piece by piece (a 1 000 x 100 000 capture is 1.2 GB as float: its
+  // files are not built in memory beside it).
+  WriteCapture(r.capture, c3d);
+  WriteCapture(r.capture, trc);
   WriteFileAtomically(dir + "/truth.json", TruthToJson(r, name).dump(2) + "\n");
-  // Joint centres: the origin of every non-root segment, world mm, per frame.
+  // Joint centres: the origin of every non-root segment, world mm, per frame; and every
+  // segment's pose. Both written a frame at a time through a buffer of about 1 MiB.
   const auto& s = r.truth.structure;
   const int ns = static_cast<int>(s.segment_names.size());
+  AtomicFileWriter jc_file(dir + "/joint_centres.csv"), poses_file(dir + "/segment_poses.csv");
   std::string jc = "frame";
   for (int g = 1; g < ns; ++g) jc += "," + s.segment_names[g] + "_X," + s.segment_names[g] + "_Y," + s.segment_names[g] + "_Z";
   jc += '\n';
@@ -321,6 +324,7 @@ std::vector<std::string> WriteSynthOutput(const SynthResult& r, const std::strin
     for (const char* c : {"_qw", "_qx", "_qy", "_qz", "_tx", "_ty", "_tz"}) poses += "," + s.segment_names[g] + c;
   }
   poses += '\n';
+  constexpr std::size_t kPiece = std::size_t{1} << 20;
   for (std::size_t f = 0; f < r.truth.world_from_segment.size(); ++f) {
     const auto& w = r.truth.world_from_segment[f];
     jc += std::to_string(f + 1);
@@ -344,9 +348,13 @@ std::vector<std::string> WriteSynthOutput(const SynthResult& r, const std::strin
       }
     }
     poses += '\n';
+    if (jc.size() >= kPiece) jc_file.Write(jc), jc.clear();
+    if (poses.size() >= kPiece) poses_file.Write(poses), poses.clear();
   }
-  WriteFileAtomically(dir + "/joint_centres.csv", jc);
-  WriteFileAtomically(dir + "/segment_poses.csv", poses);
+  jc_file.Write(jc);
+  poses_file.Write(poses);
+  jc_file.Commit();
+  poses_file.Commit();
   return {c3d, trc};
 }
 
