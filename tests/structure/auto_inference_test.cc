@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <set>
 #include <string>
 
@@ -184,6 +186,26 @@ TEST(AutoInference, LocalScaleKeepsSoftTissueMarkersOfOneBoneTogether) {
   EXPECT_LT(sum_without / 4, 0.80);
 }
 
+// The scores of the dog's gait (DogGait(seed)) with `base` applied to auto's defaults, and with
+// `change` applied on top, the axis-marker step off in both so that the groups are the same
+// (checked) and only the parents differ.
+std::pair<StructureScore, StructureScore> ParentsPaired(std::uint64_t seed, const std::function<void(AutoOptions&)>& base,
+                                                        const std::function<void(AutoOptions&)>& change) {
+  const synth::SynthResult s = synth::Synthesize(DogGait(seed));
+  FbmOptions o = AutoMethod();
+  o.automatic.axis_markers = AxisMarkerRule::kOff;
+  base(o.automatic);
+  const FbmResult first = InferFbm(o, s.capture);
+  change(o.automatic);
+  FbmResult second = first;
+  InferFbmStructure(o, s.capture, nullptr, &second);
+  EXPECT_EQ(first.model.groups.size(), second.model.groups.size());
+  for (std::size_t g = 0; g < std::min(first.model.groups.size(), second.model.groups.size()); ++g) {
+    EXPECT_EQ(first.model.groups[g].markers, second.model.groups[g].markers);
+  }
+  return {ScoreStructure(first.model, s.truth.structure), ScoreStructure(second.model, s.truth.structure)};
+}
+
 // The votes' spatial tie-break: a dog's gait moves its spine so little that R^E alone sends the
 // pelvis or a limb to a part farther along the body (measured over seeds 1-4, 30 s: rooted
 // accuracy 0.772 -> 0.865, edge F1 0.839 -> 0.909 with the default axis-marker step). The
@@ -192,17 +214,8 @@ TEST(AutoInference, LocalScaleKeepsSoftTissueMarkersOfOneBoneTogether) {
 TEST(AutoInference, VotesPreferTheNearerOfCandidatesAlikeInRange) {
   double rooted_with = 0, rooted_without = 0, f1_with = 0, f1_without = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const synth::SynthResult s = synth::Synthesize(DogGait(seed));
-    FbmOptions o = AutoMethod();
-    o.automatic.axis_markers = AxisMarkerRule::kOff;
-    o.automatic.parents = ParentRule::kVotes;
-    const FbmResult with = InferFbm(o, s.capture);
-    o.automatic.vote_distance_weight = 0;
-    FbmResult without = with;
-    InferFbmStructure(o, s.capture, nullptr, &without);
-    ASSERT_EQ(with.model.groups.size(), without.model.groups.size());
-    for (std::size_t g = 0; g < with.model.groups.size(); ++g) EXPECT_EQ(with.model.groups[g].markers, without.model.groups[g].markers);
-    const StructureScore a = ScoreStructure(with.model, s.truth.structure), b = ScoreStructure(without.model, s.truth.structure);
+    const auto [a, b] = ParentsPaired(
+        seed, [](AutoOptions& x) { x.parents = ParentRule::kVotes; }, [](AutoOptions& x) { x.vote_distance_weight = 0; });
     EXPECT_GE(a.edge_f1, b.edge_f1) << seed;
     rooted_with += a.rooted_accuracy, rooted_without += b.rooted_accuracy, f1_with += a.edge_f1, f1_without += b.edge_f1;
   }
@@ -235,17 +248,8 @@ TEST(AutoInference, NearestMeanWeightsAverageEachMarkersNearestRangeOverBothGrou
 TEST(AutoInference, NearestTreeLinksWhatTheVotesTurnAround) {
   double rooted_tree = 0, rooted_votes = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const synth::SynthResult s = synth::Synthesize(DogGait(seed));
-    FbmOptions o = AutoMethod();
-    o.automatic.axis_markers = AxisMarkerRule::kOff;
-    ASSERT_EQ(o.automatic.parents, ParentRule::kNearestTree);
-    const FbmResult tree = InferFbm(o, s.capture);
-    o.automatic.parents = ParentRule::kVotes;
-    FbmResult votes = tree;
-    InferFbmStructure(o, s.capture, nullptr, &votes);
-    ASSERT_EQ(tree.model.groups.size(), votes.model.groups.size());
-    for (std::size_t g = 0; g < tree.model.groups.size(); ++g) EXPECT_EQ(tree.model.groups[g].markers, votes.model.groups[g].markers);
-    const StructureScore a = ScoreStructure(tree.model, s.truth.structure), b = ScoreStructure(votes.model, s.truth.structure);
+    ASSERT_EQ(AutoOptions{}.parents, ParentRule::kNearestTree);
+    const auto [a, b] = ParentsPaired(seed, [](AutoOptions&) {}, [](AutoOptions& x) { x.parents = ParentRule::kVotes; });
     EXPECT_GE(a.rooted_accuracy, b.rooted_accuracy) << seed;
     rooted_tree += a.rooted_accuracy, rooted_votes += b.rooted_accuracy;
   }
