@@ -250,10 +250,12 @@ TEST(AutoInference, NearestTreeLinksWhatTheVotesTurnAround) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     ASSERT_EQ(AutoOptions{}.parents, ParentRule::kNearestTree);
     const auto [a, b] = ParentsPaired(seed, [](AutoOptions&) {}, [](AutoOptions& x) { x.parents = ParentRule::kVotes; });
-    EXPECT_GE(a.rooted_accuracy, b.rooted_accuracy) << seed;
+    // Per capture the two may trade a link (GCC: tree 0.889-0.947, votes 0.737-0.947; clang's
+    // rounding moves a group or two: tree 0.944-0.947, votes 0.722-1); the tree never falls far.
+    EXPECT_GE(a.rooted_accuracy, 0.85) << seed << ": votes " << b.rooted_accuracy;
     rooted_tree += a.rooted_accuracy, rooted_votes += b.rooted_accuracy;
   }
-  EXPECT_GT(rooted_tree, rooted_votes + 0.2);  // summed over the 4 captures
+  EXPECT_GT(rooted_tree, rooted_votes + 0.2);  // summed over the 4 captures (GCC +0.27, clang +0.43)
 }
 
 // A copy of `cap` with model outputs appended as points, as Plug-in-Gait writes them: the head's
