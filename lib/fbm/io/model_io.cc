@@ -163,7 +163,11 @@ FbmModel ModelFromJson(const nlohmann::json& j, const std::string& name) {
     }
     m.distance_threshold = ThresholdFromJson(j.at("thresholds").at("distance"), "distance");
     m.coherence_threshold = ThresholdFromJson(j.at("thresholds").at("coherence"), "coherence");
-    for (const auto& p : j.value("unknown_pairs", nlohmann::json::array())) m.unknown_pairs.emplace_back(index(p[0]), index(p[1]));
+    for (const auto& p : j.value("unknown_pairs", nlohmann::json::array())) {
+      // A const json's [i] does not check its bounds: a pair must be two labels.
+      if (!p.is_array() || p.size() != 2) throw Error(name + ": malformed fbm model: an unknown pair is not two marker labels");
+      m.unknown_pairs.emplace_back(index(p[0]), index(p[1]));
+    }
     m.notes = j.value("notes", std::vector<std::string>{});
     m.method = j.value("method", "paper");
     m.vertical = j.value("vertical", nlohmann::json::object());
