@@ -171,7 +171,6 @@ SynthResult Synthesize(const SynthOptions& o) {
   // order (marker by marker).
   const int total = nb + a.ghosts;
   Capture& cap = r.capture;
-  cap.labels = truth.structure.marker_labels;
   cap.rate_hz = o.motion.rate_hz;
   cap.first_frame = 1;
   cap.source.format = "synthetic";
@@ -237,7 +236,7 @@ SynthResult Synthesize(const SynthOptions& o) {
     truth.structure.marker_labels.push_back("GHOST" + std::to_string(g + 1));
     truth.structure.marker_segment.push_back(-1);
   }
-  cap.labels = truth.structure.marker_labels;
+  cap.labels = truth.structure.marker_labels;  // the body's markers, then the ghosts
   auto occ_rng = StreamRng(o.seed, kOcclusion);
   if (a.occluded_fraction > 0) {
     const double p_off = 1.0 / a.mean_gap_frames;
