@@ -86,6 +86,7 @@ void AddInferCommand(CLI::App& app) {
       std::fprintf(stderr, "%s\n", dropped.size() > 8 ? " ..." : "");
     }
     ApplyCaptureInferOptions(a->infer, cap, a->file, &o);
+    o.keep_coherence_range = !a->matrices_prefix.empty();
 
     // A bar over the pairs on a terminal when it takes more than a second; quiet otherwise.
     const long markers = cap.NumMarkers();

@@ -165,6 +165,7 @@ class Sweep {
           if (args.threads == 0) args.threads = infer_threads_;
           FbmOptions o = InferOptionsFromArgs(args);
           ApplyCaptureInferOptions(args, cap, cap.source.path, &o);
+          o.keep_coherence_range = true;  // the ranges are shared by tasks of either method
           const std::string key = SharedKey(o);
           FbmResult r;
           const auto it = shared.find(key);

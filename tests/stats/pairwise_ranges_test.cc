@@ -169,6 +169,52 @@ TEST(PairwiseRanges, SampledThresholdsKeepLongSeriesExact) {
   ExpectBitIdentical(t, o);
 }
 
+// R^E alone (`coherence = false`, what `--method auto` computes): the same R^E and frame counts
+// to the bit as the scalar formulas, across tiles, blocks, gaps and seeded long series, no R^c,
+// and the same pairs known.
+TEST(PairwiseRanges, DistanceOnlyGivesTheSameDistanceRangesAndNoCoherence) {
+  PairwiseRangeOptions o;
+  o.num_threads = 2;
+  o.coherence = false;
+  for (const Capture& cap : {testing::MakeRandomCapture({.num_markers = 37, .num_frames = 1300, .gap_fraction = 0.1, .seed = 31}),
+                             testing::MakeRandomCapture({.num_markers = 18, .num_frames = 9000, .gap_fraction = 0.05, .seed = 32}),
+                             testing::MakeRandomCapture({.num_markers = 20, .num_frames = 200, .gap_fraction = 0.1, .seed = 33})}) {
+    const int M = cap.NumMarkers();
+    const PairwiseRanges r = ComputePairwiseRanges(o, cap.points);
+    for (int a = 0; a < M; ++a) {
+      EXPECT_EQ(r.coherence_range(a, a), 0.0);
+      for (int b = a + 1; b < M; ++b) {
+        double re, rc;
+        int ne, nc;
+        ScalarReference(cap.points, a, b, o, &re, &rc, &ne, &nc);
+        ASSERT_EQ(r.common_frames(a, b), ne) << a << " " << b;
+        ASSERT_EQ(r.distance_range(a, b), re) << a << " " << b;
+        ASSERT_EQ(r.distance_range(b, a), re) << a << " " << b;
+        ASSERT_EQ(r.gradient_frames(a, b), nc) << a << " " << b;
+        ASSERT_TRUE(std::isnan(r.coherence_range(a, b))) << a << " " << b;
+      }
+    }
+  }
+  // A marker seen in every other frame, and one that never moves, have no gradient: their pairs
+  // are unknown with R^c and without it.
+  Trajectories t(3, 200);
+  for (int f = 0; f < 200; ++f) {
+    if (f % 2 == 0) t.SetPosition(0, f, Eigen::Vector3d(f, 1, 2));
+    t.SetPosition(1, f, Eigen::Vector3d(f + 50.0 + std::sin(f), 0, 0));
+    t.SetPosition(2, f, Eigen::Vector3d(1500, 1500, 7));
+  }
+  PairwiseRangeOptions with = o;
+  with.coherence = true;
+  for (const PairwiseRanges& r : {ComputePairwiseRanges(with, t), ComputePairwiseRanges(o, t)}) {
+    EXPECT_FALSE(r.Known(0, 1));
+    EXPECT_FALSE(r.Known(1, 2));
+    EXPECT_EQ(r.common_frames(0, 1), 100);
+    EXPECT_EQ(r.common_frames(1, 2), 200);
+    EXPECT_EQ(r.gradient_frames(0, 1), 0);
+    EXPECT_EQ(r.unknown_pairs.size(), 3u);
+  }
+}
+
 TEST(PairwiseRanges, ThreadCountDoesNotChangeTheResult) {
   const Capture cap = testing::MakeRandomCapture({.num_markers = 40, .num_frames = 700, .gap_fraction = 0.05, .seed = 13});
   PairwiseRangeOptions one, two;

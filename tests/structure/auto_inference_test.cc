@@ -87,6 +87,34 @@ TEST(AutoInference, Reproducible) {
   }
 }
 
+// Auto judges pairs by R^E alone, so InferFbm skips R^c for it; computing R^c anyway
+// (`keep_coherence_range`, for `fbm infer --matrices`) changes nothing it decides.
+TEST(AutoInference, SkippingCoherenceChangesNothing) {
+  synth::SynthOptions so;
+  so.body = "human";
+  so.motion.seconds = 20;
+  so.artefacts = synth::DemoArtefacts();
+  so.seed = 8;
+  const synth::SynthResult s = synth::Synthesize(so);
+  FbmOptions kept = AutoMethod();
+  kept.keep_coherence_range = true;
+  const FbmResult a = InferFbm(AutoMethod(), s.capture), b = InferFbm(kept, s.capture);
+  EXPECT_TRUE(std::isnan(a.ranges.coherence_range(0, 1)));
+  EXPECT_FALSE(std::isnan(b.ranges.coherence_range(0, 1)));
+  EXPECT_EQ(a.ranges.distance_range, b.ranges.distance_range);
+  ASSERT_EQ(a.model.groups.size(), b.model.groups.size());
+  for (std::size_t g = 0; g < a.model.groups.size(); ++g) {
+    EXPECT_EQ(a.model.groups[g].markers, b.model.groups[g].markers);
+    EXPECT_EQ(a.model.groups[g].parent, b.model.groups[g].parent);
+  }
+  EXPECT_EQ(a.model.unassigned, b.model.unassigned);
+  EXPECT_EQ(a.model.distance_threshold.value, b.model.distance_threshold.value);
+  EXPECT_EQ(a.model.decisions, b.model.decisions);
+  // The paper's method needs R^c: it is always computed there.
+  FbmOptions paper;
+  EXPECT_FALSE(std::isnan(InferFbm(paper, s.capture).ranges.coherence_range(0, 1)));
+}
+
 // The scoring counts an unassigned marker of a real segment as a group of its own: a method
 // cannot raise its ARI by leaving hard markers out.
 TEST(AutoInference, ScoringPenalisesUnassignedBodyMarkers) {

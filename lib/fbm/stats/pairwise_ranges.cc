@@ -166,18 +166,18 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
         std::array<bool, kTile> filled_a{}, filled_b{};  // each marker the list needs, once per block
         for (const auto& [a, b] : list) {
           if (!filled_a[a - a0]) {
-            internal::FillFilterBlock(t.MarkerData(a), first, count, lag, a_blocks.blocks[a - a0]);
+            internal::FillFilterBlock(t.MarkerData(a), first, count, lag, a_blocks.blocks[a - a0], o.coherence);
             filled_a[a - a0] = true;
           }
           if (!same_tile && !filled_b[b - b0]) {
-            internal::FillFilterBlock(t.MarkerData(b), first, count, lag, b_blocks.blocks[b - b0]);
+            internal::FillFilterBlock(t.MarkerData(b), first, count, lag, b_blocks.blocks[b - b0], o.coherence);
             filled_b[b - b0] = true;
           }
         }
         if (same_tile) {  // b's block is a's tile's
           for (const auto& [a, b] : list) {
             if (!filled_a[b - a0]) {
-              internal::FillFilterBlock(t.MarkerData(b), first, count, lag, a_blocks.blocks[b - a0]);
+              internal::FillFilterBlock(t.MarkerData(b), first, count, lag, a_blocks.blocks[b - a0], o.coherence);
               filled_a[b - a0] = true;
             }
           }
@@ -190,13 +190,14 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
           // The float filter flags the frames that may matter; only those are computed exactly.
           const internal::FilterBounds bounds{dt.SmallThreshold(), dt.LargeThreshold(), ct.SmallThreshold(), ct.LargeThreshold()};
           std::size_t valid_e, valid_c;
-          internal::PairBlockFlags(ma, mb, count, sum_denominator, bounds, distance_flag.data(), coherence_flag.data(), &valid_e,
-                                   &valid_c);
+          internal::PairBlockFlags(ma, mb, count, sum_denominator, bounds, distance_flag.data(),
+                                   o.coherence ? coherence_flag.data() : nullptr, &valid_e, &valid_c);
           dt.AddCount(valid_e);
-          ct.AddCount(valid_c);
+          ct.AddCount(valid_c);  // without R^c too: a pair needs enough frames with both gradients defined either way
           const float *pa = t.MarkerData(a), *pb = t.MarkerData(b);
           OfferFlagged(distance_flag.data(), count,
                        [&](std::size_t i) { return internal::ExactSquaredDistance(pa, pb, first + i); }, &offered, &dt);
+          if (!o.coherence) continue;
           OfferFlagged(coherence_flag.data(), count,
                        [&](std::size_t i) { return internal::ExactCoherence(pa, pb, first + i, lag, sum_denominator); }, &offered,
                        &ct);
@@ -206,7 +207,7 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
     auto reset = [&](int a, int b, int a0, int b0) {
       const int k = (a - a0) * kTile + (b - b0);
       distance_tails[k].Reset(N, o.distance_low_percent, o.distance_high_percent, o.quantile);
-      coherence_tails[k].Reset(N, o.coherence_low_percent, o.coherence_high_percent, o.quantile);
+      coherence_tails[k].Reset(N, o.coherence_low_percent, o.coherence_high_percent, o.quantile);  // counts frames without R^c
     };
     while (true) {
       const std::size_t job = next.fetch_add(1);
@@ -221,19 +222,24 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
       if (pairs.empty()) continue;
       for (const auto& [a, b] : pairs) reset(a, b, a0, b0);
       if (sample_length > 0) {
-        for (int a = a0; a < a1; ++a) internal::FillMarkerBlock(t.MarkerData(a), 0, sample_length, stride, lag, a_sample.blocks[a - a0]);
+        for (int a = a0; a < a1; ++a) {
+          internal::FillMarkerBlock(t.MarkerData(a), 0, sample_length, stride, lag, a_sample.blocks[a - a0], o.coherence);
+        }
         if (!same_tile) {
-          for (int b = b0; b < b1; ++b) internal::FillMarkerBlock(t.MarkerData(b), 0, sample_length, stride, lag, b_sample.blocks[b - b0]);
+          for (int b = b0; b < b1; ++b) {
+            internal::FillMarkerBlock(t.MarkerData(b), 0, sample_length, stride, lag, b_sample.blocks[b - b0], o.coherence);
+          }
         }
         const TileBlocks& bs = same_tile ? a_sample : b_sample;
         for (const auto& [a, b] : pairs) {
           squared_distance.resize(sample_length);
           coherence.resize(sample_length);
           internal::PairBlockValues(a_sample.blocks[a - a0], bs.blocks[b - b0], sample_length, sum_denominator, squared_distance.data(),
-                                    coherence.data());
+                                    o.coherence ? coherence.data() : nullptr);
           const int k = (a - a0) * kTile + (b - b0);
           double below, above;
           for (auto [tails, values] : {std::pair{&distance_tails[k], &squared_distance}, std::pair{&coherence_tails[k], &coherence}}) {
+            if (!o.coherence && tails == &coherence_tails[k]) continue;
             if (SampleThresholds(*values, 2 * tails->KeptSmall() / stride + 2, 2 * tails->KeptLarge() / stride + 2, &below, &above)) {
               tails->Seed(below, above);
             }
@@ -244,7 +250,7 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
       again.clear();
       for (const auto& [a, b] : pairs) {
         const int k = (a - a0) * kTile + (b - b0);
-        if (!distance_tails[k].Exact() || !coherence_tails[k].Exact()) again.emplace_back(a, b);
+        if (!distance_tails[k].Exact() || (o.coherence && !coherence_tails[k].Exact())) again.emplace_back(a, b);
       }
       if (!again.empty()) {
         for (const auto& [a, b] : again) reset(a, b, a0, b0);
@@ -259,9 +265,8 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
         if (ne < min_frames || nc < min_frames) continue;
         // The order statistics of the squared distances are the squares of the distances'.
         const double re = distance_tails[k].Range([](double x) { return std::sqrt(x); });
-        const double rc = coherence_tails[k].Range();
         r.distance_range(a, b) = r.distance_range(b, a) = re;
-        r.coherence_range(a, b) = r.coherence_range(b, a) = rc;
+        if (o.coherence) r.coherence_range(a, b) = r.coherence_range(b, a) = coherence_tails[k].Range();
       }
       if (o.on_pairs_done) o.on_pairs_done(pairs.size());
     }

@@ -58,6 +58,12 @@ struct PairwiseRangeOptions {
   int min_common_frames = 20;
   // 0: all hardware threads.
   int num_threads = 0;
+  // R^c as well as R^E. False computes R^E only (about half the work; callers that use R^E
+  // alone, such as `--method auto` without `--auto-coherence`): coherence_range is then NaN off
+  // the diagonal; R^E, the frame counts and which pairs are known are the same to the bit (a
+  // pair still needs min_common_frames frames with both gradients defined, so a marker that
+  // never moves stays without known pairs).
+  bool coherence = true;
   // Called after each block of pairs with the number of pairs it finished (M (M - 1) / 2 in
   // all), from the worker threads, so it must be thread-safe; for progress bars. Null: none.
   std::function<void(std::size_t pairs_done)> on_pairs_done;

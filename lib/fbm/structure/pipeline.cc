@@ -181,7 +181,12 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
   }
 
   FbmResult r;
-  r.ranges = ComputePairwiseRanges(options.ranges, t);
+  PairwiseRangeOptions ranges = options.ranges;
+  // Auto judges pairs by R^E alone unless asked to use R^c: R^c is then not computed.
+  if (options.method == FbmMethod::kAuto && !options.automatic.use_coherence && !options.keep_coherence_range) {
+    ranges.coherence = false;
+  }
+  r.ranges = ComputePairwiseRanges(ranges, t);
   TdcbOptions tdcb = options.tdcb;
   const VerticalEstimate estimate = EstimateVertical(t);
   const Eigen::Vector3d file_up = ConventionalVertical(cap);

@@ -49,6 +49,9 @@ struct FbmOptions {
   // A capture in which no marker moves more than this (the norm of its per-axis 1-99 percentile
   // ranges) is refused as static: FBM needs motion. 20 mm; 0 disables the check.
   double min_motion_mm = 20.0;
+  // `--method auto` without `use_coherence` skips R^c (FbmResult::ranges then has no R^c);
+  // true computes it anyway (for `fbm infer --matrices`).
+  bool keep_coherence_range = false;
 
   bool IsValid(std::string* error) const;
   nlohmann::json ToJson() const;

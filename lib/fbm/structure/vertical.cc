@@ -16,14 +16,39 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// The sampled frames' points, coordinate by coordinate (frame f's points are
+// [offset[f], offset[f + 1])), for the vectorised lowest-point search of FloorSpread.
+struct FramePoints {
+  std::vector<double> x, y, z;
+  std::vector<std::size_t> offset{0};
+
+  explicit FramePoints(const std::vector<std::vector<Eigen::Vector3d>>& frames) {
+    for (const auto& f : frames) {
+      for (const auto& p : f) x.push_back(p.x()), y.push_back(p.y()), z.push_back(p.z());
+      offset.push_back(x.size());
+    }
+  }
+};
+
+// The lowest of the heights (nx x + ny y) + nz z of points [begin, end): Eigen's order of
+// operations for n.dot(p) of 3-vectors, so the same doubles as that.
+[[gnu::target_clones("avx2", "default")]] double LowestHeight(const double* __restrict x, const double* __restrict y,
+                                                                const double* __restrict z, std::size_t begin, std::size_t end,
+                                                                double nx, double ny, double nz) {
+  double lo = std::numeric_limits<double>::infinity();
+  for (std::size_t i = begin; i < end; ++i) {
+    const double h = (nx * x[i] + ny * y[i]) + nz * z[i];
+    lo = h < lo ? h : lo;
+  }
+  return lo;
+}
+
 // P90 - P10 over the frames of the lowest marker's height along n.
-double FloorSpread(const std::vector<std::vector<Eigen::Vector3d>>& frames, const Eigen::Vector3d& n,
-                   std::vector<double>* scratch) {
+double FloorSpread(const FramePoints& frames, const Eigen::Vector3d& n, std::vector<double>* scratch) {
   scratch->clear();
-  for (const auto& f : frames) {
-    double lo = std::numeric_limits<double>::infinity();
-    for (const auto& p : f) lo = std::min(lo, n.dot(p));
-    scratch->push_back(lo);
+  for (std::size_t f = 0; f + 1 < frames.offset.size(); ++f) {
+    scratch->push_back(LowestHeight(frames.x.data(), frames.y.data(), frames.z.data(), frames.offset[f], frames.offset[f + 1], n.x(),
+                                    n.y(), n.z()));
   }
   return InterPercentileRange(*scratch, 10.0, 90.0);
 }
@@ -108,14 +133,15 @@ bool FitPlane(const std::vector<Eigen::Vector3d>& q, const Eigen::Vector3d& towa
 
 // From a seed direction: the plane fitted to its contact points (FitPlane), iterated while that
 // lowers the spread, then a pattern search on the spread itself.
-Candidate Refine(const std::vector<std::vector<Eigen::Vector3d>>& frames, Eigen::Vector3d n, std::vector<double>* scratch) {
+Candidate Refine(const std::vector<std::vector<Eigen::Vector3d>>& frames, const FramePoints& points, Eigen::Vector3d n,
+                 std::vector<double>* scratch) {
   Candidate c;
-  double s = FloorSpread(frames, n, scratch);
+  double s = FloorSpread(points, n, scratch);
   for (int iteration = 0; iteration < 20; ++iteration) {
     Eigen::Vector3d normal;
     double extent = 0.0;
     if (!FitPlane(ContactPoints(frames, n), n, &normal, &extent) || extent < kMinContactExtentMm) break;
-    const double sn = FloorSpread(frames, normal, scratch);
+    const double sn = FloorSpread(points, normal, scratch);
     if (sn >= s) break;
     const bool settled = normal.dot(n) > std::cos(1e-7);
     n = normal, s = sn;
@@ -131,7 +157,7 @@ Candidate Refine(const std::vector<std::vector<Eigen::Vector3d>>& frames, Eigen:
       const Eigen::Vector3d a = n.unitOrthogonal(), b = n.cross(a);
       for (const Eigen::Vector3d& d : {a, Eigen::Vector3d(-a), b, Eigen::Vector3d(-b)}) {
         const Eigen::Vector3d cand = (n + step_rad * d).normalized();
-        const double sc = FloorSpread(frames, cand, scratch);
+        const double sc = FloorSpread(points, cand, scratch);
         if (sc < s) s = sc, n = cand, improved = true;
       }
     }
@@ -176,6 +202,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
     return r;
   }
   std::vector<double> scratch;
+  const FramePoints points(frames);
   // 1. The lattice.
   constexpr int kDirections = 4000;
   const double golden = kPi * (3.0 - std::sqrt(5.0));
@@ -184,7 +211,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
   for (int i = 0; i < kDirections; ++i) {
     const double z = 1.0 - 2.0 * (i + 0.5) / kDirections, rho = std::sqrt(1.0 - z * z), phi = golden * i;
     dirs[i] = Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), z);
-    spread[i] = FloorSpread(frames, dirs[i], &scratch);
+    spread[i] = FloorSpread(points, dirs[i], &scratch);
   }
   // 1b. A body that travels travels over the floor: the vertical is perpendicular to the path.
   //     Over a long walk the directions of small spread are a valley too narrow for the lattice
@@ -202,7 +229,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
     constexpr double kTravelMm = 100.0;
     auto add = [&](const Eigen::Vector3d& d) {
       dirs.push_back(d.normalized());
-      spread.push_back(FloorSpread(frames, dirs.back(), &scratch));
+      spread.push_back(FloorSpread(points, dirs.back(), &scratch));
     };
     if (std::sqrt(std::max(0.0, eig.eigenvalues()[2])) > kTravelMm) {
       const Eigen::Vector3d a = eig.eigenvectors().col(0), b = eig.eigenvectors().col(1);
@@ -229,7 +256,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
   }
   // 3. Each refined: the plane through its contact points, then a local search.
   std::vector<Candidate> candidates;
-  for (const auto& seed : seeds) candidates.push_back(Refine(frames, seed, &scratch));
+  for (const auto& seed : seeds) candidates.push_back(Refine(frames, points, seed, &scratch));
   // 4. The best candidate whose contact points span a floor; if none does, the best of all.
   int best = -1;
   for (int pass = 0; pass < 2 && best < 0; ++pass) {
@@ -243,7 +270,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
   r.floor_spread_mm = chosen.spread;
   r.contact_extent_mm = chosen.extent_mm;
   r.spans_floor = chosen.spans_floor;
-  const double opposite = FloorSpread(frames, -r.up, &scratch);
+  const double opposite = FloorSpread(points, -r.up, &scratch);
   double other = std::numeric_limits<double>::infinity();
   const double cos30 = std::cos(30.0 * kPi / 180.0);
   for (int i = 0; i < num_directions; ++i) {

@@ -7,7 +7,7 @@ namespace fbm::internal {
 
 [[gnu::target_clones("avx2", "default")]] void FillMarkerBlock(const float* p, std::size_t first, std::size_t count,
                                                                            std::size_t stride, std::size_t lag,
-                                                                           const MarkerBlock& out) {
+                                                                           const MarkerBlock& out, bool gradients) {
   const double nan = NAN;
   for (std::size_t i = 0; i < count; ++i) {
     const std::size_t f = first + i * stride;
@@ -15,6 +15,7 @@ namespace fbm::internal {
     out.y[i] = p[3 * f + 1];
     out.z[i] = p[3 * f + 2];
   }
+  if (!gradients) return;
   // The first `lag` frames of the capture have no gradient.
   std::size_t head = 0;
   while (head < count && first + head * stride < lag) ++head;
@@ -32,7 +33,7 @@ namespace fbm::internal {
 }
 
 [[gnu::target_clones("avx2", "default")]] void FillFilterBlock(const float* p, std::size_t first, std::size_t count, std::size_t lag,
-                                                                 const MarkerBlock& out) {
+                                                                 const MarkerBlock& out, bool gradients) {
   const float nan = NAN;
   for (std::size_t i = 0; i < count; ++i) {
     const std::size_t f = first + i;
@@ -43,6 +44,15 @@ namespace fbm::internal {
   }
   std::size_t head = 0;
   while (head < count && first + head < lag) ++head;
+  if (!gradients) {  // only whether the gradient is defined and not zero (its norm > 0)
+    for (std::size_t i = 0; i < head; ++i) out.gradient_ok[i] = 0;
+    for (std::size_t i = head; i < count; ++i) {
+      const std::size_t f = first + i, b = 3 * (f - lag);
+      const double dx = double{p[3 * f]} - p[b], dy = double{p[3 * f + 1]} - p[b + 1], dz = double{p[3 * f + 2]} - p[b + 2];
+      out.gradient_ok[i] = dx * dx + dy * dy + dz * dz > 0;
+    }
+    return;
+  }
   for (std::size_t i = 0; i < head; ++i) {
     out.fux[i] = out.fuy[i] = out.fuz[i] = out.fnorm[i] = nan;
     out.gradient_ok[i] = 0;
@@ -103,16 +113,23 @@ float FloatBelow(double x) {
   const float c_low = FloatAbove(bounds.coherence_low), c_high = FloatBelow(bounds.coherence_high);
   const float *__restrict ax = a.fx, *__restrict ay = a.fy, *__restrict az = a.fz, *__restrict bx = b.fx, *__restrict by = b.fy,
               *__restrict bz = b.fz;
-  const std::uint8_t *__restrict ap = a.position_ok, *__restrict bp = b.position_ok, *__restrict ag = a.gradient_ok,
-                     *__restrict bg = b.gradient_ok;
+  const std::uint8_t *__restrict ap = a.position_ok, *__restrict bp = b.position_ok;
   std::uint8_t *__restrict ef = distance_flag, *__restrict cf = coherence_flag;
-  std::uint32_t ve = 0, vc = 0;  // 32-bit: wider accumulators of bytes vectorise poorly
+  std::uint32_t ve = 0;  // 32-bit: wider accumulators of bytes vectorise poorly
   for (std::size_t i = 0; i < count; ++i) {
     const float dx = ax[i] - bx[i], dy = ay[i] - by[i], dz = az[i] - bz[i];
     const float e = dx * dx + dy * dy + dz * dz;
     const std::uint8_t ok = ap[i] & bp[i];
     ve += ok;
     ef[i] = ok & !(e >= e_low && e <= e_high);
+  }
+  *distance_valid = ve;
+  const std::uint8_t *__restrict ag = a.gradient_ok, *__restrict bg = b.gradient_ok;
+  std::uint32_t vc = 0;
+  if (coherence_flag == nullptr) {  // the count of frames with both gradients defined only
+    for (std::size_t i = 0; i < count; ++i) vc += ag[i] & bg[i];
+    *coherence_valid = vc;
+    return;
   }
   const float *__restrict aux = a.fux, *__restrict auy = a.fuy, *__restrict auz = a.fuz, *__restrict an = a.fnorm,
               *__restrict bux = b.fux, *__restrict buy = b.fuy, *__restrict buz = b.fuz, *__restrict bn = b.fnorm;
@@ -137,7 +154,6 @@ float FloatBelow(double x) {
       cf[i] = ok & !(c - margin >= c_low && c + margin <= c_high);
     }
   }
-  *distance_valid = ve;
   *coherence_valid = vc;
 }
 
@@ -149,6 +165,7 @@ float FloatBelow(double x) {
     const double dx = ax[i] - bx[i], dy = ay[i] - by[i], dz = az[i] - bz[i];
     squared_distance[i] = dx * dx + dy * dy + dz * dz;
   }
+  if (coherence == nullptr) return;
   const double *agx = a.gx, *agy = a.gy, *agz = a.gz, *an = a.norm, *bgx = b.gx, *bgy = b.gy, *bgz = b.gz, *bn = b.norm;
   if (sum_denominator) {
     for (std::size_t i = 0; i < count; ++i) {

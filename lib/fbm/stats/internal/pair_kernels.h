@@ -25,11 +25,14 @@ constexpr int kMarkerBlockFloats = 7;
 constexpr int kMarkerBlockBytes = 2;
 
 // Fills the double arrays of `out` for frames first, first + stride, ... (count of them) of one
-// marker (xyz: 3 floats per frame, NaN where missing); `out` arrays hold `count` values.
+// marker (xyz: 3 floats per frame, NaN where missing); `out` arrays hold `count` values. Without
+// `gradients` only the positions are filled.
 void FillMarkerBlock(const float* xyz, std::size_t first, std::size_t count, std::size_t stride, std::size_t lag,
-                     const MarkerBlock& out);
-// Fills the float arrays and the usability bytes of `out` for frames [first, first + count).
-void FillFilterBlock(const float* xyz, std::size_t first, std::size_t count, std::size_t lag, const MarkerBlock& out);
+                     const MarkerBlock& out, bool gradients = true);
+// Fills the float arrays and the usability bytes of `out` for frames [first, first + count);
+// without `gradients` the positions and both usability bytes only (no unit gradient or norm).
+void FillFilterBlock(const float* xyz, std::size_t first, std::size_t count, std::size_t lag, const MarkerBlock& out,
+                     bool gradients = true);
 
 // The exact values of PairBlockValues at frame f of markers with positions pa and pb (the
 // same operations, so the same doubles); ExactCoherence needs f >= lag.
@@ -57,7 +60,8 @@ void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t coun
 
 // For each frame of the block: the squared distance |P_A - P_B|^2 (eq. 1 before the root;
 // NaN where either is missing) and D^c (eq. 3; NaN where either gradient is undefined), with
-// the cosine's denominator |dA| |dB| or, as printed in the paper, |dA| + |dB|.
+// the cosine's denominator |dA| |dB| or, as printed in the paper, |dA| + |dB|; a null
+// `coherence` skips D^c.
 void PairBlockValues(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator,
                      double* squared_distance, double* coherence);
 
