@@ -86,10 +86,13 @@ const fbm::Capture& Chain400() {
   return c;
 }
 
+// range(0): 1 = R^E and R^c (the paper's method), 0 = R^E alone (`--method auto`; the bare pass
+// is the least work R^E needs).
 void BM_PairwiseVsBarePass(benchmark::State& state) {
   const fbm::Capture& c = Chain400();
   fbm::PairwiseRangeOptions o;
   o.num_threads = 2;
+  o.coherence = state.range(0) == 1;
   const fbm::bench::BarePassData bare = fbm::bench::PrepareBarePass(c.points);
   double fbm_s = 0, bare_s = 0;
   for (auto _ : state) {
@@ -106,7 +109,7 @@ void BM_PairwiseVsBarePass(benchmark::State& state) {
   state.counters["bare_s"] = bare_s / n;
   state.counters["ratio"] = fbm_s / bare_s;
 }
-BENCHMARK(BM_PairwiseVsBarePass)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_PairwiseVsBarePass)->ArgName("with_coherence")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // The sweep over markers M and frames N of issue 11 (rigid chains of M/8 segments x 8 markers,
 // generated once per size): the pairwise statistics on 2 threads, with pair-frames per second and

@@ -60,8 +60,8 @@ TEST(PairwiseRanges, AgreesWithBruteForceWithGaps) {
 
 // The formulas of eqs. (1)-(3) one pair at a time in the scalar order of operations (double
 // from the float positions), with a selection-based percentile: the tiled, blocked and
-// vectorised computation must give the same doubles, bit for bit, across tile edges (37
-// markers: three tiles of 16), block edges (1 300 frames: blocks of 512) and gaps, for every
+// vectorised computation must give the same doubles, bit for bit, across tile edges (70
+// markers: three tiles of 32), block edges (1 300 frames: blocks of 256) and gaps, for every
 // percentile method, both cosines and a gradient lag.
 void ScalarReference(const Trajectories& t, int a, int b, const PairwiseRangeOptions& o, double* re, double* rc, int* ne,
                      int* nc) {
@@ -92,7 +92,7 @@ void ScalarReference(const Trajectories& t, int a, int b, const PairwiseRangeOpt
 }
 
 TEST(PairwiseRanges, BitIdenticalToTheScalarFormulasAcrossTilesAndBlocks) {
-  const Capture cap = testing::MakeRandomCapture({.num_markers = 37, .num_frames = 1300, .gap_fraction = 0.1, .seed = 31});
+  const Capture cap = testing::MakeRandomCapture({.num_markers = 70, .num_frames = 1300, .gap_fraction = 0.1, .seed = 31});
   struct Variant {
     QuantileMethod method;
     CosineDenominator cosine;
@@ -114,8 +114,8 @@ TEST(PairwiseRanges, BitIdenticalToTheScalarFormulasAcrossTilesAndBlocks) {
     const PairwiseRanges r = ComputePairwiseRanges(o, cap.points);
     SCOPED_TRACE(std::string(QuantileMethodName(v.method)) + " lag " + std::to_string(v.lag));
     int checked = 0;
-    for (int a = 0; a < 37; ++a) {
-      for (int b = a + 1; b < 37; ++b) {
+    for (int a = 0; a < 70; ++a) {
+      for (int b = a + 1; b < 70; ++b) {
         double re, rc;
         int ne, nc;
         ScalarReference(cap.points, a, b, o, &re, &rc, &ne, &nc);
@@ -126,7 +126,7 @@ TEST(PairwiseRanges, BitIdenticalToTheScalarFormulasAcrossTilesAndBlocks) {
         ++checked;
       }
     }
-    EXPECT_EQ(checked, 37 * 36 / 2);
+    EXPECT_EQ(checked, 70 * 69 / 2);
   }
 }
 
@@ -176,7 +176,7 @@ TEST(PairwiseRanges, DistanceOnlyGivesTheSameDistanceRangesAndNoCoherence) {
   PairwiseRangeOptions o;
   o.num_threads = 2;
   o.coherence = false;
-  for (const Capture& cap : {testing::MakeRandomCapture({.num_markers = 37, .num_frames = 1300, .gap_fraction = 0.1, .seed = 31}),
+  for (const Capture& cap : {testing::MakeRandomCapture({.num_markers = 70, .num_frames = 1300, .gap_fraction = 0.1, .seed = 31}),
                              testing::MakeRandomCapture({.num_markers = 18, .num_frames = 9000, .gap_fraction = 0.05, .seed = 32}),
                              testing::MakeRandomCapture({.num_markers = 20, .num_frames = 200, .gap_fraction = 0.1, .seed = 33})}) {
     const int M = cap.NumMarkers();
@@ -228,7 +228,7 @@ TEST(PairwiseRanges, ThreadCountDoesNotChangeTheResult) {
 // The progress callback counts every pair once, from whichever thread finished it, and does not
 // change the result.
 TEST(PairwiseRanges, ProgressCountsEveryPairOnce) {
-  const Capture cap = testing::MakeRandomCapture({.num_markers = 37, .num_frames = 300, .gap_fraction = 0.05, .seed = 14});
+  const Capture cap = testing::MakeRandomCapture({.num_markers = 70, .num_frames = 300, .gap_fraction = 0.05, .seed = 14});
   PairwiseRangeOptions quiet, counted;
   std::atomic<std::size_t> pairs{0}, calls{0};
   counted.num_threads = 2;
@@ -237,8 +237,8 @@ TEST(PairwiseRanges, ProgressCountsEveryPairOnce) {
     ++calls;
   };
   const PairwiseRanges a = ComputePairwiseRanges(quiet, cap.points), b = ComputePairwiseRanges(counted, cap.points);
-  EXPECT_EQ(pairs.load(), 37u * 36u / 2u);
-  EXPECT_EQ(calls.load(), 6u);  // tiles of 16: 3 tiles, 6 tile pairs
+  EXPECT_EQ(pairs.load(), 70u * 69u / 2u);
+  EXPECT_EQ(calls.load(), 6u);  // tiles of 32: 3 tiles, 6 tile pairs
   EXPECT_EQ(a.distance_range, b.distance_range);
   EXPECT_EQ(a.coherence_range, b.coherence_range);
 }

@@ -17,11 +17,14 @@
 namespace fbm {
 namespace {
 
-// Markers per tile and frames per block: a tile pair's filter blocks (2 x 16 markers x 512 frames
-// x 7 floats and 2 bytes, 480 KB) stay in L2 while its 256 pairs are computed, and each position
-// is read from memory once per tile pair instead of once per pair.
-constexpr int kTile = 16;
-constexpr std::size_t kBlock = 512;
+// Markers per tile and frames per block: a tile pair's filter blocks (2 x 32 markers x 256 frames
+// x 7 floats and 2 bytes, 480 KB) stay in L2 while its 1 024 pairs are computed, and each
+// position is read from memory once per tile pair instead of once per pair. Tiles of 32 rather
+// than 16 halve how often the capture is read (at 1 000 x 100 000 it is far larger than any cache
+// and the filling was a third of the time): R^E alone 66 -> 56 s there, 400 x 30 000 5.2 -> 4.9
+// s (auto) and 8.2 -> 7.1 s (paper); tiles of 64 (blocks of 128) and blocks of 512 were slower.
+constexpr int kTile = 32;
+constexpr std::size_t kBlock = 256;
 // Series of at least kSampleFrom frames first look at about kSampleSize evenly spaced frames
 // (every 16th at least): the sample's order statistics at twice the rank a tail needs seed its
 // threshold, so that the full pass keeps about twice the values it must instead of every value

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -35,12 +36,28 @@ struct FramePoints {
 [[gnu::target_clones("avx2", "default")]] double LowestHeight(const double* __restrict x, const double* __restrict y,
                                                                 const double* __restrict z, std::size_t begin, std::size_t end,
                                                                 double nx, double ny, double nz) {
-  double lo = std::numeric_limits<double>::infinity();
-  for (std::size_t i = begin; i < end; ++i) {
-    const double h = (nx * x[i] + ny * y[i]) + nz * z[i];
+  // Running minima four at a time (GCC vector extensions: the minimum does not depend on the
+  // order in which it is taken), then the rest one by one.
+  typedef double V4 __attribute__((vector_size(32)));
+  const V4 vx = {nx, nx, nx, nx}, vy = {ny, ny, ny, ny}, vz = {nz, nz, nz, nz};
+  const double inf = std::numeric_limits<double>::infinity();
+  V4 lo = {inf, inf, inf, inf};
+  std::size_t i = begin;
+  for (; i + 4 <= end; i += 4) {
+    V4 px, py, pz;
+    std::memcpy(&px, x + i, sizeof px);
+    std::memcpy(&py, y + i, sizeof py);
+    std::memcpy(&pz, z + i, sizeof pz);
+    const V4 h = (vx * px + vy * py) + vz * pz;
     lo = h < lo ? h : lo;
   }
-  return lo;
+  double m = inf;
+  for (int k = 0; k < 4; ++k) m = lo[k] < m ? lo[k] : m;
+  for (; i < end; ++i) {
+    const double h = (nx * x[i] + ny * y[i]) + nz * z[i];
+    m = h < m ? h : m;
+  }
+  return m;
 }
 
 // P90 - P10 over the frames of the lowest marker's height along n.

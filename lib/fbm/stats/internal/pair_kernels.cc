@@ -44,12 +44,16 @@ namespace fbm::internal {
   }
   std::size_t head = 0;
   while (head < count && first + head < lag) ++head;
-  if (!gradients) {  // only whether the gradient is defined and not zero (its norm > 0)
+  if (!gradients) {
+    // Only whether the gradient is defined and not zero, decided on the floats: the norm in
+    // double below is > 0 exactly when no coordinate is NaN and one differs (the difference of
+    // two floats in double is 0 only when they are equal, and its square cannot underflow).
     for (std::size_t i = 0; i < head; ++i) out.gradient_ok[i] = 0;
     for (std::size_t i = head; i < count; ++i) {
-      const std::size_t f = first + i, b = 3 * (f - lag);
-      const double dx = double{p[3 * f]} - p[b], dy = double{p[3 * f + 1]} - p[b + 1], dz = double{p[3 * f + 2]} - p[b + 2];
-      out.gradient_ok[i] = dx * dx + dy * dy + dz * dz > 0;
+      const std::size_t f = 3 * (first + i), b = 3 * (first + i - lag);
+      const float x1 = p[f], y1 = p[f + 1], z1 = p[f + 2], x0 = p[b], y0 = p[b + 1], z0 = p[b + 2];
+      const bool defined = (x1 == x1) & (y1 == y1) & (z1 == z1) & (x0 == x0) & (y0 == y0) & (z0 == z0);
+      out.gradient_ok[i] = defined & ((x1 != x0) | (y1 != y0) | (z1 != z0));
     }
     return;
   }
