@@ -56,6 +56,23 @@ TEST(LabelMap, RefusesPatternsThatRepeatARepetition) {
     m["rules"][0]["match"] = good;
     EXPECT_NO_THROW(ReferenceFromLabelMap(m, {"LFHD"}, "m.json")) << good;
   }
+  // Numbers std::regex would read without a bound (fuzzing: a backreference "\\666...6" overflowed
+  // a long in its compiler) are refused before it sees them; small counts stay.
+  for (const char* bad : {"^L(U\\66666666666666666666666)$", "^(a)\\1$", "^a{99999999999999999999}$", "^a{2,1001}$", "^a{00001001}$"}) {
+    nlohmann::json m = kMap;
+    m["rules"][0]["match"] = bad;
+    try {
+      ReferenceFromLabelMap(m, {"LFHD"}, "m.json");
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("which label maps do not support"), std::string::npos) << e.what();
+    }
+  }
+  for (const char* good : {"^a{1000}$", "^a{2,1000}$", "^[{9999}]x$", "^LTH12345$", "^\\{99999\\}$"}) {
+    nlohmann::json m = kMap;
+    m["rules"][0]["match"] = good;
+    EXPECT_NO_THROW(ReferenceFromLabelMap(m, {"LFHD"}, "m.json")) << good;
+  }
   // A label far longer than any marker name matches no rule (and costs no deep recursion).
   const ReferenceStructure r = ReferenceFromLabelMap(kMap, {"L" + std::string(100000, 'E') + "LB"}, "m.json");
   EXPECT_EQ(r.marker_segment, (std::vector<int>{-1}));

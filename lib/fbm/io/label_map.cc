@@ -1,5 +1,6 @@
 #include "fbm/io/label_map.h"
 
+#include <cctype>
 #include <regex>
 #include <vector>
 
@@ -66,6 +67,36 @@ bool RepeatsARepetition(const std::string& p) {
   return false;
 }
 
+// Why a pattern's numbers cannot be compiled safely, or empty: a backreference ("\\1"; std::regex
+// reads its number into a long without a bound, and fuzzing found "\\666...6" overflowing it) or
+// a repetition count above 1 000 ("a{99999999999}", read the same way). Marker-name conventions
+// need neither.
+std::string UnsafeNumber(const std::string& p) {
+  bool in_class = false;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const char c = p[i];
+    if (c == '\\') {
+      if (i + 1 < p.size() && p[i + 1] >= '1' && p[i + 1] <= '9') return "a backreference";
+      ++i;
+      continue;
+    }
+    if (in_class) {
+      in_class = c != ']';
+      continue;
+    }
+    if (c == '[') {
+      in_class = true;
+      continue;
+    }
+    if (c != '{') continue;
+    for (std::size_t k = i + 1, digits = 0; k < p.size() && p[k] != '}'; ++k) {
+      digits = std::isdigit(static_cast<unsigned char>(p[k])) ? digits + 1 : 0;
+      if (digits > 3 && !(digits == 4 && p.compare(k - 3, 4, "1000") == 0)) return "a repetition count above 1000";
+    }
+  }
+  return "";
+}
+
 // Labels longer than this match no rule (std::regex recurses once per character it repeats
 // over; marker names are a few characters).
 constexpr std::size_t kMaxMatchedLabel = 256;
@@ -114,6 +145,10 @@ ReferenceStructure ReferenceFromLabelMap(const nlohmann::json& j, const std::vec
       constexpr std::size_t kMaxPattern = 256;
       if (pattern.size() > kMaxPattern) {
         throw Error(name + ": label map rule's pattern is longer than " + std::to_string(kMaxPattern) + " characters");
+      }
+      if (const std::string why = UnsafeNumber(pattern); !why.empty()) {
+        throw Error(name + ": label map rule '" + pattern.substr(0, 40) + (pattern.size() > 40 ? "...'" : "'") + " has " + why +
+                    ", which label maps do not support");
       }
       if (RepeatsARepetition(pattern)) {
         throw Error(name + ": label map rule '" + pattern +
