@@ -134,6 +134,7 @@ std::vector<Variant> AutoVariants() {
   // The default before the nearest-mean tree (issue 10, fifth session).
   with("auto-votes", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kVotes; });
   with("auto-axis-off", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kOff; });
+  with("auto-axis-better", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kBetter; });
   with("auto-axis-accepted", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kAccepted; });
   with("auto-axis-rigid", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kRigid; });
   with("auto-axis-every", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kEvery; });
@@ -268,7 +269,7 @@ int RunReal(const std::string& out, const std::string& revision) {
     }
     // auto with its defaults, and the clustering variants of the ablation.
     static const std::set<std::string> kRealVariants = {
-        "auto",           "auto-no-local-scale",  "auto-axis-off",          "auto-vote-distance-0", "auto-votes",
+        "auto",           "auto-no-local-scale",  "auto-axis-off",          "auto-axis-better", "auto-vote-distance-0", "auto-votes",
         "auto-no-rejoin", "auto-average-linkage", "auto-average-veto-0.25", "auto-no-computed"};
     for (const Variant& v : AutoVariants()) {
       if (!kRealVariants.count(v.name)) continue;

@@ -29,10 +29,10 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   {
     bool known = false;
     for (auto rule : {AxisMarkerRule::kOff, AxisMarkerRule::kAccepted, AxisMarkerRule::kRigid, AxisMarkerRule::kBetter,
-                      AxisMarkerRule::kEvery, AxisMarkerRule::kRigidEvery}) {
+                      AxisMarkerRule::kEvery, AxisMarkerRule::kRigidEvery, AxisMarkerRule::kBridge}) {
       if (a.auto_axis_markers == AxisMarkerRuleName(rule)) x.axis_markers = rule, known = true;
     }
-    if (!known) throw Error("--auto-axis-markers: expected off, accepted, rigid, better, every or rigid-every, got '" + a.auto_axis_markers + "'");
+    if (!known) throw Error("--auto-axis-markers: expected off, accepted, rigid, better, every, rigid-every or bridge, got '" + a.auto_axis_markers + "'");
   }
   if (a.auto_transform == "identity") {
     x.gmm.transform = MixtureTransform::kIdentity;
@@ -82,7 +82,7 @@ void AddInferOptions(CLI::App* cmd, InferArgs* args) {
       ->capture_default_str();
   cmd->add_flag("--auto-coherence", args->auto_coherence, "auto: judge pairs by R^c as well as R^E");
   cmd->add_option("--auto-axis-markers", args->auto_axis_markers,
-                  "auto: markers a group's parent accepts move to it (joint-axis landmarks): off, accepted, rigid, better, every or rigid-every")
+                  "auto: markers a group's parent accepts move to it (joint-axis landmarks): off, accepted, rigid, better, every, rigid-every or bridge")
       ->capture_default_str();
   cmd->add_flag("--auto-no-rejoin", args->auto_no_rejoin,
                 "auto: do not join pieces of one body part (clusters that turn or move against each other no more than the allowance explains)");

@@ -30,7 +30,7 @@ struct InferArgs {
   bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false, auto_no_rejoin = false,
        auto_no_local_scale = false;
   double auto_veto = 1.0;
-  std::string auto_axis_markers = "better";
+  std::string auto_axis_markers = "bridge";
   double auto_min_rotation = 3.0;
   double auto_vote_distance = 1.0;
   double auto_noise_floor = 1.25, auto_min_valid = 0.25;

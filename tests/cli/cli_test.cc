@@ -325,10 +325,14 @@ TEST(CliInfer, AutoOptionsAreUsedAndRecorded) {
   EXPECT_EQ(j.at("options").at("auto").at("parents").get<std::string>(), "nearest_tree");
   EXPECT_TRUE(j.at("options").at("auto").at("local_scale").get<bool>());
   EXPECT_EQ(j.at("options").at("auto").at("vote_distance_weight").get<double>(), 1.0);
-  EXPECT_EQ(j.at("options").at("auto").at("axis_markers").get<std::string>(), "better");
+  EXPECT_EQ(j.at("options").at("auto").at("axis_markers").get<std::string>(), "bridge");
   ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-parents votes").exit_code, 0);
   j = nlohmann::json::parse(std::string(MappedFile(model).text()));
   EXPECT_EQ(j.at("options").at("auto").at("parents").get<std::string>(), "votes");
+  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-axis-markers better").exit_code, 0);
+  j = nlohmann::json::parse(std::string(MappedFile(model).text()));
+  EXPECT_EQ(j.at("options").at("auto").at("axis_markers").get<std::string>(), "better");
+  EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-axis-markers sideways").exit_code, 2);
   EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-vote-distance -1").exit_code, 2);
   EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-parents forest").exit_code, 2);
 }

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <set>
 #include <string>
 
@@ -139,6 +140,50 @@ synth::SynthOptions DemoArtefacts(const std::string& body, std::uint64_t seed) {
   so.artefacts = synth::DemoArtefacts();
   so.seed = seed;
   return so;
+}
+
+// `--auto-axis-markers bridge`: a knee or ankle marker on its hinge's axis keeps its distance to
+// the parent part while the rest of its group turns about the joint, so it goes to the parent
+// (the proximal segment, as Plug-in-Gait counts such landmarks) even where soft tissue makes it
+// fit the distal group better, which `better` requires. Human ROM captures with the demo's
+// artefacts: with `bridge` at least as many of the six hinge-axis markers (KNE, ANK, ELB) sit in
+// a group led by their own segment, and more in all.
+TEST(AutoInference, BridgeRuleTakesHingeAxisMarkersToTheProximalPart) {
+  int better_right = 0, bridge_right = 0;
+  for (std::uint64_t seed : {1003, 1004, 1005, 1006}) {
+    const synth::SynthResult s = synth::Synthesize(DemoArtefacts("human", seed));
+    std::map<std::string, std::string> segment;
+    for (std::size_t m = 0; m < s.capture.labels.size(); ++m) {
+      segment[s.capture.labels[m]] = s.truth.structure.segment_names[s.truth.structure.marker_segment[m]];
+    }
+    auto right = [&](AxisMarkerRule rule) {
+      FbmOptions o = AutoMethod();
+      o.automatic.axis_markers = rule;
+      const FbmModel m = InferFbm(o, s.capture).model;
+      int n = 0;
+      for (const auto& g : m.groups) {
+        std::map<std::string, int> count;
+        for (int k : g.markers) ++count[segment[m.markers[k]]];
+        for (int k : g.markers) {
+          const std::string& l = m.markers[k];
+          const std::string suffix = l.substr(1);
+          if (suffix != "KNE" && suffix != "ANK" && suffix != "ELB") continue;
+          // Its own segment holds the most of the group's other markers.
+          std::map<std::string, int> others = count;
+          --others[segment[l]];
+          int own = others[segment[l]], best = 0;
+          for (const auto& [name, c] : others) best = std::max(best, c);
+          n += own > 0 && own == best;
+        }
+      }
+      return n;
+    };
+    const int b = right(AxisMarkerRule::kBetter), r = right(AxisMarkerRule::kBridge);
+    EXPECT_GE(r, b) << "seed " << seed;
+    better_right += b;
+    bridge_right += r;
+  }
+  EXPECT_GT(bridge_right, better_right);
 }
 
 // Complete linkage splits a body part with many skin markers into pieces (soft tissue moves each

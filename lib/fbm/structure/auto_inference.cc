@@ -142,6 +142,7 @@ std::string_view AxisMarkerRuleName(AxisMarkerRule rule) {
     case AxisMarkerRule::kBetter: return "better";
     case AxisMarkerRule::kEvery: return "every";
     case AxisMarkerRule::kRigidEvery: return "rigid-every";
+    case AxisMarkerRule::kBridge: return "bridge";
   }
   return "?";
 }
@@ -528,13 +529,24 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
         // The mean known dissimilarity of m to the other members of a group; NaN: none known.
         auto mean_to = [&](const std::vector<int>& members) { return MeanBetween(d, {m}, members); };
         double to_parent = mean_to(groups[p]);
-        if (options.axis_markers == AxisMarkerRule::kEvery || options.axis_markers == AxisMarkerRule::kRigidEvery) {
+        const bool bridge = options.axis_markers == AxisMarkerRule::kBridge;
+        if (options.axis_markers == AxisMarkerRule::kEvery || options.axis_markers == AxisMarkerRule::kRigidEvery || bridge) {
           // the largest, as complete linkage judges
           for (int b : groups[p]) {
             if (!std::isnan(d(m, b))) to_parent = std::max(to_parent, d(m, b));
           }
         }
-        const bool better = options.axis_markers != AxisMarkerRule::kBetter || to_parent <= mean_to(groups[g]);
+        bool better = options.axis_markers != AxisMarkerRule::kBetter || to_parent <= mean_to(groups[g]);
+        if (bridge) {  // m's farthest R^E to the parent below every other member's nearest
+          double farthest = -1, others_nearest = std::numeric_limits<double>::infinity();
+          for (int b : groups[p]) {
+            if (!std::isnan(RE(m, b))) farthest = std::max(farthest, RE(m, b));
+            for (int y : groups[g]) {
+              if (y != m && !std::isnan(RE(y, b))) others_nearest = std::min(others_nearest, RE(y, b));
+            }
+          }
+          better = farthest >= 0 && farthest < others_nearest;
+        }
         // The group keeps at least one marker.
         if (to_parent <= cut && better && moved[g].size() > 1) {
           moved[g].erase(std::find(moved[g].begin(), moved[g].end(), m));

@@ -78,8 +78,13 @@ Eigen::MatrixXd NearestMeanWeights(const std::vector<std::vector<int>>& groups, 
 // kRigidEvery: within the strict rigid limit (noise floor and mixture, no allowance) of every
 // marker of the parent: a marker on the axis of a joint that moves, which soft tissue does not
 // move off it (with soft tissue no marker passes and nothing moves).
-enum class AxisMarkerRule { kOff, kAccepted, kRigid, kBetter, kEvery, kRigidEvery };
-std::string_view AxisMarkerRuleName(AxisMarkerRule rule);  // "off", "accepted", "rigid", "better", "every", "rigid-every"
+// kBridge: kEvery, and the marker is its group's bridge to the parent: its largest R^E to the
+// parent's markers is smaller than the smallest R^E of any other marker of its group to them. A
+// marker on the joint keeps its distance to the parent while the rest of its group turns about
+// the joint; soft tissue decides which of the two it fits better (kBetter), not this.
+enum class AxisMarkerRule { kOff, kAccepted, kRigid, kBetter, kEvery, kRigidEvery, kBridge };
+// "off", "accepted", "rigid", "better", "every", "rigid-every", "bridge"
+std::string_view AxisMarkerRuleName(AxisMarkerRule rule);
 
 struct AutoOptions {
   MarkerNoiseOptions noise;
@@ -157,8 +162,10 @@ struct AutoOptions {
   double vote_distance_weight = 1.0;
   // kBetter by default since the local scale (experiment 04, 50 captures per condition, paired
   // against kOff: ARI +0.004 to +0.016 on 9 of 11 conditions, level on the dense human, gait and
-  // chain, edge F1 level everywhere, the real recordings unchanged).
-  AxisMarkerRule axis_markers = AxisMarkerRule::kBetter;
+  // chain, edge F1 level everywhere, the real recordings unchanged); kBridge since issue 10's
+  // sixth session (README, step 8: human ROM ARI +0.049 [+0.037, +0.062] paired against kBetter,
+  // 50 captures, gait only -0.022).
+  AxisMarkerRule axis_markers = AxisMarkerRule::kBridge;
   // A marker alone in its cluster and valid in fewer than this share of the frames is
   // unassigned; [0, 1]. 0.25: a ghost or an unlabelled fragment is seen for moments; a body part
   // is not claimed on a quarter of a capture by one marker.
