@@ -91,6 +91,28 @@ void ScalarReference(const Trajectories& t, int a, int b, const PairwiseRangeOpt
   *rc = InterPercentileRange(dc, o.coherence_low_percent, o.coherence_high_percent, o.quantile);
 }
 
+// Every pair of `t` against ScalarReference: counts, R^E and (when computed) R^c bit for bit;
+// without R^c its cells are NaN.
+void ExpectBitIdentical(const Trajectories& t, const PairwiseRangeOptions& o) {
+  const PairwiseRanges r = ComputePairwiseRanges(o, t);
+  for (int a = 0; a < t.NumMarkers(); ++a) {
+    for (int b = a + 1; b < t.NumMarkers(); ++b) {
+      double re, rc;
+      int ne, nc;
+      ScalarReference(t, a, b, o, &re, &rc, &ne, &nc);
+      ASSERT_EQ(r.common_frames(a, b), ne) << a << " " << b;
+      ASSERT_EQ(r.gradient_frames(a, b), nc) << a << " " << b;
+      ASSERT_EQ(r.distance_range(a, b), re) << a << " " << b;
+      ASSERT_EQ(r.distance_range(b, a), re) << a << " " << b;
+      if (o.coherence) {
+        ASSERT_EQ(r.coherence_range(a, b), rc) << a << " " << b;
+      } else {
+        ASSERT_TRUE(std::isnan(r.coherence_range(a, b))) << a << " " << b;
+      }
+    }
+  }
+}
+
 TEST(PairwiseRanges, BitIdenticalToTheScalarFormulasAcrossTilesAndBlocks) {
   const Capture cap = testing::MakeRandomCapture({.num_markers = 70, .num_frames = 1300, .gap_fraction = 0.1, .seed = 31});
   struct Variant {
@@ -111,37 +133,8 @@ TEST(PairwiseRanges, BitIdenticalToTheScalarFormulasAcrossTilesAndBlocks) {
     o.distance_low_percent = v.low;
     o.distance_high_percent = v.high;
     o.num_threads = 2;
-    const PairwiseRanges r = ComputePairwiseRanges(o, cap.points);
     SCOPED_TRACE(std::string(QuantileMethodName(v.method)) + " lag " + std::to_string(v.lag));
-    int checked = 0;
-    for (int a = 0; a < 70; ++a) {
-      for (int b = a + 1; b < 70; ++b) {
-        double re, rc;
-        int ne, nc;
-        ScalarReference(cap.points, a, b, o, &re, &rc, &ne, &nc);
-        ASSERT_EQ(r.common_frames(a, b), ne) << a << " " << b;
-        ASSERT_EQ(r.gradient_frames(a, b), nc) << a << " " << b;
-        ASSERT_EQ(r.distance_range(a, b), re) << a << " " << b;
-        ASSERT_EQ(r.coherence_range(a, b), rc) << a << " " << b;
-        ++checked;
-      }
-    }
-    EXPECT_EQ(checked, 70 * 69 / 2);
-  }
-}
-
-void ExpectBitIdentical(const Trajectories& t, const PairwiseRangeOptions& o) {
-  const PairwiseRanges r = ComputePairwiseRanges(o, t);
-  for (int a = 0; a < t.NumMarkers(); ++a) {
-    for (int b = a + 1; b < t.NumMarkers(); ++b) {
-      double re, rc;
-      int ne, nc;
-      ScalarReference(t, a, b, o, &re, &rc, &ne, &nc);
-      ASSERT_EQ(r.common_frames(a, b), ne) << a << " " << b;
-      ASSERT_EQ(r.gradient_frames(a, b), nc) << a << " " << b;
-      ASSERT_EQ(r.distance_range(a, b), re) << a << " " << b;
-      ASSERT_EQ(r.coherence_range(a, b), rc) << a << " " << b;
-    }
+    ExpectBitIdentical(cap.points, o);
   }
 }
 
@@ -179,21 +172,8 @@ TEST(PairwiseRanges, DistanceOnlyGivesTheSameDistanceRangesAndNoCoherence) {
   for (const Capture& cap : {testing::MakeRandomCapture({.num_markers = 70, .num_frames = 1300, .gap_fraction = 0.1, .seed = 31}),
                              testing::MakeRandomCapture({.num_markers = 18, .num_frames = 9000, .gap_fraction = 0.05, .seed = 32}),
                              testing::MakeRandomCapture({.num_markers = 20, .num_frames = 200, .gap_fraction = 0.1, .seed = 33})}) {
-    const int M = cap.NumMarkers();
-    const PairwiseRanges r = ComputePairwiseRanges(o, cap.points);
-    for (int a = 0; a < M; ++a) {
-      EXPECT_EQ(r.coherence_range(a, a), 0.0);
-      for (int b = a + 1; b < M; ++b) {
-        double re, rc;
-        int ne, nc;
-        ScalarReference(cap.points, a, b, o, &re, &rc, &ne, &nc);
-        ASSERT_EQ(r.common_frames(a, b), ne) << a << " " << b;
-        ASSERT_EQ(r.distance_range(a, b), re) << a << " " << b;
-        ASSERT_EQ(r.distance_range(b, a), re) << a << " " << b;
-        ASSERT_EQ(r.gradient_frames(a, b), nc) << a << " " << b;
-        ASSERT_TRUE(std::isnan(r.coherence_range(a, b))) << a << " " << b;
-      }
-    }
+    ExpectBitIdentical(cap.points, o);
+    EXPECT_EQ(ComputePairwiseRanges(o, cap.points).coherence_range(0, 0), 0.0);
   }
   // A marker seen in every other frame, and one that never moves, have no gradient: their pairs
   // are unknown with R^c and without it.
