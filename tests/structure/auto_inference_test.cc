@@ -145,12 +145,12 @@ synth::SynthOptions DemoArtefacts(const std::string& body, std::uint64_t seed) {
 // `--auto-axis-markers bridge`: a knee or ankle marker on its hinge's axis keeps its distance to
 // the parent part while the rest of its group turns about the joint, so it goes to the parent
 // (the proximal segment, as Plug-in-Gait counts such landmarks) even where soft tissue makes it
-// fit the distal group better, which `better` requires. Human ROM captures with the demo's
-// artefacts: with `bridge` at least as many of the six hinge-axis markers (KNE, ANK, ELB) sit in
-// a group led by their own segment, and more in all.
+// fit the distal group better, which `better` requires. Six human ROM captures with the demo's
+// artefacts: with `bridge` clearly more of the six hinge-axis markers (KNE, ANK, ELB) per capture
+// sit in a group led by their own segment.
 TEST(AutoInference, BridgeRuleTakesHingeAxisMarkersToTheProximalPart) {
   int better_right = 0, bridge_right = 0;
-  for (std::uint64_t seed : {1003, 1004, 1005, 1006}) {
+  for (std::uint64_t seed : {1003, 1004, 1005, 1006, 1007, 1008}) {
     const synth::SynthResult s = synth::Synthesize(DemoArtefacts("human", seed));
     std::map<std::string, std::string> segment;
     for (std::size_t m = 0; m < s.capture.labels.size(); ++m) {
@@ -179,11 +179,12 @@ TEST(AutoInference, BridgeRuleTakesHingeAxisMarkersToTheProximalPart) {
       return n;
     };
     const int b = right(AxisMarkerRule::kBetter), r = right(AxisMarkerRule::kBridge);
-    EXPECT_GE(r, b) << "seed " << seed;
     better_right += b;
     bridge_right += r;
   }
-  EXPECT_GT(bridge_right, better_right);
+  // Summed over the captures (one capture can go either way by a marker: the clang build's
+  // captures differ from GCC's in the last bits); GCC: 30 against 23 of 36.
+  EXPECT_GE(bridge_right, better_right + 3) << "bridge " << bridge_right << ", better " << better_right;
 }
 
 // Complete linkage splits a body part with many skin markers into pieces (soft tissue moves each
