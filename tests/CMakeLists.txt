@@ -13,7 +13,7 @@ if(FBM_BUILD_TESTS)
             io/hostile_input_test.cc
     DEPS fbm_io)
   fbm_add_test(stats_test
-    SOURCES stats/quantile_test.cc stats/streaming_tails_test.cc stats/pairwise_ranges_test.cc stats/partition_metrics_test.cc stats/marker_noise_test.cc stats/rigid_fit_test.cc
+    SOURCES stats/quantile_test.cc stats/streaming_tails_test.cc stats/pairwise_ranges_test.cc stats/partition_metrics_test.cc stats/marker_noise_test.cc stats/rigid_fit_test.cc stats/sphere_fit_test.cc
             stats/confidence_intervals_test.cc
     DEPS fbm_stats fbm_synth)
   target_compile_definitions(stats_test PRIVATE FBM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

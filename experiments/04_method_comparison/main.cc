@@ -131,6 +131,8 @@ std::vector<Variant> AutoVariants() {
   with("auto-vote-distance-0", [](fbm::AutoOptions& a) { a.vote_distance_weight = 0; });
   with("auto-vote-distance-2", [](fbm::AutoOptions& a) { a.vote_distance_weight = 2; });
   with("auto-spanning-tree", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kSpanningTree; });
+  // Each link checked by its joint (issue 10, seventh session): off, the default before.
+  with("auto-no-joint-relink", [](fbm::AutoOptions& a) { a.joint_relink = false; });
   // The default before the nearest-mean tree (issue 10, fifth session).
   with("auto-votes", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kVotes; });
   with("auto-axis-off", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kOff; });
@@ -270,7 +272,7 @@ int RunReal(const std::string& out, const std::string& revision) {
     // auto with its defaults, and the clustering variants of the ablation.
     static const std::set<std::string> kRealVariants = {
         "auto",           "auto-no-local-scale",  "auto-axis-off",          "auto-axis-better", "auto-vote-distance-0", "auto-votes",
-        "auto-no-rejoin", "auto-average-linkage", "auto-average-veto-0.25", "auto-no-computed"};
+        "auto-no-rejoin", "auto-average-linkage", "auto-average-veto-0.25", "auto-no-computed", "auto-no-joint-relink"};
     for (const Variant& v : AutoVariants()) {
       if (!kRealVariants.count(v.name)) continue;
       fbm::InferFbmStructure(v.options, cap, nullptr, &shared);

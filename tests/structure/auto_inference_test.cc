@@ -187,6 +187,35 @@ TEST(AutoInference, BridgeRuleTakesHingeAxisMarkersToTheProximalPart) {
   EXPECT_GE(bridge_right, better_right + 3) << "bridge " << bridge_right << ", better " << better_right;
 }
 
+// `joint_relink`: on a poor range of motion (every joint at 0.4 of its excursion) R^E barely
+// tells a thigh's true parent, the pelvis, from the back of the thorax (the lumbar joint moves
+// little too), and the nearest-mean tree links thighs to the thorax; a joint between thigh and
+// thorax leaves the lumbar joint's motion in the residual, and relinking by it fixes those links.
+// Four captures, links counted as `fbm score` counts them (GCC: 52 against 47 of 57 correct).
+TEST(AutoInference, JointRelinkGivesPartsTheParentTheirJointExplains) {
+  int tree_correct = 0, relinked_correct = 0, links = 0, changed = 0;
+  for (std::uint64_t seed : {2001, 2002, 2003, 2004}) {
+    synth::SynthOptions so = DemoArtefacts("human", seed);
+    so.motion.amplitude_scale = 0.4;
+    const synth::SynthResult s = synth::Synthesize(so);
+    FbmOptions o = AutoMethod();
+    o.automatic.joint_relink = false;
+    FbmResult tree = InferFbm(o, s.capture);
+    o.automatic.joint_relink = true;
+    FbmResult relinked = tree;
+    InferFbmStructure(o, s.capture, nullptr, &relinked);
+    const StructureScore a = ScoreStructure(tree.model, s.truth.structure);
+    const StructureScore b = ScoreStructure(relinked.model, s.truth.structure);
+    tree_correct += a.links_correct;
+    relinked_correct += b.links_correct;
+    links += b.links;
+    changed += relinked.model.decisions["joint_relinks"].get<int>();
+    EXPECT_EQ(tree.model.decisions["joint_relinks"].get<int>(), 0);
+  }
+  EXPECT_GT(changed, 0);
+  EXPECT_GE(relinked_correct, tree_correct + 3) << "relinked " << relinked_correct << ", tree " << tree_correct << " of " << links;
+}
+
 // Complete linkage splits a body part with many skin markers into pieces (soft tissue moves each
 // marker on its own, so some pair of a large part exceeds any limit); the pieces are close on
 // average and do not turn against each other, so `rejoin_pieces` joins them again. The dense
@@ -262,12 +291,14 @@ TEST(AutoInference, LocalScaleKeepsSoftTissueMarkersOfOneBoneTogether) {
 
 // The scores of the dog's gait (DogGait(seed)) with `base` applied to auto's defaults, and with
 // `change` applied on top, the axis-marker step off in both so that the groups are the same
-// (checked) and only the parents differ.
+// (checked) and only the parents differ, and the joint relink off (it would correct the trees
+// being compared).
 std::pair<StructureScore, StructureScore> ParentsPaired(std::uint64_t seed, const std::function<void(AutoOptions&)>& base,
                                                         const std::function<void(AutoOptions&)>& change) {
   const synth::SynthResult s = synth::Synthesize(DogGait(seed));
   FbmOptions o = AutoMethod();
   o.automatic.axis_markers = AxisMarkerRule::kOff;
+  o.automatic.joint_relink = false;
   base(o.automatic);
   const FbmResult first = InferFbm(o, s.capture);
   change(o.automatic);

@@ -18,6 +18,7 @@
 #include "fbm/joints/cost_functions/sphere_cost.h"
 #include "fbm/stats/quantile.h"
 #include "fbm/stats/rigid_fit.h"
+#include "fbm/stats/sphere_fit.h"
 
 namespace fbm {
 namespace {
@@ -550,24 +551,10 @@ JointCentre FitJointCentreSphere(const JointCentreOptions& options, const Segmen
   result.conditioning = lambda(2) > 0.0 ? lambda(0) / lambda(2) : 0.0;
   result.weak_direction = eig.eigenvectors().col(0);
 
-  // Algebraic start (Kasa): |p|^2 = 2 p.c + (r_j^2 - |c|^2), linear in c and one constant per marker.
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(total), 3 + k);
-  Eigen::VectorXd b(static_cast<Eigen::Index>(total));
-  Eigen::Index row = 0;
-  for (int j = 0; j < k; ++j) {
-    for (const auto& p : points[static_cast<std::size_t>(j)]) {
-      a.block<1, 3>(row, 0) = 2.0 * p.transpose();
-      a(row, 3 + j) = 1.0;
-      b(row) = p.squaredNorm();
-      ++row;
-    }
-  }
-  const Eigen::VectorXd x = a.colPivHouseholderQr().solve(b);
-  Eigen::Vector3d centre = x.head<3>();
-  result.radii_mm.assign(static_cast<std::size_t>(k), 0.0);
-  for (int j = 0; j < k; ++j) {
-    result.radii_mm[static_cast<std::size_t>(j)] = std::sqrt(std::max(0.0, x(3 + j) + centre.squaredNorm()));
-  }
+  // Algebraic start (Kasa, stats/sphere_fit.h).
+  const ConcentricSpheres start = FitConcentricSpheresAlgebraic(points);
+  Eigen::Vector3d centre = start.centre;
+  result.radii_mm = start.radii_mm;
   auto rom = [&](const Eigen::Vector3d& c) {
     double deg = 0.0;
     for (const auto& pj : points) {

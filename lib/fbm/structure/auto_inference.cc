@@ -8,6 +8,7 @@
 #include <boost/math/distributions/normal.hpp>
 
 #include "fbm/core/error.h"
+#include "fbm/core/internal/parallel.h"
 #include "fbm/structure/parent_votes.h"
 #include "fbm/structure/range_threshold.h"
 #include "fbm/structure/sibling_clusters.h"
@@ -70,6 +71,55 @@ double MeanBetween(const Eigen::MatrixXd& d, const std::vector<int>& a, const st
     }
   }
   return n > 0 ? sum / n : NAN;
+}
+
+// Step 5b: each link checked by its joint (see AutoOptions::joint_relink). The joint residual of
+// every pair of groups of which one has three or more markers (in parallel; each pair on its
+// own, so the result does not depend on the threads), then, in breadth-first order from the root
+// of the tree as built, each group takes the candidate outside its own subtree with the smallest
+// residual when that is below its parent's. A link without a residual (both groups under three
+// markers) is kept. Returns the number of links changed.
+int RelinkByJointResidual(const Trajectories& t, const std::vector<std::vector<int>>& groups, int root,
+                          int reference_frame, int num_threads, std::vector<int>* parent) {
+  const int G = static_cast<int>(groups.size());
+  std::vector<std::pair<int, int>> pairs;
+  for (int g = 0; g < G; ++g) {
+    for (int h = g + 1; h < G; ++h) {
+      if (groups[g].size() >= 3 || groups[h].size() >= 3) pairs.emplace_back(g, h);
+    }
+  }
+  std::vector<double> residual(pairs.size(), NAN);
+  internal::ParallelFor(pairs.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      residual[i] = ComputeJointResidual(t, groups[pairs[i].first], groups[pairs[i].second], reference_frame);
+    }
+  }, 1, static_cast<unsigned>(std::max(0, num_threads)));
+  Eigen::MatrixXd j = Eigen::MatrixXd::Constant(G, G, NAN);
+  for (std::size_t i = 0; i < pairs.size(); ++i) j(pairs[i].first, pairs[i].second) = j(pairs[i].second, pairs[i].first) = residual[i];
+  std::vector<int> order = {root};
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    for (int g = 0; g < G; ++g) {
+      if ((*parent)[g] == order[k] && g != root) order.push_back(g);
+    }
+  }
+  // h is in g's subtree when g is on its way to the root.
+  auto in_subtree = [&](int h, int g) {
+    for (int x = h, steps = 0; x >= 0 && steps <= G; x = (*parent)[x], ++steps) {
+      if (x == g) return true;
+    }
+    return false;
+  };
+  int changes = 0;
+  for (int g : order) {
+    const int p = (*parent)[g];
+    if (p < 0 || std::isnan(j(g, p))) continue;
+    int best = p;
+    for (int h = 0; h < G; ++h) {
+      if (h != g && !std::isnan(j(g, h)) && j(g, h) < j(g, best) && !in_subtree(h, g)) best = h;
+    }
+    if (best != p) (*parent)[g] = best, ++changes;
+  }
+  return changes;
 }
 
 }  // namespace
@@ -199,6 +249,7 @@ nlohmann::json AutoOptions::ToJson() const {
           {"rejoin_pieces", rejoin_pieces},
           {"refine", refine},
           {"parents", std::string(ParentRuleName(parents))},
+          {"joint_relink", joint_relink},
           {"axis_markers", std::string(AxisMarkerRuleName(axis_markers))},
           {"min_valid_fraction", min_valid_fraction},
           {"computed_max_range_mm", computed_max_range_mm}};
@@ -483,6 +534,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   int root = 0;
   ParentVotesResult votes;
   std::vector<int> parent;
+  int joint_relinks = 0;
   auto build_tree = [&] {
     for (auto& g : groups) std::sort(g.begin(), g.end(), [&](int a, int b) { return rank[a] < rank[b]; });
     std::sort(groups.begin(), groups.end(), [&](const auto& a, const auto& b) { return rank[a[0]] < rank[b[0]]; });
@@ -513,6 +565,9 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       }
       parent = SpanningTreeParents(w, root);
     }
+    joint_relinks = options.joint_relink && G > 1
+                        ? RelinkByJointResidual(t, groups, root, tdcb.static_frame, range_options.num_threads, &parent)
+                        : 0;
   };
   build_tree();
 
@@ -605,6 +660,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
                       {"pieces_rejoined", pieces_rejoined},
                       {"refinement_moves", moves},
                       {"axis_markers_to_parent", axis_moves},
+                      {"joint_relinks", joint_relinks},
                       {"clusters", clusters.size()},
                       {"options", options.ToJson()}};
 }

@@ -153,6 +153,16 @@ struct AutoOptions {
   // paired against the votes: see README, step 7); before it the votes, which beat the smallest-
   // R^E spanning tree on 8 of 10 conditions (that tree wins on quadrupeds).
   ParentRule parents = ParentRule::kNearestTree;
+  // Each link checked by its joint (step 5b): adjacent body parts meet at a joint, a point fixed
+  // in both, so the markers of one, seen in the frame of the other, keep their distances to it
+  // (structure/relative_rotation.h, ComputeJointResidual). Parts with another moving joint
+  // between them do not: the joint between leaves its rotation times its lever arm. A group whose
+  // parent's joint residual is above that of another group outside its own subtree takes that
+  // group as its parent (in breadth-first order from the root). R^E alone cannot tell them apart
+  // when the joints move little: on a poor range of motion a thigh's smallest R^E to the back of
+  // the thorax is below its R^E to the pelvis. Links between two groups of fewer than three
+  // markers have no residual and stay. false: the tree of `parents` alone.
+  bool joint_relink = true;
   // Spatial tie-break of the parents (the votes and the nearest-mean tree; not kSpanningTree,
   // which keeps the smallest R^E): a candidate's R^E plus this many rigid thresholds (the R^E
   // of a rigid pair, step 2) per median inter-marker distance in the most static frame. Differences of R^E below the

@@ -5,6 +5,7 @@
 
 #include "fbm/stats/quantile.h"
 #include "fbm/stats/rigid_fit.h"
+#include "fbm/stats/sphere_fit.h"
 
 namespace fbm {
 namespace {
@@ -107,6 +108,31 @@ double ComputeRelativeDisplacement(const Trajectories& t, const std::vector<int>
   });
   if (moved.size() < 20) return NAN;
   return Percentile(moved, 99.0);
+}
+
+double ComputeJointResidual(const Trajectories& t, const std::vector<int>& a_in, const std::vector<int>& b_in,
+                            int reference_frame, int max_frames) {
+  const bool swap = a_in.size() < 3;
+  const std::vector<int>& posed = swap ? b_in : a_in;
+  const std::vector<int>& other = swap ? a_in : b_in;
+  if (posed.size() < 3 || other.empty()) return NAN;
+  std::vector<int> both = posed;
+  both.insert(both.end(), other.begin(), other.end());
+  const int ref = ReferenceFrame(t, both, reference_frame);
+  if (ref < 0) return NAN;
+  const Eigen::Matrix3Xd posed_ref = Positions(t, posed, ref);
+  std::vector<std::vector<Eigen::Vector3d>> points(other.size());
+  int frames = 0;
+  ForSampledValidFrames(t, both, max_frames, [&](int f) {
+    const RigidFit fit = FitRigidTransform(posed_ref, Positions(t, posed, f));
+    if (!fit.ok) return;
+    const Eigen::Isometry3d ref_from_world = fit.b_from_a.inverse();
+    for (std::size_t j = 0; j < other.size(); ++j) points[j].push_back(ref_from_world * Eigen::Vector3d(t.Position(other[j], f)));
+    ++frames;
+  });
+  if (frames < 20) return NAN;
+  const ConcentricSpheres spheres = FitConcentricSpheres(points);
+  return spheres.ok ? spheres.rms_mm : NAN;
 }
 
 }  // namespace fbm

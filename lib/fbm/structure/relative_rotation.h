@@ -43,4 +43,17 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& trajectories, const
 double ComputeRelativeDisplacement(const Trajectories& trajectories, const std::vector<int>& cluster, int marker,
                                    int reference_frame = 0, int max_frames = 1000);
 
+// How well one joint explains how two clusters move against each other: the markers of one are
+// mapped into the reference frame of the other (`a` when it has three or more markers, else `b`;
+// a Kabsch fit per usable frame, at most `max_frames`), and the point of that frame from which
+// each mapped marker keeps its own constant distance is fitted (stats/sphere_fit.h, the
+// geometric fit of concentric spheres). The result is the RMS of the radial residuals (mm). Two
+// parts that meet at a joint (a ball joint, or a hinge: its circles lie on such spheres about any
+// point of its axis) leave soft tissue and noise in it; parts with another moving joint between
+// them also leave that joint's rotation times its lever arm. Two parts that do not turn against
+// each other fit any point: their residual is their relative translation's, small too. NaN when
+// neither cluster has three markers, the other has none, or fewer than 20 frames are usable.
+double ComputeJointResidual(const Trajectories& trajectories, const std::vector<int>& a, const std::vector<int>& b,
+                            int reference_frame = 0, int max_frames = 1000);
+
 }  // namespace fbm
