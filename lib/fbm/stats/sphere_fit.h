@@ -8,9 +8,9 @@
 //   solution of the many). Biased toward small spheres on short arcs: a start.
 // FitConcentricSpheres: from that start, the geometric fit, minimising
 //   sum_j sum_i (|p_ji - c| - r_j)^2
-//   by Gauss-Newton with the minimum-norm step (complete orthogonal decomposition: on a hinge the
-//   centre may slide along the axis at no cost, and the step does not), until the step moves the
-//   centre by less than 1e-6 mm or 50 iterations. rms_mm is the RMS of the radial residuals.
+//   by Gauss-Newton with the minimum-norm step (the pseudo-inverse of the normal equations: on a
+//   hinge the centre may slide along the axis at no cost, and the step does not), until the step
+//   moves the centre by less than 1e-6 mm or 50 iterations. rms_mm is the RMS of the radial residuals.
 // A marker without points gets radius 0 and does not count.
 
 #include <vector>

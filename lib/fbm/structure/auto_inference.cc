@@ -73,6 +73,9 @@ double MeanBetween(const Eigen::MatrixXd& d, const std::vector<int>& a, const st
   return n > 0 ? sum / n : NAN;
 }
 
+// Frames of the joint residuals: 500 spread over the capture (a residual is an RMS over them).
+constexpr int kJointResidualFrames = 500;
+
 // Step 5b: each link checked by its joint (see AutoOptions::joint_relink). The joint residual of
 // every pair of groups of which one has three or more markers (in parallel; each pair on its
 // own, so the result does not depend on the threads), then, in breadth-first order from the root
@@ -88,10 +91,18 @@ int RelinkByJointResidual(const Trajectories& t, const std::vector<std::vector<i
       if (groups[g].size() >= 3 || groups[h].size() >= 3) pairs.emplace_back(g, h);
     }
   }
+  // Each group's poses once (a group of three or more markers is posed in its pairs; of two such
+  // groups the first), then every pair.
+  std::vector<ClusterPoses> poses(static_cast<std::size_t>(G));
+  internal::ParallelFor(static_cast<std::size_t>(G), [&](std::size_t b, std::size_t e) {
+    for (std::size_t g = b; g < e; ++g) poses[g] = ComputeClusterPoses(t, groups[g], reference_frame, kJointResidualFrames);
+  }, 1, static_cast<unsigned>(std::max(0, num_threads)));
   std::vector<double> residual(pairs.size(), NAN);
   internal::ParallelFor(pairs.size(), [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
-      residual[i] = ComputeJointResidual(t, groups[pairs[i].first], groups[pairs[i].second], reference_frame);
+      const auto [g, h] = pairs[i];
+      const bool g_posed = groups[g].size() >= 3;
+      residual[i] = ComputeJointResidual(t, poses[g_posed ? g : h], groups[g_posed ? h : g]);
     }
   }, 1, static_cast<unsigned>(std::max(0, num_threads)));
   Eigen::MatrixXd j = Eigen::MatrixXd::Constant(G, G, NAN);

@@ -110,29 +110,41 @@ double ComputeRelativeDisplacement(const Trajectories& t, const std::vector<int>
   return Percentile(moved, 99.0);
 }
 
-double ComputeJointResidual(const Trajectories& t, const std::vector<int>& a_in, const std::vector<int>& b_in,
-                            int reference_frame, int max_frames) {
-  const bool swap = a_in.size() < 3;
-  const std::vector<int>& posed = swap ? b_in : a_in;
-  const std::vector<int>& other = swap ? a_in : b_in;
-  if (posed.size() < 3 || other.empty()) return NAN;
-  std::vector<int> both = posed;
-  both.insert(both.end(), other.begin(), other.end());
-  const int ref = ReferenceFrame(t, both, reference_frame);
-  if (ref < 0) return NAN;
-  const Eigen::Matrix3Xd posed_ref = Positions(t, posed, ref);
+ClusterPoses ComputeClusterPoses(const Trajectories& t, const std::vector<int>& cluster, int reference_frame,
+                                 int max_frames) {
+  ClusterPoses poses;
+  if (cluster.size() < 3) return poses;
+  const int ref = ReferenceFrame(t, cluster, reference_frame);
+  if (ref < 0) return poses;
+  const Eigen::Matrix3Xd shape = Positions(t, cluster, ref);
+  ForSampledValidFrames(t, cluster, max_frames, [&](int f) {
+    const RigidFit fit = FitRigidTransform(shape, Positions(t, cluster, f));
+    if (!fit.ok) return;
+    poses.frames.push_back(f);
+    poses.reference_from_world.push_back(fit.b_from_a.inverse());
+  });
+  return poses;
+}
+
+double ComputeJointResidual(const Trajectories& t, const ClusterPoses& posed, const std::vector<int>& other) {
+  if (other.empty()) return NAN;
   std::vector<std::vector<Eigen::Vector3d>> points(other.size());
   int frames = 0;
-  ForSampledValidFrames(t, both, max_frames, [&](int f) {
-    const RigidFit fit = FitRigidTransform(posed_ref, Positions(t, posed, f));
-    if (!fit.ok) return;
-    const Eigen::Isometry3d ref_from_world = fit.b_from_a.inverse();
-    for (std::size_t j = 0; j < other.size(); ++j) points[j].push_back(ref_from_world * Eigen::Vector3d(t.Position(other[j], f)));
+  for (std::size_t i = 0; i < posed.frames.size(); ++i) {
+    const int f = posed.frames[i];
+    if (!AllValid(t, other, f)) continue;
+    for (std::size_t j = 0; j < other.size(); ++j) points[j].push_back(posed.reference_from_world[i] * Eigen::Vector3d(t.Position(other[j], f)));
     ++frames;
-  });
+  }
   if (frames < 20) return NAN;
   const ConcentricSpheres spheres = FitConcentricSpheres(points);
   return spheres.ok ? spheres.rms_mm : NAN;
+}
+
+double ComputeJointResidual(const Trajectories& t, const std::vector<int>& a, const std::vector<int>& b, int reference_frame,
+                            int max_frames) {
+  const bool a_posed = a.size() >= 3;
+  return ComputeJointResidual(t, ComputeClusterPoses(t, a_posed ? a : b, reference_frame, max_frames), a_posed ? b : a);
 }
 
 }  // namespace fbm

@@ -16,6 +16,8 @@
 
 #include <vector>
 
+#include <Eigen/Geometry>
+
 #include "fbm/core/trajectories.h"
 
 namespace fbm {
@@ -53,7 +55,23 @@ double ComputeRelativeDisplacement(const Trajectories& trajectories, const std::
 // them also leave that joint's rotation times its lever arm. Two parts that do not turn against
 // each other fit any point: their residual is their relative translation's, small too. NaN when
 // neither cluster has three markers, the other has none, or fewer than 20 frames are usable.
+// The residual does not depend on which frame is the reference (a fixed rigid motion of all
+// mapped points), so the poses of a cluster can be computed once for all its pairs.
 double ComputeJointResidual(const Trajectories& trajectories, const std::vector<int>& a, const std::vector<int>& b,
                             int reference_frame = 0, int max_frames = 1000);
+
+// The poses of a cluster of three or more markers: the frames of the evenly spaced grid of about
+// `max_frames` (every N / max_frames-th frame from 0) where all its markers are valid, and in
+// each the transform from world to its reference frame (the first frame from `reference_frame`
+// on with all of them valid). Empty for fewer than three markers.
+struct ClusterPoses {
+  std::vector<int> frames;
+  std::vector<Eigen::Isometry3d> reference_from_world;
+};
+ClusterPoses ComputeClusterPoses(const Trajectories& trajectories, const std::vector<int>& cluster, int reference_frame = 0,
+                                 int max_frames = 1000);
+// The joint residual above with the posed cluster's poses given (the frames where every marker
+// of `other` is valid count).
+double ComputeJointResidual(const Trajectories& trajectories, const ClusterPoses& posed, const std::vector<int>& other);
 
 }  // namespace fbm
