@@ -31,6 +31,9 @@
 //     parts have markers near their joint, whose distance hardly changes), rooted at the group
 //     of the TDCB peak marker P0 as the paper roots it; or the paper's voting, or the tree by
 //     the smallest R^E.
+//  5b. Joints: each link checked by its joint residual (relative_rotation.h): a group takes the
+//     group outside its subtree whose joint explains its motion best (`joint_relink`).
+//  6. Axis markers: markers on a joint's axis move to the proximal part (`axis_markers`).
 // Group ids follow the TDCB order (a group's position is that of its first marker), markers in
 // a group in TDCB order, so ids and orientation mean what they mean for the paper's method.
 
