@@ -26,7 +26,9 @@ struct InferCommandArgs {
 void PrintModelSummary(const FbmModel& m) {
   std::printf("%s: %d markers, %d frames at %.4g Hz\n", m.source.file.c_str(), m.source.markers, m.source.frames,
               m.source.rate_hz);
+  std::printf("method %s\n", m.method.c_str());
   for (const FbmThreshold* t : {&m.distance_threshold, &m.coherence_threshold}) {
+    if (t->criterion.empty()) continue;  // a criterion the method did not use (auto's R^c)
     std::printf("threshold %-9s T = %.4g (s = %g, mu1 = %.4g, o = %.4g%s, %zu components by %s over %d pairs)%s%s\n",
                 t->criterion.c_str(), t->value, t->s, t->mu1, t->crossing, t->transform == "log" ? " in log" : "",
                 t->components.size(), t->selector.c_str(), t->num_values, t->note.empty() ? "" : ": ", t->note.c_str());
@@ -77,6 +79,9 @@ void AddInferCommand(CLI::App& app) {
     }
     Capture cap = ReadCapture(a->file, a->read);
     FbmOptions o = InferOptionsFromArgs(a->infer);
+    if (o.method == FbmMethod::kAuto && (a->infer.s || a->infer.s_distance || a->infer.s_coherence)) {
+      std::fprintf(stderr, "fbm: note: --s, --s-distance and --s-coherence belong to --method paper; auto has no s\n");
+    }
     std::vector<std::string> dropped;
     if (!a->strict) cap = DropNeverSeenMarkers(std::move(cap), &dropped);
     if (!dropped.empty()) {

@@ -60,7 +60,7 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
 }  // namespace
 
 void AddInferOptions(CLI::App* cmd, InferArgs* args) {
-  cmd->add_option("--method", args->method, "paper (the seed paper's method, as published) or auto (tuning-free)")
+  cmd->add_option("--method", args->method, "auto (tuning-free) or paper (the seed paper's method, as published, with its s)")
       ->capture_default_str();
   cmd->add_option("--auto-clustering", args->auto_clustering,
                   "auto: complete|average|single linkage, or scan (the paper's first-marker scan)")

@@ -114,11 +114,26 @@ TEST(CliInfer, Latin1LabelsReachModelJson) {
   EXPECT_EQ(ReadModelJson(model).markers[0], "\xC3\x89paule");
 }
 
+// auto is the command's default method; --s is the paper's and auto says it has none.
+TEST(CliInfer, AutoIsTheDefaultMethod) {
+  const std::string in = ChainFile("j.trc");
+  const std::string model = testing::TempPath("default_method.json");
+  const RunResult r = RunFbm("infer " + in + " -o " + model);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(ReadModelJson(model).method, "auto");
+  EXPECT_EQ(r.out.find("belong to --method paper"), std::string::npos) << r.out;
+  const RunResult with_s = RunFbm("infer " + in + " -o " + model + " --s 2");
+  ASSERT_EQ(with_s.exit_code, 0) << with_s.out;
+  EXPECT_NE(with_s.out.find("belong to --method paper; auto has no s"), std::string::npos) << with_s.out;
+  ASSERT_EQ(RunFbm("infer " + in + " -o " + model + " --method paper").exit_code, 0);
+  EXPECT_EQ(ReadModelJson(model).method, "paper");
+}
+
 TEST(CliInfer, WritesModelDotAndMatrices) {
   const std::string in = ChainFile("j.trc");
   const std::string model = testing::TempPath("model.json"), dot = testing::TempPath("tree.dot");
   const std::string prefix = testing::TempPath("m");
-  const RunResult r = RunFbm("infer " + in + " -o " + model + " --dot " + dot + " --matrices " + prefix + " --s 1.5");
+  const RunResult r = RunFbm("infer " + in + " -o " + model + " --dot " + dot + " --matrices " + prefix + " --s 1.5 --method paper");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const FbmModel m = ReadModelJson(model);
   EXPECT_EQ(m.groups.size(), 3u);
