@@ -103,7 +103,7 @@ void AddDemoCommand(CLI::App& app) {
     report += "Capture: `" + files[0] + "` (" + a->o.body + ", " + a->motion + ", " + std::to_string(cap.NumMarkers()) +
               " markers, " + std::to_string(cap.NumFrames()) + " frames at " + std::to_string(static_cast<int>(cap.rate_hz)) +
               " Hz), synthesized with `" + sr.truth.parameters.dump() + "`.\n\n";
-    report += "FBM inferred with the paper's method (default options); model `" + model + "`, tree `" + dot + "`.\n\n";
+    report += "FBM inferred with the paper's method (`--method paper`, s = 1); model `" + model + "`, tree `" + dot + "`.\n\n";
     report += "```\n" + report_text + joints_text + view_text + "```\n\n```\n" + side_text + "```\n";
     WriteFileAtomically(a->out_dir + "/report.md", report);
     PrintModelSummary(r.model);
