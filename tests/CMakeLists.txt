@@ -57,7 +57,7 @@ if(FBM_BUILD_TESTS)
 endif()
 if(FBM_BUILD_BENCHMARKS)
   fbm_add_benchmark(io_benchmark SOURCES benchmarks/io_benchmark.cc DEPS fbm_io)
-  fbm_add_benchmark(gmm_benchmark SOURCES benchmarks/gmm_benchmark.cc DEPS fbm_gmm)
+  fbm_add_benchmark(gmm_benchmark SOURCES benchmarks/gmm_benchmark.cc DEPS fbm_structure)
   fbm_add_benchmark(infer_benchmark SOURCES benchmarks/infer_benchmark.cc benchmarks/bare_pass.cc DEPS fbm_structure fbm_synth)
   # The bare pass's min/max reductions vectorise only as MIN/MAX: no traps, no NaN (its captures
   # are complete), no signed zeros.

@@ -138,6 +138,8 @@ std::vector<Variant> AutoVariants() {
   with("auto-axis-off", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kOff; });
   with("auto-axis-better", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kBetter; });
   with("auto-axis-accepted", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kAccepted; });
+  // auto's mixture EM before issue 11's fourth session: plain steps to 1e-6, bins above 8 000 values.
+  with("auto-em-plain", [](fbm::AutoOptions& a) { a.UsePlainEm(); });
   with("auto-axis-rigid", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kRigid; });
   with("auto-axis-every", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kEvery; });
   with("auto-axis-rigid-every", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kRigidEvery; });
@@ -374,7 +376,8 @@ int main(int argc, char** argv) {
             mixtures.auto_distance = fbm::FitRangeMixture("distance", autos[0].options.automatic.gmm, shared.ranges.distance_range);
             for (std::size_t v = 0; v < autos.size(); ++v) {
               const auto &g = autos[v].options.automatic.gmm, &g0 = autos[0].options.automatic.gmm;
-              const bool same_gmm = g.transform == g0.transform && g.em.tolerance == g0.em.tolerance;
+              const bool same_gmm = g.transform == g0.transform && g.em.tolerance == g0.em.tolerance &&
+                                    g.em.acceleration == g0.em.acceleration && g.em.max_support_points == g0.em.max_support_points;
               fbm::InferFbmStructure(autos[v].options, syn.capture, same_gmm ? &mixtures : nullptr, &shared);
               scores[i][np + v] = ScoreOf(shared.model, syn.truth.structure);
             }

@@ -1,7 +1,8 @@
 // fbm demo: the README's first command. Synthesizes a human range-of-motion capture with
-// realistic artefacts, infers its FBM with the paper's method, scores it against the truth and
-// fits the joint centres of the inferred groups (fbm joints) and writes the capture, the model,
-// the joints, the DOT tree, the 3-D page of fbm view and a short report into one folder.
+// realistic artefacts, infers its FBM as `fbm infer` does by default (--method auto), scores it
+// against the truth, fits the joint centres of the inferred groups (fbm joints) and writes the
+// capture, the model, the joints, the DOT tree, the 3-D page of fbm view and a short report into
+// one folder; the paper's method (s = 1) on the same capture is scored beside it.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -42,7 +43,9 @@ void AddDemoCommand(CLI::App& app) {
     const std::string name = sr.capture.source.path;
     const auto files = synth::WriteSynthOutput(sr, a->out_dir, name);
     const Capture cap = ReadCapture(files[0]);  // what a user's file would give
-    const FbmResult r = InferFbm(FbmOptions{}, cap);
+    FbmOptions auto_options;
+    auto_options.method = FbmMethod::kAuto;
+    const FbmResult r = InferFbm(auto_options, cap);
     const std::string model = a->out_dir + "/model.json", dot = a->out_dir + "/tree.dot";
     WriteModelJson(r.model, model);
     WriteFileAtomically(dot, ModelToDot(r.model));
@@ -58,9 +61,9 @@ void AddDemoCommand(CLI::App& app) {
     }
     const std::string joints_text = "joint centres     " + std::to_string(usable) + " of " + std::to_string(links) +
                                     " links usable; " + std::to_string(joints.flagged_groups.size()) +
-                                    " voted links flagged by joint residual (" + joints_file + ")\n";
+                                    " parent links flagged by joint residual (" + joints_file + ")\n";
     const ReferenceStructure truth = sr.truth.structure;
-    // The page of fbm view: the capture in 3-D with the paper's groups, joints and the truth.
+    // The page of fbm view: the capture in 3-D with auto's groups, joints and the truth.
     std::string view_text;
     if (EmbeddedViewAssets().HasThree()) {
       const nlohmann::json joints_json = ModelJointsToJson(joints, r.model, jo);
@@ -81,33 +84,32 @@ void AddDemoCommand(CLI::App& app) {
     }
     const StructureScore score = ScoreStructure(r.model, truth);
     const std::string report_text = ScoreReport(score, r.model, truth);
-    // The tuning-free method on the same capture, scored side by side.
-    FbmOptions auto_options;
-    auto_options.method = FbmMethod::kAuto;
-    const FbmResult ra = InferFbm(auto_options, cap);
-    const std::string model_auto = a->out_dir + "/model_auto.json";
-    WriteModelJson(ra.model, model_auto);
-    const StructureScore sa = ScoreStructure(ra.model, truth);
+    // The paper's method (s = 1) on the same capture, scored side by side.
+    const FbmResult rp = InferFbm(FbmOptions{}, cap);
+    const std::string model_paper = a->out_dir + "/model_paper.json";
+    WriteModelJson(rp.model, model_paper);
+    const StructureScore sp = ScoreStructure(rp.model, truth);
     char side[512];
     std::snprintf(side, sizeof side,
-                  "methods side by side   paper (s = 1)   auto\n"
-                  "  ARI                  %13.3f   %.3f\n"
-                  "  groups               %13d   %d (for %d segments)\n"
-                  "  rooted accuracy      %13.3f   %.3f\n"
-                  "  edge F1              %13.3f   %.3f\n",
-                  score.partition.adjusted_rand_index, sa.partition.adjusted_rand_index, score.num_groups, sa.num_groups,
-                  score.num_segments, score.rooted_accuracy, sa.rooted_accuracy, score.edge_f1, sa.edge_f1);
-    const std::string side_text = std::string(side) + "  (auto's model: " + model_auto + ")\n";
+                  "methods side by side   auto    paper (s = 1)\n"
+                  "  ARI                  %.3f   %.3f\n"
+                  "  groups               %-5d   %d (for %d segments)\n"
+                  "  rooted accuracy      %.3f   %.3f\n"
+                  "  edge F1              %.3f   %.3f\n",
+                  score.partition.adjusted_rand_index, sp.partition.adjusted_rand_index, score.num_groups, sp.num_groups,
+                  score.num_segments, score.rooted_accuracy, sp.rooted_accuracy, score.edge_f1, sp.edge_f1);
+    const std::string side_text = std::string(side) + "  (the paper's model: " + model_paper + ")\n";
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::string report = "# fbm demo\n\n";
     report += "Capture: `" + files[0] + "` (" + a->o.body + ", " + a->motion + ", " + std::to_string(cap.NumMarkers()) +
               " markers, " + std::to_string(cap.NumFrames()) + " frames at " + std::to_string(static_cast<int>(cap.rate_hz)) +
               " Hz), synthesized with `" + sr.truth.parameters.dump() + "`.\n\n";
-    report += "FBM inferred with the paper's method (`--method paper`, s = 1); model `" + model + "`, tree `" + dot + "`.\n\n";
+    report += "FBM inferred with `--method auto` (the default of `fbm infer`); model `" + model + "`, tree `" + dot +
+              "`. The paper's method (`--method paper`, s = 1) on the same capture: `" + model_paper + "`.\n\n";
     report += "```\n" + report_text + joints_text + view_text + "```\n\n```\n" + side_text + "```\n";
     WriteFileAtomically(a->out_dir + "/report.md", report);
     PrintModelSummary(r.model);
-    std::printf("\nscore against the truth (%s/truth.json):\n%s%s%s\n%s\nwrote %s, model.json, model_auto.json, joints.json, tree.dot, view.html, report.md in %s (%.1f s)\n",
+    std::printf("\nscore against the truth (%s/truth.json):\n%s%s%s\n%s\nwrote %s, model.json, model_paper.json, joints.json, tree.dot, view.html, report.md in %s (%.1f s)\n",
                 a->out_dir.c_str(), report_text.c_str(), joints_text.c_str(), view_text.c_str(), side_text.c_str(), files[0].c_str(),
                 a->out_dir.c_str(), seconds);
   });

@@ -55,6 +55,11 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   x.min_rotation_deg = a.auto_min_rotation;
   x.vote_distance_weight = a.auto_vote_distance;
   x.gmm.em.seed = a.seed;
+  if (a.auto_em == "plain") {
+    x.UsePlainEm();
+  } else if (a.auto_em != "squarem") {
+    throw Error("--auto-em: expected squarem or plain, got '" + a.auto_em + "'");
+  }
 }
 
 }  // namespace
@@ -70,6 +75,9 @@ void AddInferOptions(CLI::App* cmd, InferArgs* args) {
   cmd->add_option("--auto-transform", args->auto_transform, "auto: fit the threshold mixture to log or identity values")
       ->capture_default_str();
   cmd->add_option("--auto-gmm", args->auto_gmm, "auto: selector of the threshold mixture (bic, aic, fj, fixed:K)")
+      ->capture_default_str();
+  cmd->add_option("--auto-em", args->auto_em,
+                  "auto: the threshold mixture's EM: squarem (accelerated, 1 000 bins above 1 000 pairs) or plain (plain steps, 8 000 bins; before 2026-12-17)")
       ->capture_default_str();
   cmd->add_flag("--auto-no-local-scale", args->auto_no_local_scale,
                 "auto: no local scale (a pair's limit not raised to the sum of its markers' smallest R^E)");

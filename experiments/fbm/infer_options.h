@@ -28,7 +28,7 @@ struct InferArgs {
   // auto since issue 10's seventh session (experiment 04: never below the paper at its best s);
   // the library's FbmOptions keeps the paper's method as its default.
   std::string method = "auto";
-  std::string auto_gmm = "bic", auto_clustering = "complete", auto_parents = "nearest", auto_transform = "log";
+  std::string auto_gmm = "bic", auto_clustering = "complete", auto_parents = "nearest", auto_transform = "log", auto_em = "squarem";
   bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false, auto_no_rejoin = false,
        auto_no_local_scale = false, auto_no_joint_relink = false;
   double auto_veto = 1.0;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Screenshots of fbm view for results/figures/: the demo's human (paper method, joints, truth)
+# Screenshots of fbm view for results/figures/: the demo's human (auto method, joints, truth)
 # and a dog walking (auto method, truth), each taken in Debian's chromium by the browser test's
 # driver (tests/view/view_browser_test.cjs) after its checks.
 #   experiments/figures/view_screenshots.sh [build/fbm]

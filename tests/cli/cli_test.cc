@@ -203,7 +203,10 @@ TEST(CliDemo, RunsAndWritesItsFiles) {
   EXPECT_NE(r.out.find("rooted accuracy"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("links usable"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("methods side by side"), std::string::npos) << r.out;
-  EXPECT_TRUE(std::filesystem::exists(dir + "/model_auto.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/model_paper.json"));
+  // The demo's model is what `fbm infer` writes by default: auto's.
+  EXPECT_EQ(ReadModelJson(dir + "/model.json").method, "auto");
+  EXPECT_EQ(ReadModelJson(dir + "/model_paper.json").method, "paper");
 }
 
 TEST(CliSynth, SameSeedSameBytesAndScoresAgainstItsTruth) {
@@ -341,6 +344,12 @@ TEST(CliInfer, AutoOptionsAreUsedAndRecorded) {
   EXPECT_TRUE(j.at("options").at("auto").at("local_scale").get<bool>());
   EXPECT_EQ(j.at("options").at("auto").at("vote_distance_weight").get<double>(), 1.0);
   EXPECT_EQ(j.at("options").at("auto").at("axis_markers").get<std::string>(), "bridge");
+  EXPECT_EQ(j.at("options").at("auto").at("gmm_em").get<std::string>(), "squarem");
+  EXPECT_EQ(j.at("options").at("auto").at("gmm_em_bins_above").get<int>(), 1000);
+  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-em plain").exit_code, 0);
+  j = nlohmann::json::parse(std::string(MappedFile(model).text()));
+  EXPECT_EQ(j.at("options").at("auto").at("gmm_em").get<std::string>(), "plain");
+  EXPECT_EQ(j.at("options").at("auto").at("gmm_em_bins_above").get<int>(), 8000);
   ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-parents votes").exit_code, 0);
   j = nlohmann::json::parse(std::string(MappedFile(model).text()));
   EXPECT_EQ(j.at("options").at("auto").at("parents").get<std::string>(), "votes");
@@ -350,6 +359,7 @@ TEST(CliInfer, AutoOptionsAreUsedAndRecorded) {
   EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-axis-markers sideways").exit_code, 2);
   EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-vote-distance -1").exit_code, 2);
   EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-parents forest").exit_code, 2);
+  EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-em fast").exit_code, 2);
 }
 
 // The numpy peer (experiments/peers/numpy_fbm.py, Debian's numpy) computes R^E and R^c its own

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# fbm view in a real browser (CTest label browser): the demo's page (a human, the paper's groups,
+# fbm view in a real browser (CTest label browser): the demo's page (a human, auto's groups,
 # joints, truth) and a dog's (auto's groups, truth), each opened in Debian's chromium headless by
 # view_browser_test.cjs through playwright-core. Skips (exit 77) without node, playwright-core or
 # chromium. FBM_VIEW_SCREENSHOTS=DIR keeps the screenshots there (results/figures/ holds them).

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/QR>
 
 namespace fbm {
 namespace {
@@ -27,6 +26,17 @@ double RmsRadial(const std::vector<std::vector<Eigen::Vector3d>>& points, const 
   return total > 0 ? std::sqrt(sum_sq / total) : 0.0;
 }
 
+// The minimum-norm solution of the symmetric system a x = b (a positive semi-definite): the
+// pseudo-inverse, eigenvalues below 1e-12 of the largest taken as zero.
+Eigen::VectorXd MinimumNormSolution(const Eigen::MatrixXd& a, const Eigen::VectorXd& b) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(a);
+  const Eigen::VectorXd& lambda = eig.eigenvalues();
+  const double cutoff = 1e-12 * std::max(lambda.cwiseAbs().maxCoeff(), 1e-300);
+  Eigen::VectorXd coef = eig.eigenvectors().transpose() * b;
+  for (int i = 0; i < coef.size(); ++i) coef(i) = lambda(i) > cutoff ? coef(i) / lambda(i) : 0.0;
+  return eig.eigenvectors() * coef;
+}
+
 }  // namespace
 
 ConcentricSpheres FitConcentricSpheresAlgebraic(const std::vector<std::vector<Eigen::Vector3d>>& points) {
@@ -35,22 +45,42 @@ ConcentricSpheres FitConcentricSpheresAlgebraic(const std::vector<std::vector<Ei
   fit.points = CountPoints(points);
   fit.radii_mm.assign(points.size(), 0.0);
   if (fit.points == 0) return fit;
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(fit.points, 3 + k);
-  Eigen::VectorXd b(fit.points);
-  Eigen::Index row = 0;
-  for (int j = 0; j < k; ++j) {
-    for (const auto& p : points[static_cast<std::size_t>(j)]) {
-      a.block<1, 3>(row, 0) = 2.0 * p.transpose();
-      a(row, 3 + j) = 1.0;
-      b(row) = p.squaredNorm();
-      ++row;
-    }
+  // In coordinates q = p - m about the points' mean m (so that the normal equations are well
+  // scaled), the rows [2 q^T, e_j] x = |q|^2, x = (c - m, r_j^2 - |c - m|^2), summed into the
+  // normal equations marker by marker (a QR of the points x (3 + k) rows cost 20 times the
+  // Gauss-Newton fit that follows), solved as that fit's steps are: the minimum-norm solution.
+  Eigen::Vector3d m = Eigen::Vector3d::Zero();
+  for (const auto& pj : points) {
+    for (const auto& p : pj) m += p;
   }
-  const Eigen::VectorXd x = a.colPivHouseholderQr().solve(b);
-  if (!x.allFinite()) return fit;
-  fit.centre = x.head<3>();
+  m /= static_cast<double>(fit.points);
+  Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(3 + k, 3 + k);
+  Eigen::VectorXd atb = Eigen::VectorXd::Zero(3 + k);
   for (int j = 0; j < k; ++j) {
-    fit.radii_mm[static_cast<std::size_t>(j)] = std::sqrt(std::max(0.0, x(3 + j) + fit.centre.squaredNorm()));
+    Eigen::Matrix3d qq = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d sq = Eigen::Vector3d::Zero(), qn = Eigen::Vector3d::Zero();
+    double nn = 0.0;
+    for (const auto& p : points[static_cast<std::size_t>(j)]) {
+      const Eigen::Vector3d q = p - m;
+      const double n2 = q.squaredNorm();
+      qq += q * q.transpose();
+      sq += q;
+      qn += q * n2;
+      nn += n2;
+    }
+    ata.topLeftCorner<3, 3>() += 4.0 * qq;
+    ata.block(0, 3 + j, 3, 1) = 2.0 * sq;
+    ata.block(3 + j, 0, 1, 3) = 2.0 * sq.transpose();
+    ata(3 + j, 3 + j) = static_cast<double>(points[static_cast<std::size_t>(j)].size());
+    atb.head<3>() += 2.0 * qn;
+    atb(3 + j) = nn;
+  }
+  const Eigen::VectorXd x = MinimumNormSolution(ata, atb);
+  if (!x.allFinite()) return fit;
+  const Eigen::Vector3d c = x.head<3>();
+  fit.centre = c + m;
+  for (int j = 0; j < k; ++j) {
+    fit.radii_mm[static_cast<std::size_t>(j)] = std::sqrt(std::max(0.0, x(3 + j) + c.squaredNorm()));
   }
   fit.rms_mm = RmsRadial(points, fit.centre, fit.radii_mm, fit.points);
   fit.ok = fit.points >= 4 + k;
@@ -61,42 +91,54 @@ ConcentricSpheres FitConcentricSpheres(const std::vector<std::vector<Eigen::Vect
   ConcentricSpheres fit = FitConcentricSpheresAlgebraic(points);
   if (!fit.ok) return fit;
   const int k = static_cast<int>(points.size());
-  // Gauss-Newton on the normal equations J^T J x = -J^T r, accumulated point by point (J is
-  // points x (3 + k); a row is [-(p - c)^T / |p - c|, -1 in the marker's column]), solved by the
-  // pseudo-inverse of J^T J: the minimum-norm step, as J's own least-squares solution.
+  // Each marker's points as three arrays, so that the sums of a step are vectorised array sums.
+  std::vector<Eigen::ArrayXd> px(points.size()), py(points.size()), pz(points.size());
+  for (std::size_t j = 0; j < points.size(); ++j) {
+    const auto n = static_cast<Eigen::Index>(points[j].size());
+    px[j].resize(n), py[j].resize(n), pz[j].resize(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Eigen::Vector3d& p = points[j][static_cast<std::size_t>(i)];
+      px[j](i) = p.x(), py[j](i) = p.y(), pz[j](i) = p.z();
+    }
+  }
+  // Gauss-Newton on the normal equations J^T J x = -J^T r, accumulated marker by marker (J is
+  // points x (3 + k); a row is [u^T, -1 in the marker's column], u = -(p - c) / |p - c|, and
+  // r = |p - c| - r_j), solved by the pseudo-inverse of J^T J: the minimum-norm step, as J's own
+  // least-squares solution.
   Eigen::MatrixXd jtj(3 + k, 3 + k);
   Eigen::VectorXd jtr(3 + k);
+  Eigen::ArrayXd ux, uy, uz, r, inv;
   for (fit.iterations = 0; fit.iterations < 50;) {
     jtj.setZero();
     jtr.setZero();
     for (int j = 0; j < k; ++j) {
-      Eigen::Matrix3d cc = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d cr = Eigen::Vector3d::Zero(), cu = Eigen::Vector3d::Zero();
-      double rr = 0.0;
-      for (const auto& p : points[static_cast<std::size_t>(j)]) {
-        const Eigen::Vector3d d = p - fit.centre;
-        const double n = d.norm();
-        const Eigen::Vector3d u = n > 0 ? Eigen::Vector3d(-d / n) : Eigen::Vector3d::Zero();
-        const double r = n - fit.radii_mm[static_cast<std::size_t>(j)];
-        cc += u * u.transpose();
-        cu += u;
-        cr += u * r;
-        rr += r;
+      const auto sj = static_cast<std::size_t>(j);
+      const Eigen::Index n = px[sj].size();
+      if (n == 0) {
+        jtj(3 + j, 3 + j) = 0.0;
+        continue;
       }
-      const double count = static_cast<double>(points[static_cast<std::size_t>(j)].size());
+      ux = fit.centre.x() - px[sj];
+      uy = fit.centre.y() - py[sj];
+      uz = fit.centre.z() - pz[sj];
+      r = (ux.square() + uy.square() + uz.square()).sqrt();  // |p - c|
+      inv = (r > 0).select(r.inverse(), 0.0);                 // a point at the centre has no direction
+      ux *= inv, uy *= inv, uz *= inv;
+      r -= fit.radii_mm[sj];
+      Eigen::Matrix3d cc;
+      cc(0, 0) = ux.square().sum(), cc(1, 1) = uy.square().sum(), cc(2, 2) = uz.square().sum();
+      cc(0, 1) = cc(1, 0) = (ux * uy).sum();
+      cc(0, 2) = cc(2, 0) = (ux * uz).sum();
+      cc(1, 2) = cc(2, 1) = (uy * uz).sum();
+      const Eigen::Vector3d cu(ux.sum(), uy.sum(), uz.sum()), cr((ux * r).sum(), (uy * r).sum(), (uz * r).sum());
       jtj.topLeftCorner<3, 3>() += cc;
       jtj.block(0, 3 + j, 3, 1) = -cu;
       jtj.block(3 + j, 0, 1, 3) = -cu.transpose();
-      jtj(3 + j, 3 + j) = count;
+      jtj(3 + j, 3 + j) = static_cast<double>(n);
       jtr.head<3>() += cr;
-      jtr(3 + j) = -rr;
+      jtr(3 + j) = -r.sum();
     }
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(jtj);
-    const Eigen::VectorXd& lambda = eig.eigenvalues();
-    const double cutoff = 1e-12 * std::max(lambda.cwiseAbs().maxCoeff(), 1e-300);
-    Eigen::VectorXd coef = eig.eigenvectors().transpose() * (-jtr);
-    for (int i = 0; i < coef.size(); ++i) coef(i) = lambda(i) > cutoff ? coef(i) / lambda(i) : 0.0;
-    const Eigen::VectorXd step = eig.eigenvectors() * coef;
+    const Eigen::VectorXd step = MinimumNormSolution(jtj, -jtr);
     if (!step.allFinite()) break;
     fit.centre += step.head<3>();
     for (int j = 0; j < k; ++j) fit.radii_mm[static_cast<std::size_t>(j)] += step(3 + j);

@@ -4,8 +4,9 @@
 // between them).
 //
 // FitConcentricSpheresAlgebraic (Kasa): |p|^2 = 2 p.c + (r_j^2 - |c|^2) is linear in c and one
-//   constant per marker; least squares (column-pivoting QR, so a hinge's free axis gives one
-//   solution of the many). Biased toward small spheres on short arcs: a start.
+//   constant per marker; least squares by the normal equations about the points' mean, the
+//   minimum-norm solution (so a hinge's free axis gives the point of the axis nearest that
+//   mean). Biased toward small spheres on short arcs: a start.
 // FitConcentricSpheres: from that start, the geometric fit, minimising
 //   sum_j sum_i (|p_ji - c| - r_j)^2
 //   by Gauss-Newton with the minimum-norm step (the pseudo-inverse of the normal equations: on a

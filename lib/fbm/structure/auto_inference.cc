@@ -246,6 +246,8 @@ nlohmann::json AutoOptions::ToJson() const {
           {"gmm", gmm.SelectorName()},
           {"gmm_transform", gmm.TransformName()},
           {"gmm_kmax", gmm.kmax},
+          {"gmm_em", gmm.em.acceleration == EmAcceleration::kSquarem ? "squarem" : "plain"},
+          {"gmm_em_bins_above", gmm.em.max_support_points},
           {"use_coherence", use_coherence},
           {"noise_floor_factor", noise_floor_factor},
           {"deformation_allowance", deformation_allowance},

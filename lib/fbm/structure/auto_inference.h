@@ -91,12 +91,24 @@ std::string_view AxisMarkerRuleName(AxisMarkerRule rule);
 
 struct AutoOptions {
   MarkerNoiseOptions noise;
-  // Mixture of the thresholds; log values by default (see 2. above).
+  // Mixture of the thresholds; log values by default (see 2. above). Its EM is accelerated
+  // (SQUAREM) and runs on 1 000 equal-count bins above 1 000 pairs (issue 11): the same fixed
+  // points as plain EM, 15x faster on 7 000 pairs, where the plain EM to 1e-6 on up to 8 000
+  // points was half of `fbm infer`'s time; experiment 04 (README, step 2) found the same models.
+  // UsePlainEm() gives the EM of before (plain steps, bins above 8 000 values).
+  static constexpr int kFastEmBins = 1000;
   MixtureFitOptions gmm = [] {
     MixtureFitOptions g;
     g.transform = MixtureTransform::kLog;
+    g.em.acceleration = EmAcceleration::kSquarem;
+    g.em.max_support_points = kFastEmBins;
     return g;
   }();
+  // auto's mixture EM until 2026-12-17: plain EM steps, bins above 8 000 values.
+  void UsePlainEm() {
+    gmm.em.acceleration = EmAcceleration::kNone;
+    gmm.em.max_support_points = EmOptions{}.max_support_points;
+  }
   // Judge pairs by R^c too (a pair is as far apart as the worse of its two ratios).
   bool use_coherence = false;
   // A pair's limit is at least this many times its noise floor; 0: the mixture's threshold only.
