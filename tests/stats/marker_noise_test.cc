@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "fbm/core/error.h"
 #include "fbm/synth/rigid_chain.h"
 
 namespace fbm {
@@ -23,6 +24,28 @@ TEST(MarkerNoise, RecoversTheGeneratorsWhiteNoise) {
     for (int m = 0; m < c.NumMarkers(); ++m) EXPECT_NEAR(n.sigma_mm[m], sigma, kRelativeTolerance * sigma) << m;
     EXPECT_NEAR(n.median_sigma_mm, sigma, kRelativeTolerance * sigma);
   }
+}
+
+// Markers are estimated one by one on the threads: the same doubles on 1, 2 and 3 threads.
+TEST(MarkerNoise, TheThreadsChangeNothing) {
+  synth::RigidChainOptions o;
+  o.noise_mm = 0.4;
+  o.seed = 9;
+  const Capture c = synth::GenerateRigidChain(o, nullptr);
+  MarkerNoiseOptions one;
+  one.num_threads = 1;
+  const MarkerNoise serial = EstimateMarkerNoise(one, c.points);
+  for (int threads : {2, 3}) {
+    MarkerNoiseOptions many;
+    many.num_threads = threads;
+    const MarkerNoise n = EstimateMarkerNoise(many, c.points);
+    EXPECT_EQ(n.sigma_mm, serial.sigma_mm) << threads;
+    EXPECT_EQ(n.differences, serial.differences) << threads;
+    EXPECT_EQ(n.median_sigma_mm, serial.median_sigma_mm) << threads;
+  }
+  MarkerNoiseOptions bad;
+  bad.num_threads = -1;
+  EXPECT_THROW(EstimateMarkerNoise(bad, c.points), Error);
 }
 
 // A marker 4 times noisier than the rest is told apart.

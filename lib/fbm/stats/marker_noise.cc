@@ -1,8 +1,10 @@
 #include "fbm/stats/marker_noise.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fbm/core/error.h"
+#include "fbm/core/internal/parallel.h"
 #include "fbm/stats/quantile.h"
 
 namespace fbm {
@@ -32,6 +34,10 @@ bool MarkerNoiseOptions::IsValid(std::string* error) const {
     *error = "marker noise: min_differences must be >= 1";
     return false;
   }
+  if (num_threads < 0) {
+    *error = "marker noise: num_threads must be >= 0";
+    return false;
+  }
   return true;
 }
 
@@ -46,24 +52,27 @@ MarkerNoise EstimateMarkerNoise(const MarkerNoiseOptions& options, const Traject
   MarkerNoise r;
   r.sigma_mm.assign(M, NAN);
   r.differences.assign(M, 0);
-  std::vector<double> d;
-  for (int m = 0; m < M; ++m) {
-    const float* p = t.MarkerData(m);
-    const std::uint8_t* valid = t.MarkerValidity(m);
-    d.clear();
-    int run = 0;  // consecutive valid frames ending at n
-    for (int n = 0; n < N; ++n) {
-      run = valid[n] ? run + 1 : 0;
-      if (run <= k) continue;
-      ++r.differences[m];
-      for (int c = 0; c < 3; ++c) {
-        double s = 0;
-        for (int j = 0; j <= k; ++j) s += coeff[j] * p[3 * (n - j) + c];
-        d.push_back(s);
+  // Each marker on its own (its differences in a buffer of the thread's).
+  internal::ParallelFor(static_cast<std::size_t>(M), [&](std::size_t begin, std::size_t end) {
+    std::vector<double> d;
+    for (auto m = static_cast<int>(begin); m < static_cast<int>(end); ++m) {
+      const float* p = t.MarkerData(m);
+      const std::uint8_t* valid = t.MarkerValidity(m);
+      d.clear();
+      int run = 0;  // consecutive valid frames ending at n
+      for (int n = 0; n < N; ++n) {
+        run = valid[n] ? run + 1 : 0;
+        if (run <= k) continue;
+        ++r.differences[m];
+        for (int c = 0; c < 3; ++c) {
+          double s = 0;
+          for (int j = 0; j <= k; ++j) s += coeff[j] * p[3 * (n - j) + c];
+          d.push_back(s);
+        }
       }
+      if (r.differences[m] >= options.min_differences) r.sigma_mm[m] = RobustSd(d) / scale;
     }
-    if (r.differences[m] >= options.min_differences) r.sigma_mm[m] = RobustSd(d) / scale;
-  }
+  }, 1, static_cast<unsigned>(std::max(0, options.num_threads)));
   std::vector<double> finite;
   for (double s : r.sigma_mm) {
     if (std::isfinite(s)) finite.push_back(s);

@@ -27,6 +27,8 @@ struct MarkerNoiseOptions {
   int difference_order = 3;
   // Fewer usable differences than this give NaN for the marker; >= 1.
   int min_differences = 20;
+  // Threads over the markers (0: all hardware threads); the result does not depend on it.
+  int num_threads = 0;
 
   bool IsValid(std::string* error) const;
 };

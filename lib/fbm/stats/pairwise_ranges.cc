@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
@@ -25,6 +26,7 @@ namespace {
 // s (auto) and 8.2 -> 7.1 s (paper); tiles of 64 (blocks of 128) and blocks of 512 were slower.
 constexpr int kTile = 32;
 constexpr std::size_t kBlock = 256;
+static_assert(kBlock % 64 == 0, "a block starts at a word of the validity bits");
 // Series of at least kSampleFrom frames first look at about kSampleSize evenly spaced frames
 // (every 16th at least): the sample's order statistics at twice the rank a tail needs seed its
 // threshold, so that the full pass keeps about twice the values it must instead of every value
@@ -34,8 +36,8 @@ constexpr std::size_t kBlock = 256;
 constexpr std::size_t kSampleFrom = 256;
 constexpr std::size_t kSampleSize = 512;
 
-// The blocks of the markers of one tile, `length` frames each: the float arrays and usability
-// bytes of the filter (FillFilterBlock), or the double arrays of the exact values
+// The blocks of the markers of one tile, `length` frames each: the float arrays and the gradient's
+// usability bytes of the filter (FillFilterBlock), or the double arrays of the exact values
 // (FillMarkerBlock, for the samples); the other pointers stay null.
 struct TileBlocks {
   enum class Kind { kFilter, kExact };
@@ -60,9 +62,8 @@ struct TileBlocks {
         b.norm = d + 6 * length;
       } else {
         float* f = &floats[k * internal::kMarkerBlockFloats * length];
-        std::uint8_t* y = &bytes[k * internal::kMarkerBlockBytes * length];
         b.fx = f, b.fy = f + length, b.fz = f + 2 * length, b.fux = f + 3 * length, b.fuy = f + 4 * length,
-        b.fuz = f + 5 * length, b.fnorm = f + 6 * length, b.position_ok = y, b.gradient_ok = y + length;
+        b.fuz = f + 5 * length, b.fnorm = f + 6 * length, b.gradient_ok = &bytes[k * internal::kMarkerBlockBytes * length];
       }
       blocks.push_back(b);
     }
@@ -143,6 +144,22 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
   const auto lag = static_cast<std::size_t>(o.gradient_lag_frames);
   const auto min_frames = static_cast<std::size_t>(o.min_common_frames);
 
+  // Each marker's frames with a position and with a gradient, as bits: a pair's counts of frames
+  // where both are known are popcounts of the AND of its two markers' words, block by block.
+  const std::size_t words = (N + 63) / 64;
+  std::vector<std::uint64_t> position_bits(static_cast<std::size_t>(M) * words), gradient_bits(position_bits.size());
+  internal::ParallelFor(static_cast<std::size_t>(M), [&](std::size_t b, std::size_t e) {
+    for (std::size_t m = b; m < e; ++m) {
+      internal::FillValidityBits(t.MarkerData(static_cast<int>(m)), N, lag, &position_bits[m * words], &gradient_bits[m * words]);
+    }
+  }, 1, static_cast<unsigned>(o.num_threads));
+  auto common = [&](const std::vector<std::uint64_t>& bits, int a, int b, std::size_t first, std::size_t count) {
+    const std::uint64_t *pa = &bits[static_cast<std::size_t>(a) * words], *pb = &bits[static_cast<std::size_t>(b) * words];
+    std::size_t n = 0;
+    for (std::size_t w = first / 64; w < (first + count + 63) / 64; ++w) n += static_cast<std::size_t>(std::popcount(pa[w] & pb[w]));
+    return n;
+  };
+
   // Tile pairs (ta <= tb), shared out one at a time; each holds up to kTile^2 pairs.
   const int tiles = (M + kTile - 1) / kTile;
   std::vector<std::pair<int, int>> tile_pairs;
@@ -192,11 +209,11 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
           StreamingTails &dt = distance_tails[k], &ct = coherence_tails[k];
           // The float filter flags the frames that may matter; only those are computed exactly.
           const internal::FilterBounds bounds{dt.SmallThreshold(), dt.LargeThreshold(), ct.SmallThreshold(), ct.LargeThreshold()};
-          std::size_t valid_e, valid_c;
           internal::PairBlockFlags(ma, mb, count, sum_denominator, bounds, distance_flag.data(),
-                                   o.coherence ? coherence_flag.data() : nullptr, &valid_e, &valid_c);
-          dt.AddCount(valid_e);
-          ct.AddCount(valid_c);  // without R^c too: a pair needs enough frames with both gradients defined either way
+                                   o.coherence ? coherence_flag.data() : nullptr);
+          dt.AddCount(common(position_bits, a, b, first, count));
+          // Without R^c too: a pair needs enough frames with both gradients defined either way.
+          ct.AddCount(common(gradient_bits, a, b, first, count));
           const float *pa = t.MarkerData(a), *pb = t.MarkerData(b);
           OfferFlagged(distance_flag.data(), count,
                        [&](std::size_t i) { return internal::ExactSquaredDistance(pa, pb, first + i); }, &offered, &dt);

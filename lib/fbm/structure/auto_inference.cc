@@ -292,7 +292,9 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
 
   // 1. Noise and the noise floor of each pair's R^E. The percentile levels are those of R^E;
   //    the pipeline's defaults are the paper's 0.5 and 99.5.
-  const MarkerNoise noise = EstimateMarkerNoise(options.noise, t);
+  MarkerNoiseOptions noise_options = options.noise;
+  noise_options.num_threads = range_options.num_threads;
+  const MarkerNoise noise = EstimateMarkerNoise(noise_options, t);
   model->marker_noise_mm = noise.sigma_mm;
   const double range_factor =
       NormalRangeFactor(range_options.distance_low_percent, range_options.distance_high_percent);

@@ -1,5 +1,6 @@
 #include "fbm/stats/internal/pair_kernels.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -40,23 +41,10 @@ namespace fbm::internal {
     out.fx[i] = p[3 * f];
     out.fy[i] = p[3 * f + 1];
     out.fz[i] = p[3 * f + 2];
-    out.position_ok[i] = p[3 * f] == p[3 * f];
   }
+  if (!gradients) return;
   std::size_t head = 0;
   while (head < count && first + head < lag) ++head;
-  if (!gradients) {
-    // Only whether the gradient is defined and not zero, decided on the floats: the norm in
-    // double below is > 0 exactly when no coordinate is NaN and one differs (the difference of
-    // two floats in double is 0 only when they are equal, and its square cannot underflow).
-    for (std::size_t i = 0; i < head; ++i) out.gradient_ok[i] = 0;
-    for (std::size_t i = head; i < count; ++i) {
-      const std::size_t f = 3 * (first + i), b = 3 * (first + i - lag);
-      const float x1 = p[f], y1 = p[f + 1], z1 = p[f + 2], x0 = p[b], y0 = p[b + 1], z0 = p[b + 2];
-      const bool defined = (x1 == x1) & (y1 == y1) & (z1 == z1) & (x0 == x0) & (y0 == y0) & (z0 == z0);
-      out.gradient_ok[i] = defined & ((x1 != x0) | (y1 != y0) | (z1 != z0));
-    }
-    return;
-  }
   for (std::size_t i = 0; i < head; ++i) {
     out.fux[i] = out.fuy[i] = out.fuz[i] = out.fnorm[i] = nan;
     out.gradient_ok[i] = 0;
@@ -73,6 +61,26 @@ namespace fbm::internal {
     out.fuy[i] = static_cast<float>(dy * inverse);
     out.fuz[i] = static_cast<float>(dz * inverse);
     out.fnorm[i] = static_cast<float>(norm);
+  }
+}
+
+void FillValidityBits(const float* p, std::size_t n, std::size_t lag, std::uint64_t* position, std::uint64_t* gradient) {
+  const std::size_t words = (n + 63) / 64;
+  for (std::size_t w = 0; w < words; ++w) {
+    std::uint64_t pw = 0, gw = 0;
+    const std::size_t end = std::min(n, 64 * w + 64);
+    for (std::size_t f = 64 * w; f < end; ++f) {
+      const float x1 = p[3 * f], y1 = p[3 * f + 1], z1 = p[3 * f + 2];
+      const std::uint64_t bit = std::uint64_t{1} << (f - 64 * w);
+      if (x1 == x1) pw |= bit;  // a missing sample is NaN
+      if (f < lag) continue;
+      const std::size_t b = 3 * (f - lag);
+      const float x0 = p[b], y0 = p[b + 1], z0 = p[b + 2];
+      const bool defined = (x1 == x1) & (y1 == y1) & (z1 == z1) & (x0 == x0) & (y0 == y0) & (z0 == z0);
+      if (defined & ((x1 != x0) | (y1 != y0) | (z1 != z0))) gw |= bit;
+    }
+    position[w] = pw;
+    gradient[w] = gw;
   }
 }
 
@@ -107,34 +115,24 @@ float FloatBelow(double x) {
 
 [[gnu::target_clones("avx2", "default")]] void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count,
                                                                 bool sum_denominator, const FilterBounds& bounds,
-                                                                std::uint8_t* distance_flag, std::uint8_t* coherence_flag,
-                                                                std::size_t* distance_valid, std::size_t* coherence_valid) {
+                                                                std::uint8_t* distance_flag, std::uint8_t* coherence_flag) {
   constexpr double kDistanceMargin = 1e-6;
   constexpr float kCoherenceMargin = 1.5e-6f;
-  // e_f >= e_low proves e >= distance_low, e_f <= e_high proves e <= distance_high.
+  // e_f >= e_low proves e >= distance_low, e_f <= e_high proves e <= distance_high; a NaN e_f
+  // (a position missing) fails both tests and is not flagged.
   const float e_low = FloatAbove(bounds.distance_low * (1 + kDistanceMargin));
   const float e_high = FloatBelow(bounds.distance_high * (1 - kDistanceMargin));
   const float c_low = FloatAbove(bounds.coherence_low), c_high = FloatBelow(bounds.coherence_high);
   const float *__restrict ax = a.fx, *__restrict ay = a.fy, *__restrict az = a.fz, *__restrict bx = b.fx, *__restrict by = b.fy,
               *__restrict bz = b.fz;
-  const std::uint8_t *__restrict ap = a.position_ok, *__restrict bp = b.position_ok;
   std::uint8_t *__restrict ef = distance_flag, *__restrict cf = coherence_flag;
-  std::uint32_t ve = 0;  // 32-bit: wider accumulators of bytes vectorise poorly
   for (std::size_t i = 0; i < count; ++i) {
     const float dx = ax[i] - bx[i], dy = ay[i] - by[i], dz = az[i] - bz[i];
     const float e = dx * dx + dy * dy + dz * dz;
-    const std::uint8_t ok = ap[i] & bp[i];
-    ve += ok;
-    ef[i] = ok & !(e >= e_low && e <= e_high);
+    ef[i] = (e < e_low) | (e > e_high);
   }
-  *distance_valid = ve;
+  if (coherence_flag == nullptr) return;
   const std::uint8_t *__restrict ag = a.gradient_ok, *__restrict bg = b.gradient_ok;
-  std::uint32_t vc = 0;
-  if (coherence_flag == nullptr) {  // the count of frames with both gradients defined only
-    for (std::size_t i = 0; i < count; ++i) vc += ag[i] & bg[i];
-    *coherence_valid = vc;
-    return;
-  }
   const float *__restrict aux = a.fux, *__restrict auy = a.fuy, *__restrict auz = a.fuz, *__restrict an = a.fnorm,
               *__restrict bux = b.fux, *__restrict buy = b.fuy, *__restrict buz = b.fuz, *__restrict bn = b.fnorm;
   if (sum_denominator) {
@@ -144,7 +142,6 @@ float FloatBelow(double x) {
       const float c = 0.5f * sum - 0.5f * product * cosine;
       const float margin = kCoherenceMargin * (sum + product);
       const std::uint8_t ok = ag[i] & bg[i];
-      vc += ok;
       cf[i] = ok & !(c - margin >= c_low && c + margin <= c_high);
     }
   } else {
@@ -154,11 +151,9 @@ float FloatBelow(double x) {
       const float c = 0.5f * sum * (1.0f - cosine);
       const float margin = kCoherenceMargin * sum;
       const std::uint8_t ok = ag[i] & bg[i];
-      vc += ok;
       cf[i] = ok & !(c - margin >= c_low && c + margin <= c_high);
     }
   }
-  *coherence_valid = vc;
 }
 
 [[gnu::target_clones("avx2", "default")]] void PairBlockValues(const MarkerBlock& a, const MarkerBlock& b, std::size_t count,

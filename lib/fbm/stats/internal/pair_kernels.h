@@ -13,24 +13,32 @@ namespace fbm::internal {
 // One marker over a block of frames: positions, the gradient P(f) - P(f - lag) and its norm,
 // NaN where the marker is missing at f or f - lag, or the gradient has zero length (then the
 // cosine is undefined: NaN keeps such frames out of D^c). Beside them, in float for the
-// filter, the positions, the unit gradient and the norm, and whether the position and the
-// gradient are usable (decided in double).
+// filter, the positions (NaN where missing), the unit gradient and the norm, and whether the
+// gradient is usable (decided in double).
 struct MarkerBlock {
   double *x, *y, *z, *gx, *gy, *gz, *norm;
   float *fx, *fy, *fz, *fux, *fuy, *fuz, *fnorm;
-  std::uint8_t *position_ok, *gradient_ok;
+  std::uint8_t* gradient_ok;
 };
 constexpr int kMarkerBlockDoubles = 7;
 constexpr int kMarkerBlockFloats = 7;
-constexpr int kMarkerBlockBytes = 2;
+constexpr int kMarkerBlockBytes = 1;
+
+// Whether each frame of one marker (xyz: 3 floats per frame, n frames, NaN where missing) has a
+// position and a gradient (P(f) - P(f - lag) defined and not of zero length, decided on the
+// floats exactly as the double norm of FillMarkerBlock is > 0: the difference of two floats in
+// double is 0 only when they are equal, and its square cannot underflow): bit f % 64 of word
+// f / 64 of `position` and `gradient`, which hold (n + 63) / 64 words (bits past n are 0). A
+// pair's count of frames where both are known is then the popcount of the AND of its words.
+void FillValidityBits(const float* xyz, std::size_t n, std::size_t lag, std::uint64_t* position, std::uint64_t* gradient);
 
 // Fills the double arrays of `out` for frames first, first + stride, ... (count of them) of one
 // marker (xyz: 3 floats per frame, NaN where missing); `out` arrays hold `count` values. Without
 // `gradients` only the positions are filled.
 void FillMarkerBlock(const float* xyz, std::size_t first, std::size_t count, std::size_t stride, std::size_t lag,
                      const MarkerBlock& out, bool gradients = true);
-// Fills the float arrays and the usability bytes of `out` for frames [first, first + count);
-// without `gradients` the positions and both usability bytes only (no unit gradient or norm).
+// Fills the float arrays and the gradient's usability bytes of `out` for frames
+// [first, first + count); without `gradients` the positions only.
 void FillFilterBlock(const float* xyz, std::size_t first, std::size_t count, std::size_t lag, const MarkerBlock& out,
                      bool gradients = true);
 
@@ -48,15 +56,15 @@ double ExactCoherence(const float* pa, const float* pb, std::size_t f, std::size
 // denominator (its float error is below 5.1e-7 (|dA| + |dB|): the unit gradients are within
 // 2^-24 per component, the cosine within 3e-7, 1 - cos and the sum within 1.2e-7 relative) and
 // 1.5e-6 (|dA| + |dB| + |dA| |dB|) with the sum (below 1.2e-7 (|dA| + |dB|) + 3e-7 |dA| |dB|).
-// Frames where a value is undefined are never flagged; the counts of defined values come from
-// the usability bytes.
+// Frames where a value is undefined are never flagged (a missing position makes the float e
+// NaN, which fails both comparisons; D^c is masked by the usability bytes); the counts of
+// defined values come from FillValidityBits. A null `coherence_flag` skips D^c.
 struct FilterBounds {
   double distance_low, distance_high;    // the tail thresholds of e (squared distance)
   double coherence_low, coherence_high;  // of D^c
 };
 void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator, const FilterBounds& bounds,
-                    std::uint8_t* distance_flag, std::uint8_t* coherence_flag, std::size_t* distance_valid,
-                    std::size_t* coherence_valid);
+                    std::uint8_t* distance_flag, std::uint8_t* coherence_flag);
 
 // For each frame of the block: the squared distance |P_A - P_B|^2 (eq. 1 before the root;
 // NaN where either is missing) and D^c (eq. 3; NaN where either gradient is undefined), with
