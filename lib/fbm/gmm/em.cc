@@ -215,14 +215,19 @@ double SdFloor(const EmOptions& o, std::span<const double> data) {
 }
 
 EmResult FitGaussianMixtureEm(const EmOptions& o, std::span<const double> x, int k) {
+  std::vector<double> sorted(x.begin(), x.end());
+  std::sort(sorted.begin(), sorted.end());
+  return FitGaussianMixtureEm(o, x, sorted, k);
+}
+
+EmResult FitGaussianMixtureEm(const EmOptions& o, std::span<const double> x, std::span<const double> sorted, int k) {
   std::string error;
   if (!o.IsValid(&error)) throw Error("gmm: " + error);
   FBM_CHECK(!x.empty());
   FBM_CHECK(k >= 1 && static_cast<std::size_t>(k) <= x.size());
+  FBM_CHECK(sorted.size() == x.size() && std::is_sorted(sorted.begin(), sorted.end()));
   const Moments mom = ComputeMoments(x);
   const double floor = SdFloor(o, x);
-  std::vector<double> sorted(x.begin(), x.end());
-  std::sort(sorted.begin(), sorted.end());
   const bool binned = o.max_support_points > 0 && x.size() > static_cast<std::size_t>(o.max_support_points);
   ValueBins bins;
   if (binned) bins = EqualCountBins(sorted, o.max_support_points);

@@ -62,6 +62,9 @@ struct EmResult {
 
 // Fits `k` components (1 <= k <= data.size(), data non-empty and finite: FBM_CHECK).
 EmResult FitGaussianMixtureEm(const EmOptions& options, std::span<const double> data, int k);
+// The same, with `sorted` the values of `data` in ascending order (for callers that fit several
+// k to one data set and sort it once; the result is the same to the bit).
+EmResult FitGaussianMixtureEm(const EmOptions& options, std::span<const double> data, std::span<const double> sorted, int k);
 
 // The sd floor that EmOptions implies for `data`.
 double SdFloor(const EmOptions& options, std::span<const double> data);

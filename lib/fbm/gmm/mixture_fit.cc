@@ -85,7 +85,8 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
   }
   std::vector<double> sorted(values.begin(), values.end());
   std::sort(sorted.begin(), sorted.end());
-  fit.num_distinct = static_cast<int>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+  fit.num_distinct = 1;
+  for (std::size_t i = 1; i < sorted.size(); ++i) fit.num_distinct += sorted[i] != sorted[i - 1];
   if (options.selector == MixtureSelector::kFigueiredoJain) {
     FigueiredoJainOptions fj;
     // FJ's message length favours components of fewer than 12 values (log(n alpha / 12) < 0):
@@ -128,7 +129,7 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
   }
   const double n = static_cast<double>(values.size());
   if (options.selector == MixtureSelector::kFixed) {
-    EmResult r = FitGaussianMixtureEm(options.em, values, kmax);
+    EmResult r = FitGaussianMixtureEm(options.em, values, sorted, kmax);
     fit.mixture = std::move(r.mixture);
     fit.log_likelihood = r.log_likelihood;
     return fit;
@@ -139,7 +140,7 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
   auto worker = [&] {
     for (int job; (job = next.fetch_add(1)) < kmax;) {
       const int k = kmax - job;
-      fits[static_cast<std::size_t>(k - 1)] = FitGaussianMixtureEm(options.em, values, k);
+      fits[static_cast<std::size_t>(k - 1)] = FitGaussianMixtureEm(options.em, values, sorted, k);  // one sort for all k
     }
   };
   const int threads = std::min(kmax, options.num_threads > 0 ? options.num_threads
