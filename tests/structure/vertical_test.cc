@@ -51,6 +51,11 @@ TEST(Vertical, FindsTheFloorInAnyOrientation) {
     const Eigen::Matrix3d R = trial == 0 ? Eigen::Matrix3d::Identity()
                                          : Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
     const VerticalEstimate v = EstimateVertical(t.RigidlyMoved(R, Eigen::Vector3d(100, -2000, 500)));
+    // The lattice's spreads are shared out over threads: the same estimate on one.
+    const VerticalEstimate one = EstimateVertical(t.RigidlyMoved(R, Eigen::Vector3d(100, -2000, 500)), 1);
+    EXPECT_EQ(one.up, v.up) << trial;
+    EXPECT_EQ(one.floor_spread_mm, v.floor_spread_mm) << trial;
+    EXPECT_EQ(one.ratio_other, v.ratio_other) << trial;
     const double error = std::acos(std::clamp(v.up.dot(R * Eigen::Vector3d::UnitZ()), -1.0, 1.0)) * 180 / M_PI;
     EXPECT_LT(error, kMaxErrorDeg) << trial;
     EXPECT_TRUE(v.confident) << trial;

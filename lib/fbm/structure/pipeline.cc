@@ -188,7 +188,7 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
   }
   r.ranges = ComputePairwiseRanges(ranges, t);
   TdcbOptions tdcb = options.tdcb;
-  const VerticalEstimate estimate = EstimateVertical(t);
+  const VerticalEstimate estimate = EstimateVertical(t, options.ranges.num_threads);
   const Eigen::Vector3d file_up = ConventionalVertical(cap);
   const std::string file_source =
       "the convention of ." + (cap.source.format.empty() ? std::string("c3d") : cap.source.format) + " files";

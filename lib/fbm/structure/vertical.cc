@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "fbm/core/internal/parallel.h"
 #include "fbm/stats/quantile.h"
 
 
@@ -200,7 +201,7 @@ std::string NearestAxisName(const Eigen::Vector3d& d, double* angle_deg) {
   return std::string(d[k] >= 0 ? "+" : "-") + "xyz"[k];
 }
 
-VerticalEstimate EstimateVertical(const Trajectories& t) {
+VerticalEstimate EstimateVertical(const Trajectories& t, int num_threads) {
   VerticalEstimate r;
   const int M = t.NumMarkers(), N = t.NumFrames();
   std::vector<std::vector<Eigen::Vector3d>> frames;
@@ -228,8 +229,12 @@ VerticalEstimate EstimateVertical(const Trajectories& t) {
   for (int i = 0; i < kDirections; ++i) {
     const double z = 1.0 - 2.0 * (i + 0.5) / kDirections, rho = std::sqrt(1.0 - z * z), phi = golden * i;
     dirs[i] = Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), z);
-    spread[i] = FloorSpread(points, dirs[i], &scratch);
   }
+  // Each direction's spread on its own (a scratch buffer per thread).
+  internal::ParallelFor(kDirections, [&](std::size_t begin, std::size_t end) {
+    std::vector<double> own;
+    for (std::size_t i = begin; i < end; ++i) spread[i] = FloorSpread(points, dirs[i], &own);
+  }, 64, static_cast<unsigned>(std::max(0, num_threads)));
   // 1b. A body that travels travels over the floor: the vertical is perpendicular to the path.
   //     Over a long walk the directions of small spread are a valley too narrow for the lattice
   //     (0.1 degree of tilt over 70 m of travel is 120 mm), so the great circle perpendicular to

@@ -54,8 +54,9 @@ struct VerticalEstimate {
 };
 
 // Uses frames with at least half the markers valid; fewer than 3 such frames: z-up, not
-// confident.
-VerticalEstimate EstimateVertical(const Trajectories& trajectories);
+// confident. The lattice's spreads are computed on `num_threads` threads (0: all hardware
+// threads); the result does not depend on it.
+VerticalEstimate EstimateVertical(const Trajectories& trajectories, int num_threads = 0);
 
 // The file axis nearest to a direction, with its sign ("+x", "-z", ...); the angle between them
 // in degrees to *angle_deg when given.
