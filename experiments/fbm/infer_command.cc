@@ -35,11 +35,16 @@ void PrintModelSummary(const FbmModel& m) {
   }
   std::printf("peak marker P0: %s; %zu groups, root G%d\n\n", m.markers[m.peak_marker].c_str(), m.groups.size(),
               m.root_group);
+  // The votes chose the parents of the paper's method (and of auto's `--auto-parents votes`);
+  // auto's tree and joint relink did not, so its lines do not show them.
+  const nlohmann::json* auto_options = m.options.is_object() && m.options.contains("auto") ? &m.options.at("auto") : nullptr;
+  const bool by_votes = m.method != "auto" || (auto_options && auto_options->value("parents", "") == "votes" &&
+                                               !auto_options->value("joint_relink", false));
   for (const auto& g : m.groups) {
     std::string markers;
     for (std::size_t k = 0; k < g.markers.size(); ++k) markers += (k ? " " : "") + m.markers[g.markers[k]];
     std::string parent = g.parent < 0 ? "root" : "parent G" + std::to_string(g.parent);
-    if (g.parent >= 0) {
+    if (g.parent >= 0 && by_votes) {
       int total = 0;
       for (const auto& [h, c] : g.votes) total += c;
       const auto it = g.votes.find(g.parent);
