@@ -119,5 +119,41 @@ TEST(ModelIo, RefusesAMarkerInTwoGroupsAndAForeignInitialMarker) {
   EXPECT_EQ(ErrorOfModel(j), "m.json: malformed fbm model: the initial marker of group 1 is not one of its markers");
 }
 
+// Integers of a model are checked before they are converted: nlohmann's get<int>() casts a float
+// such as 1.33e73 to int, undefined behaviour (fuzz_model_json, 2026-12-18: a group id; the input
+// is tests/data/fuzz/model_json/group-id-float-beyond-int-ubsan.json). 3.0 is still 3.
+TEST(ModelIo, RefusesIntegersThatAreNotInts) {
+  const std::string malformed = "m.json: malformed fbm model: [json.exception.type_error.302] ";
+  for (const char* field : {"id", "parent"}) {
+    for (const nlohmann::json& bad : {nlohmann::json(1.33e73), nlohmann::json(-1e10), nlohmann::json(0.5),
+                                      nlohmann::json(std::uint64_t{1} << 40), nlohmann::json("1")}) {
+      nlohmann::json j = ModelToJson(HandModel());
+      j["groups"][1][field] = bad;
+      EXPECT_EQ(ErrorOfModel(j).rfind(malformed, 0), 0u) << field << " " << bad.dump() << ": " << ErrorOfModel(j);
+    }
+  }
+  nlohmann::json j = ModelToJson(HandModel());
+  j["groups"][1]["votes"]["0"] = 1e300;
+  EXPECT_EQ(ErrorOfModel(j).rfind(malformed, 0), 0u) << ErrorOfModel(j);
+  j = ModelToJson(HandModel());
+  j["root_group"] = -3e9;
+  EXPECT_EQ(ErrorOfModel(j).rfind(malformed, 0), 0u) << ErrorOfModel(j);
+  j = ModelToJson(HandModel());
+  j["source"]["frames"] = 1e20;
+  EXPECT_EQ(ErrorOfModel(j).rfind(malformed, 0), 0u) << ErrorOfModel(j);
+  j = ModelToJson(HandModel());
+  j["tdcb"]["order"][0]["bucket"] = 2.5;
+  EXPECT_EQ(ErrorOfModel(j).rfind(malformed, 0), 0u) << ErrorOfModel(j);
+  j = ModelToJson(HandModel());
+  j["thresholds"]["distance"]["num_values"] = 1e40;
+  EXPECT_EQ(ErrorOfModel(j).rfind(malformed, 0), 0u) << ErrorOfModel(j);
+  // Integral floats are integers.
+  j = ModelToJson(HandModel());
+  j["groups"][1]["parent"] = 0.0;
+  j["root_group"] = 0.0;
+  j["schema_version"] = 1.0;
+  EXPECT_EQ(ErrorOfModel(j), "");
+}
+
 }  // namespace
 }  // namespace fbm

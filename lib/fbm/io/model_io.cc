@@ -31,7 +31,7 @@ FbmThreshold ThresholdFromJson(const nlohmann::json& j, const std::string& crite
   t.crossing = NumberOr(j.at("o"));
   t.selector = j.value("selector", "");
   t.transform = j.value("transform", "identity");
-  t.num_values = j.value("num_values", 0);
+  t.num_values = internal::JsonIntOr(j, "num_values", 0);
   t.criterion_path = j.value("criterion_path", std::vector<double>{});
   for (const auto& c : j.at("components")) t.components.push_back({c.at("weight"), c.at("mean"), c.at("sd")});
   t.note = j.value("note", "");
@@ -87,14 +87,14 @@ FbmModel ModelFromJson(const nlohmann::json& j, const std::string& name) {
   try {
     if (j.value("schema", "") != "fbm-model") throw Error(name + ": not an fbm model (no \"schema\": \"fbm-model\")");
     FbmModel m;
-    m.schema_version = j.at("schema_version").get<int>();
+    m.schema_version = internal::JsonInt(j.at("schema_version"), "schema_version");
     if (m.schema_version != kFbmModelSchemaVersion) {
       throw Error(name + ": fbm model schema version " + std::to_string(m.schema_version) + " is not supported (expected " +
                   std::to_string(kFbmModelSchemaVersion) + ")");
     }
     m.fbm_version = j.value("fbm_version", "");
     const auto& s = j.at("source");
-    m.source = {s.value("file", ""), s.value("format", ""), s.value("frames", 0), s.value("markers", 0), s.value("rate_hz", 0.0),
+    m.source = {s.value("file", ""), s.value("format", ""), internal::JsonIntOr(s, "frames", 0), internal::JsonIntOr(s, "markers", 0), s.value("rate_hz", 0.0),
                 s.value("vertical_convention", nlohmann::json::object()), s.value("notes", std::vector<std::string>{})};
     m.markers = j.at("markers").get<std::vector<std::string>>();
     auto index = [&](const std::string& label) {
@@ -105,15 +105,15 @@ FbmModel ModelFromJson(const nlohmann::json& j, const std::string& name) {
     };
     const auto& t = j.at("tdcb");
     m.up_axis = t.value("up", "z");
-    m.static_frame = t.value("static_frame", 0);
+    m.static_frame = internal::JsonIntOr(t, "static_frame", 0);
     m.peak_marker = index(t.at("peak_marker"));
-    for (const auto& e : t.at("order")) m.tdcb.push_back({index(e.at("marker")), e.at("d_td"), e.at("d_cb"), e.at("bucket")});
+    for (const auto& e : t.at("order")) m.tdcb.push_back({index(e.at("marker")), e.at("d_td"), e.at("d_cb"), internal::JsonInt(e.at("bucket"), "a TDCB bucket")});
     for (const auto& g : j.at("groups")) {
       FbmGroup group;
-      group.id = g.at("id");
+      group.id = internal::JsonInt(g.at("id"), "a group id");
       for (const auto& l : g.at("markers")) group.markers.push_back(index(l));
       group.initial = index(g.at("initial"));
-      group.parent = g.at("parent").is_null() ? -1 : g.at("parent").get<int>();
+      group.parent = g.at("parent").is_null() ? -1 : internal::JsonInt(g.at("parent"), "a group's parent");
       for (const auto& [k, v] : g.at("votes").items()) {
         int voted = -1;
         const auto [end, ec] = std::from_chars(k.data(), k.data() + k.size(), voted);
@@ -121,11 +121,11 @@ FbmModel ModelFromJson(const nlohmann::json& j, const std::string& name) {
           throw Error(name + ": malformed fbm model: group " + std::to_string(group.id) + " votes for '" +
                       internal::TextAsUtf8(k) + "', not a group id");
         }
-        group.votes[voted] = v.get<int>();
+        group.votes[voted] = internal::JsonInt(v, "a vote count");
       }
       m.groups.push_back(std::move(group));
     }
-    m.root_group = j.at("root_group");
+    m.root_group = internal::JsonInt(j.at("root_group"), "root_group");
     // The groups as later stages index them: ids 0, 1, ... in order, parents in range, one tree
     // rooted at root_group.
     const int n = static_cast<int>(m.groups.size());

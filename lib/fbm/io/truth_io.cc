@@ -10,7 +10,7 @@ namespace fbm {
 ReferenceStructure ReferenceFromTruthJson(const nlohmann::json& j, const std::string& name) {
   try {
     if (j.value("schema", "") != "fbm-truth") throw Error(name + ": not an fbm truth file (no \"schema\": \"fbm-truth\")");
-    if (j.value("schema_version", 0) != 1) throw Error(name + ": unsupported fbm truth schema version");
+    if (internal::JsonIntOr(j, "schema_version", 0) != 1) throw Error(name + ": unsupported fbm truth schema version");
     ReferenceStructure r;
     for (const auto& s : j.at("segments")) r.segment_names.push_back(s.at("name").get<std::string>());
     auto index = [&](const nlohmann::json& v) -> int {

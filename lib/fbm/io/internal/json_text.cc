@@ -1,5 +1,9 @@
 #include "fbm/io/internal/json_text.h"
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
 #include "fbm/core/error.h"
 
 namespace fbm::internal {
@@ -40,6 +44,27 @@ nlohmann::json ParseJsonText(std::string_view text, const std::string& name) {
   } catch (const nlohmann::json::exception& e) {
     throw Error(name + ": not valid JSON: " + e.what());
   }
+}
+
+int JsonInt(const nlohmann::json& v, const std::string& what) {
+  constexpr double kLow = std::numeric_limits<int>::min(), kHigh = std::numeric_limits<int>::max();
+  if (v.is_number_integer()) {
+    if (v.is_number_unsigned() ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(kHigh)
+                               : (v.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                                  v.get<std::int64_t>() <= std::numeric_limits<int>::max())) {
+      return static_cast<int>(v.get<std::int64_t>());
+    }
+  } else if (v.is_number_float()) {
+    const double x = v.get<double>();
+    if (x >= kLow && x <= kHigh && std::floor(x) == x) return static_cast<int>(x);
+  }
+  throw nlohmann::json::type_error::create(302, what + " must be an integer of at most 10 digits, not " + v.dump(), &v);
+}
+
+int JsonIntOr(const nlohmann::json& object, const std::string& key, int fallback) {
+  if (!object.is_object()) return object.value(key, fallback);  // nlohmann's type_error for a non-object
+  const auto it = object.find(key);
+  return it == object.end() ? fallback : JsonInt(*it, "\"" + key + "\"");
 }
 
 }  // namespace fbm::internal
