@@ -276,7 +276,9 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   const float header_rate = dec.Float(&b[2 * 10]);
 
   if (auto used = NumberParam(params, "POINT", "USED"); used && *used != num_points) {
-    src.warnings.push_back("POINT:USED is " + std::to_string(static_cast<long>(*used)) +
+    // Shown as an integer only where it is one that fits (a REAL parameter may hold any float).
+    const std::string shown = std::abs(*used) < 1e15 ? std::to_string(static_cast<long long>(*used)) : std::to_string(*used);
+    src.warnings.push_back("POINT:USED is " + shown +
                            " but the header says " + std::to_string(num_points) +
                            " points; the header is used");
   }
@@ -311,8 +313,15 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
 
   // Data start candidates: header word 9 first, then POINT:DATA_START.
   std::vector<std::size_t> starts = {header_data_start};
+  // A REAL parameter may hold any float: only a block number (1 to 2^32) is one (-39.28 cast to
+  // size_t is undefined behaviour; fuzz_c3d, 2026-12-18).
+  std::string wrong_data_start;  // a parameter that is no block number at all, for the warning
   if (auto d = NumberParam(params, "POINT", "DATA_START"); d && *d != header_data_start) {
-    starts.push_back(static_cast<std::size_t>(*d));
+    if (*d >= 1 && *d < 4294967296.0) {
+      starts.push_back(static_cast<std::size_t>(*d));
+    } else {
+      wrong_data_start = std::abs(*d) < 1e15 ? std::to_string(static_cast<long long>(*d)) : std::to_string(*d);
+    }
   }
   std::size_t data_start_block = 0;
   std::uint64_t num_frames = 0;
@@ -348,8 +357,8 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
     src.warnings.push_back("header word 9 (data start " + std::to_string(header_data_start) +
                            ") disagrees with the file size; POINT:DATA_START " +
                            std::to_string(data_start_block) + " is used");
-  } else if (starts.size() > 1) {
-    src.warnings.push_back("POINT:DATA_START (" + std::to_string(starts[1]) +
+  } else if (starts.size() > 1 || !wrong_data_start.empty()) {
+    src.warnings.push_back("POINT:DATA_START (" + (starts.size() > 1 ? std::to_string(starts[1]) : wrong_data_start) +
                            ") is wrong; header word 9 (" + std::to_string(header_data_start) +
                            ") agrees with the file size and is used");
   }
