@@ -215,6 +215,12 @@ std::vector<std::string> ConcatenatedStrings(const ParameterSet& params, const c
   return out;
 }
 
+// A parameter's number for a message: as an integer where it is one that fits (a REAL parameter
+// may hold any float, and casting one beyond long long is undefined behaviour).
+std::string ParameterNumberText(double x) {
+  return std::abs(x) < 1e15 ? std::to_string(static_cast<long long>(x)) : std::to_string(x);
+}
+
 std::optional<double> NumberParam(const ParameterSet& params, const char* group, const char* name) {
   const Parameter* p = params.Find(group, name);
   if (p == nullptr || p->type == ParameterType::kChar || p->NumElements() == 0 || p->data.empty()) {
@@ -276,9 +282,7 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   const float header_rate = dec.Float(&b[2 * 10]);
 
   if (auto used = NumberParam(params, "POINT", "USED"); used && *used != num_points) {
-    // Shown as an integer only where it is one that fits (a REAL parameter may hold any float).
-    const std::string shown = std::abs(*used) < 1e15 ? std::to_string(static_cast<long long>(*used)) : std::to_string(*used);
-    src.warnings.push_back("POINT:USED is " + shown +
+    src.warnings.push_back("POINT:USED is " + ParameterNumberText(*used) +
                            " but the header says " + std::to_string(num_points) +
                            " points; the header is used");
   }
@@ -320,7 +324,7 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
     if (*d >= 1 && *d < 4294967296.0) {
       starts.push_back(static_cast<std::size_t>(*d));
     } else {
-      wrong_data_start = std::abs(*d) < 1e15 ? std::to_string(static_cast<long long>(*d)) : std::to_string(*d);
+      wrong_data_start = ParameterNumberText(*d);
     }
   }
   std::size_t data_start_block = 0;

@@ -114,10 +114,7 @@ ConcentricSpheres FitConcentricSpheres(const std::vector<std::vector<Eigen::Vect
     for (int j = 0; j < k; ++j) {
       const auto sj = static_cast<std::size_t>(j);
       const Eigen::Index n = px[sj].size();
-      if (n == 0) {
-        jtj(3 + j, 3 + j) = 0.0;
-        continue;
-      }
+      if (n == 0) continue;  // no points: its row and column stay zero
       ux = fit.centre.x() - px[sj];
       uy = fit.centre.y() - py[sj];
       uz = fit.centre.z() - pz[sj];

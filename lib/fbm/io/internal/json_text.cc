@@ -47,16 +47,15 @@ nlohmann::json ParseJsonText(std::string_view text, const std::string& name) {
 }
 
 int JsonInt(const nlohmann::json& v, const std::string& what) {
-  constexpr double kLow = std::numeric_limits<int>::min(), kHigh = std::numeric_limits<int>::max();
-  if (v.is_number_integer()) {
-    if (v.is_number_unsigned() ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(kHigh)
-                               : (v.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
-                                  v.get<std::int64_t>() <= std::numeric_limits<int>::max())) {
-      return static_cast<int>(v.get<std::int64_t>());
-    }
+  constexpr int kMin = std::numeric_limits<int>::min(), kMax = std::numeric_limits<int>::max();
+  if (v.is_number_unsigned()) {
+    if (v.get<std::uint64_t>() <= static_cast<std::uint64_t>(kMax)) return static_cast<int>(v.get<std::uint64_t>());
+  } else if (v.is_number_integer()) {
+    const std::int64_t i = v.get<std::int64_t>();
+    if (i >= kMin && i <= kMax) return static_cast<int>(i);
   } else if (v.is_number_float()) {
     const double x = v.get<double>();
-    if (x >= kLow && x <= kHigh && std::floor(x) == x) return static_cast<int>(x);
+    if (x >= kMin && x <= kMax && std::floor(x) == x) return static_cast<int>(x);
   }
   throw nlohmann::json::type_error::create(302, what + " must be an integer of at most 10 digits, not " + v.dump(), &v);
 }
