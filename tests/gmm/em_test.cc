@@ -1,6 +1,8 @@
 #include "fbm/gmm/em.h"
 
+#include <cmath>
 #include <random>
+#include <span>
 
 #include <gtest/gtest.h>
 
@@ -22,6 +24,33 @@ std::vector<double> Sample(std::uint64_t seed, const std::vector<GaussianCompone
     v = c.mean + c.sd * z(rng);
   }
   return x;
+}
+
+// The blocked, vectorised log-likelihood against independent sums, value by value: with three
+// components the textbook sum of the densities (std::exp, then std::log); with one, the closed
+// form -z^2 / 2 - log(sd sqrt(2 pi)), finite where every density underflows (values hundreds of
+// sd away). 1 000 values: blocks of 256 end inside the data.
+TEST(MixtureLogLikelihood, MatchesDirectSums) {
+  const std::vector<GaussianComponent> truth = {{0.2, -3.0, 0.2}, {0.5, 4.0, 1.5}, {0.3, 400.0, 30.0}};
+  const auto x = Sample(7, truth, 1000);
+  GaussianMixture three, one;
+  three.components = truth;
+  one.components = {{1.0, -3.0, 0.2}};
+  double direct3 = 0, direct1 = 0;
+  for (double v : x) {
+    double density = 0;
+    for (const auto& c : truth) {
+      density += c.weight / (c.sd * std::sqrt(2 * M_PI)) * std::exp(-0.5 * (v - c.mean) * (v - c.mean) / (c.sd * c.sd));
+    }
+    direct3 += std::log(density);
+    const double z = (v + 3.0) / 0.2;
+    direct1 += -0.5 * z * z - std::log(0.2 * std::sqrt(2 * M_PI));
+  }
+  EXPECT_NEAR(three.LogLikelihood(x), direct3, 1e-12 * std::abs(direct3));
+  EXPECT_NEAR(one.LogLikelihood(x), direct1, 1e-12 * std::abs(direct1));
+  // Split anywhere, the parts add up to the whole.
+  const std::span<const double> all(x);
+  EXPECT_NEAR(three.LogLikelihood(all.first(300)) + three.LogLikelihood(all.subspan(300)), direct3, 1e-12 * std::abs(direct3));
 }
 
 TEST(Em, RecoversTwoSeparatedComponents) {

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "fbm/core/error.h"
+#include "fbm/core/internal/vector_math.h"
 
 namespace fbm {
 
@@ -32,25 +33,39 @@ double GaussianMixture::LogLikelihood(std::span<const double> data) const {
 
 double MixtureLogLikelihood1d(std::span<const double> weights, std::span<const double> means,
                               std::span<const double> variances, std::span<const double> x) {
-  constexpr std::size_t kMax = 128;
+  constexpr std::size_t kMax = 128, kBlock = 256;
   const std::size_t k = weights.size();
   FBM_CHECK(k <= kMax && means.size() == k && variances.size() == k);
-  double offset[kMax], inv2v[kMax], terms[kMax];
+  double offset[kMax], inv2v[kMax];
   for (std::size_t j = 0; j < k; ++j) {
     inv2v[j] = 0.5 / variances[j];
     offset[j] = std::log(weights[j]) - 0.5 * std::log(2 * std::numbers::pi * variances[j]);
   }
+  // Blocks of values: each component's log-density for the block, their maximum, then the
+  // exps of the differences by the vectorised kernel (within 2 ulp of std::exp) and one log per
+  // value; the blocks' buffers live on the stack.
+  double terms[kBlock], top[kBlock], sum[kBlock];
   double total_ll = 0;
-  for (double xi : x) {
-    double top = -INFINITY;
+  for (std::size_t begin = 0; begin < x.size(); begin += kBlock) {
+    const std::size_t n = std::min(kBlock, x.size() - begin);
+    const double* xb = x.data() + begin;
+    std::fill(top, top + n, -INFINITY);
+    std::fill(sum, sum + n, 0.0);
     for (std::size_t j = 0; j < k; ++j) {
-      const double dx = xi - means[j];
-      terms[j] = offset[j] - dx * dx * inv2v[j];
-      top = std::max(top, terms[j]);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double dx = xb[i] - means[j];
+        top[i] = std::max(top[i], offset[j] - dx * dx * inv2v[j]);
+      }
     }
-    double sum = 0;
-    for (std::size_t j = 0; j < k; ++j) sum += std::exp(terms[j] - top);
-    total_ll += top + std::log(sum);
+    for (std::size_t j = 0; j < k; ++j) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double dx = xb[i] - means[j];
+        terms[i] = offset[j] - dx * dx * inv2v[j];
+      }
+      internal::ExpDifferenceArray(terms, top, terms, n);
+      for (std::size_t i = 0; i < n; ++i) sum[i] += terms[i];
+    }
+    for (std::size_t i = 0; i < n; ++i) total_ll += top[i] + std::log(sum[i]);
   }
   return total_ll;
 }

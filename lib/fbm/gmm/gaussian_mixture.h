@@ -25,7 +25,7 @@ struct GaussianMixture {
 // log N(x; mean, sd^2).
 double LogNormalDensity(double x, double mean, double sd);
 
-// sum_i log sum_j w_j N(x_i; mean_j, var_j) in one pass without temporaries (log-sum-exp per
+// sum_i log sum_j w_j N(x_i; mean_j, var_j) in blocks of values on the stack (log-sum-exp per
 // value); at most 128 components.
 double MixtureLogLikelihood1d(std::span<const double> weights, std::span<const double> means,
                               std::span<const double> variances, std::span<const double> x);
