@@ -227,7 +227,7 @@ BodyOutcome BodyTrial(const std::string& body, bool sta, std::uint64_t seed) {
     if (p < 0) continue;
     const fbm::JointCentre j = fbm::FitJointCentre(jo, poses[static_cast<std::size_t>(p)], poses[static_cast<std::size_t>(s)], points);
     std::vector<Eigen::Vector3d> true_world;
-    for (const auto& frame : r.truth.world_from_segment) true_world.push_back(frame[static_cast<std::size_t>(s)].translation());
+    for (int f = 0; f < r.truth.world_from_segment.NumFrames(); ++f) true_world.push_back(r.truth.world_from_segment(f, s).translation());
     // The weak direction lives in the child frame (SCoRE, sphere in child) or the parent frame;
     // a hinge's axis in the frame of a group with a pose (the child's for SCoRE).
     const bool in_parent = j.method == fbm::JointMethod::kSphereInParent;
@@ -245,7 +245,7 @@ BodyOutcome BodyTrial(const std::string& body, bool sta, std::uint64_t seed) {
     int axis_n = 0;
     for (std::size_t f = 0; f < true_world.size(); ++f) {
       if (!frame_poses.valid[f]) continue;
-      const Eigen::Isometry3d d = r.truth.world_from_segment[f][static_cast<std::size_t>(g)].inverse() * frame_poses.world_from_segment[f];
+      const Eigen::Isometry3d d = r.truth.world_from_segment(static_cast<int>(f), g).inverse() * frame_poses.world_from_segment[f];
       rotation_sum += d.linear();
       shift_sum += d.translation();
       ++axis_n;

@@ -26,7 +26,7 @@ SynthOptions Quiet(double seconds = 20) {
 // A marker's position in its segment's frame at frame f.
 Eigen::Vector3d InSegment(const SynthResult& r, int marker, int f) {
   const int s = r.body.markers[marker].segment;
-  return r.truth.world_from_segment[f][s].inverse() * r.capture.points.Position(marker, f);
+  return r.truth.world_from_segment(f, s).inverse() * r.capture.points.Position(marker, f);
 }
 
 int MarkerIndex(const SynthResult& r, const std::string& label) { return r.capture.FindMarker(label); }
@@ -213,8 +213,8 @@ TEST(Synthesize, GaitAndOtherBodies) {
   o.motion.type = MotionType::kGait;
   const SynthResult human = Synthesize(o);
   const int pelvis = human.body.FindSegment("pelvis");
-  const double travelled = human.truth.world_from_segment.back()[pelvis].translation().x() -
-                           human.truth.world_from_segment.front()[pelvis].translation().x();
+  const double travelled = human.truth.world_from_segment(human.truth.world_from_segment.NumFrames() - 1, pelvis).translation().x() -
+                           human.truth.world_from_segment(0, pelvis).translation().x();
   EXPECT_NEAR(travelled, 1200 * (4 - 0.01), 1.0);
   o.body = "dog";
   EXPECT_EQ(Synthesize(o).capture.NumMarkers(), static_cast<int>(BuiltinBody("dog").markers.size()));

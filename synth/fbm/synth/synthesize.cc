@@ -14,6 +14,11 @@
 #include "fbm/synth/kinematics.h"
 
 namespace fbm::synth {
+
+void SegmentPoseTable::Set(int frame, int segment, const Eigen::Isometry3d& world_from_segment) {
+  FBM_CHECK(world_from_segment.matrix().row(3) == Eigen::RowVector4d(0, 0, 0, 1));
+  top_rows_[Index(frame, segment)] = world_from_segment.matrix().topRows<3>();
+}
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -100,7 +105,7 @@ SynthResult Synthesize(const SynthOptions& o) {
   }
   r.body = body;
   auto motion_rng = StreamRng(o.seed, kMotion);
-  const std::vector<Pose> poses = GenerateMotion(body, o.motion, motion_rng);
+  std::vector<Pose> poses = GenerateMotion(body, o.motion, motion_rng);
   const int nf = static_cast<int>(poses.size());
   const int nb = static_cast<int>(body.markers.size());
   const int ns = static_cast<int>(body.segments.size());
@@ -120,7 +125,7 @@ SynthResult Synthesize(const SynthOptions& o) {
   truth.anatomical_root = 0;
   truth.structure.segment_parent = RerootTree(truth.anatomical_parent, body.head);
   truth.structure.root_segment = body.head;
-  truth.world_from_segment.resize(nf);
+  truth.world_from_segment.Resize(nf, ns);
   truth.joint_angle_rad.assign(ns, std::vector<double>(nf, 0.0));
 
   // Per-marker artefact parameters.
@@ -146,9 +151,10 @@ SynthResult Synthesize(const SynthOptions& o) {
       for (const Marker& mk : body.markers) lowest = std::min(lowest, (w[mk.segment] * mk.offset_in_segment_mm).z());
       for (auto& x : w) x.pretranslate(Eigen::Vector3d(0, 0, o.motion.floor_clearance_mm - lowest));
     }
-    truth.world_from_segment[f] = std::move(w);
+    for (int s = 0; s < ns; ++s) truth.world_from_segment.Set(f, s, w[s]);
     for (int s = 0; s < ns; ++s) truth.joint_angle_rad[s][f] = JointAngleFromRest(body.segments[s].joint, poses[f].angles_rad[s]);
   }
+  std::vector<Pose>().swap(poses);  // the joint angles of every frame: not needed past here
   // Where marker m is in frame f without noise: its offset in its segment, moved by soft tissue
   // and breathing.
   auto clean_position = [&](int m, int f) -> Eigen::Vector3d {
@@ -164,7 +170,7 @@ SynthResult Synthesize(const SynthOptions& o) {
       const double share = mk.offset_in_segment_mm.x() > 0 ? 1.0 : 0.1;  // anterior chest wall, or back
       offset.x() += share * a.breathing_mm * std::sin(2 * kPi * a.breathing_hz * t + breathing_phase);
     }
-    return truth.world_from_segment[f][mk.segment] * offset;
+    return truth.world_from_segment(f, mk.segment) * offset;
   };
 
   // The capture: each marker's positions with noise (white or AR(1)), in the noise stream's
@@ -324,8 +330,9 @@ std::vector<std::string> WriteSynthOutput(const SynthResult& r, const std::strin
   }
   poses += '\n';
   constexpr std::size_t kPiece = std::size_t{1} << 20;
-  for (std::size_t f = 0; f < r.truth.world_from_segment.size(); ++f) {
-    const auto& w = r.truth.world_from_segment[f];
+  std::vector<Eigen::Isometry3d> w(static_cast<std::size_t>(ns));
+  for (int f = 0; f < r.truth.world_from_segment.NumFrames(); ++f) {
+    for (int g = 0; g < ns; ++g) w[static_cast<std::size_t>(g)] = r.truth.world_from_segment(f, g);
     jc += std::to_string(f + 1);
     for (int g = 1; g < ns; ++g) {
       for (int c = 0; c < 3; ++c) {

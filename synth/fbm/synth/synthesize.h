@@ -39,13 +39,42 @@ struct LabelSwap {
   int first_frame = 0, last_frame = 0;  // inclusive, 0-based
 };
 
+// The segments' poses of every frame. Each is kept as the top three rows of its 4 x 4 matrix
+// (96 bytes instead of Eigen::Isometry3d's 128: a 1 000 x 100 000 chain of 100 segments holds
+// 0.96 GB of poses instead of 1.28 beside its 1.2 GB capture) and returned as the very
+// Isometry3d that was stored: the bottom row of a rigid transform is exactly 0 0 0 1 (checked
+// when stored), so every product and inverse is the one the full matrix gives.
+class SegmentPoseTable {
+ public:
+  void Resize(int frames, int segments) {
+    num_frames_ = frames, num_segments_ = segments;
+    top_rows_.assign(static_cast<std::size_t>(frames) * static_cast<std::size_t>(segments), Eigen::Matrix<double, 3, 4>::Zero());
+  }
+  int NumFrames() const { return num_frames_; }
+  int NumSegments() const { return num_segments_; }
+  void Set(int frame, int segment, const Eigen::Isometry3d& world_from_segment);
+  Eigen::Isometry3d operator()(int frame, int segment) const {
+    Eigen::Isometry3d x;
+    x.matrix().topRows<3>() = top_rows_[Index(frame, segment)];
+    x.matrix().row(3) << 0, 0, 0, 1;
+    return x;
+  }
+
+ private:
+  std::size_t Index(int frame, int segment) const {
+    return static_cast<std::size_t>(frame) * static_cast<std::size_t>(num_segments_) + static_cast<std::size_t>(segment);
+  }
+  int num_frames_ = 0, num_segments_ = 0;
+  std::vector<Eigen::Matrix<double, 3, 4>> top_rows_;
+};
+
 struct Truth {
   ReferenceStructure structure;   // markers (ghosts: segment -1), segments, tree rooted at the head
   std::vector<int> anatomical_parent;  // per segment, rooted at the body's root (pelvis)
   int anatomical_root = 0;
   // Per frame, per segment: the segment's pose (world_from_segment) and the world position of
   // its proximal joint centre (its origin); mm.
-  std::vector<std::vector<Eigen::Isometry3d>> world_from_segment;
+  SegmentPoseTable world_from_segment;  // (frame, segment)
   // Per segment, per frame: the rotation of its proximal joint from rest (rad).
   std::vector<std::vector<double>> joint_angle_rad;
   std::vector<LabelSwap> swaps;
