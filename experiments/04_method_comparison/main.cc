@@ -133,6 +133,9 @@ std::vector<Variant> AutoVariants() {
   with("auto-spanning-tree", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kSpanningTree; });
   // Each link checked by its joint (issue 10, seventh session): off, the default before.
   with("auto-no-joint-relink", [](fbm::AutoOptions& a) { a.joint_relink = false; });
+  // The relink weighing every residual, also of groups that do not turn against each other (the
+  // default before issue 10's ninth session).
+  with("auto-relink-all-residuals", [](fbm::AutoOptions& a) { a.relink_turning_only = false; });
   // The default before the nearest-mean tree (issue 10, fifth session).
   with("auto-votes", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kVotes; });
   with("auto-axis-off", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kOff; });
@@ -274,7 +277,8 @@ int RunReal(const std::string& out, const std::string& revision) {
     // auto with its defaults, and the clustering variants of the ablation.
     static const std::set<std::string> kRealVariants = {
         "auto",           "auto-no-local-scale",  "auto-axis-off",          "auto-axis-better", "auto-vote-distance-0", "auto-votes",
-        "auto-no-rejoin", "auto-average-linkage", "auto-average-veto-0.25", "auto-no-computed", "auto-no-joint-relink"};
+        "auto-no-rejoin", "auto-average-linkage", "auto-average-veto-0.25", "auto-no-computed", "auto-no-joint-relink",
+        "auto-relink-all-residuals"};
     for (const Variant& v : AutoVariants()) {
       if (!kRealVariants.count(v.name)) continue;
       fbm::InferFbmStructure(v.options, cap, nullptr, &shared);

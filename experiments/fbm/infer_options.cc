@@ -46,6 +46,7 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   x.refine = a.auto_refine;
   x.rejoin_pieces = !a.auto_no_rejoin;
   x.joint_relink = !a.auto_no_joint_relink;
+  x.relink_turning_only = !a.auto_relink_all_residuals;
   x.max_share_above = a.auto_veto;
   x.noise_floor_factor = a.auto_noise_floor;
   x.min_valid_fraction = a.auto_min_valid;
@@ -95,6 +96,8 @@ void AddInferOptions(CLI::App* cmd, InferArgs* args) {
       ->capture_default_str();
   cmd->add_flag("--auto-no-joint-relink", args->auto_no_joint_relink,
                 "auto: keep the tree of --auto-parents (do not give a group the parent whose joint explains its motion best)");
+  cmd->add_flag("--auto-relink-all-residuals", args->auto_relink_all_residuals,
+                "auto: let the joint relink weigh groups that do not turn against each other too (their residual is their translation's)");
   cmd->add_flag("--auto-no-rejoin", args->auto_no_rejoin,
                 "auto: do not join pieces of one body part (clusters that turn or move against each other no more than the allowance explains)");
   cmd->add_option("--auto-veto", args->auto_veto,

@@ -30,7 +30,8 @@ struct InferArgs {
   std::string method = "auto";
   std::string auto_gmm = "bic", auto_clustering = "complete", auto_parents = "nearest", auto_transform = "log", auto_em = "squarem";
   bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false, auto_no_rejoin = false,
-       auto_no_local_scale = false, auto_no_joint_relink = false;
+       auto_no_local_scale = false, auto_no_joint_relink = false,
+       auto_relink_all_residuals = false;
   double auto_veto = 1.0;
   std::string auto_axis_markers = "bridge";
   double auto_min_rotation = 3.0;

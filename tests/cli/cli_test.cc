@@ -346,6 +346,10 @@ TEST(CliInfer, AutoOptionsAreUsedAndRecorded) {
   EXPECT_EQ(j.at("options").at("auto").at("axis_markers").get<std::string>(), "bridge");
   EXPECT_EQ(j.at("options").at("auto").at("gmm_em").get<std::string>(), "squarem");
   EXPECT_EQ(j.at("options").at("auto").at("gmm_em_bins_above").get<int>(), 1000);
+  EXPECT_TRUE(j.at("options").at("auto").at("relink_turning_only").get<bool>());
+  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-relink-all-residuals").exit_code, 0);
+  j = nlohmann::json::parse(std::string(MappedFile(model).text()));
+  EXPECT_FALSE(j.at("options").at("auto").at("relink_turning_only").get<bool>());
   ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-em plain").exit_code, 0);
   j = nlohmann::json::parse(std::string(MappedFile(model).text()));
   EXPECT_EQ(j.at("options").at("auto").at("gmm_em").get<std::string>(), "plain");

@@ -216,6 +216,32 @@ TEST(AutoInference, JointRelinkGivesPartsTheParentTheirJointExplains) {
   EXPECT_GE(relinked_correct, tree_correct + 3) << "relinked " << relinked_correct << ", tree " << tree_correct << " of " << links;
 }
 
+// `relink_turning_only`: in a dog's gait the trunk's parts barely turn against each other
+// (the pelvis against the thorax 0.30 deg, averaged over 0.25 s: results/04_method_comparison/
+// non_turning_parts), so their joint residual is their relative translation's and any pivot
+// fits; weighing it took the pelvis from the thorax to another trunk part in many captures.
+// Three captures, links counted as `fbm score` counts them; the rule must also keep relinking
+// where parts do turn (the thighs of the poor-ROM test above).
+TEST(AutoInference, JointRelinkWeighsOnlyPartsThatTurn) {
+  int all_correct = 0, turning_correct = 0, links = 0;
+  for (std::uint64_t seed : {3001, 3002, 3003}) {
+    synth::SynthOptions so = DemoArtefacts("dog", seed);
+    so.motion.type = synth::MotionType::kGait;
+    const synth::SynthResult s = synth::Synthesize(so);
+    FbmOptions o = AutoMethod();
+    o.automatic.relink_turning_only = false;
+    FbmResult all = InferFbm(o, s.capture);
+    o.automatic.relink_turning_only = true;
+    FbmResult turning = all;
+    InferFbmStructure(o, s.capture, nullptr, &turning);
+    all_correct += ScoreStructure(all.model, s.truth.structure).links_correct;
+    const StructureScore b = ScoreStructure(turning.model, s.truth.structure);
+    turning_correct += b.links_correct;
+    links += b.links;
+  }
+  EXPECT_GE(turning_correct, all_correct + 2) << "turning only " << turning_correct << ", all " << all_correct << " of " << links;
+}
+
 // Complete linkage splits a body part with many skin markers into pieces (soft tissue moves each
 // marker on its own, so some pair of a large part exceeds any limit); the pieces are close on
 // average and do not turn against each other, so `rejoin_pieces` joins them again. The dense

@@ -154,10 +154,8 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
     }
   }, 1, static_cast<unsigned>(o.num_threads));
   auto common = [&](const std::vector<std::uint64_t>& bits, int a, int b, std::size_t first, std::size_t count) {
-    const std::uint64_t *pa = &bits[static_cast<std::size_t>(a) * words], *pb = &bits[static_cast<std::size_t>(b) * words];
-    std::size_t n = 0;
-    for (std::size_t w = first / 64; w < (first + count + 63) / 64; ++w) n += static_cast<std::size_t>(std::popcount(pa[w] & pb[w]));
-    return n;
+    return internal::CountCommonBits(&bits[static_cast<std::size_t>(a) * words], &bits[static_cast<std::size_t>(b) * words], first / 64,
+                                     (first + count + 63) / 64);
   };
 
   // Tile pairs (ta <= tb), shared out one at a time; each holds up to kTile^2 pairs.

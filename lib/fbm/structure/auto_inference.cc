@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 
@@ -83,7 +84,8 @@ constexpr int kJointResidualFrames = 500;
 // residual when that is below its parent's. A link without a residual (both groups under three
 // markers) is kept. Returns the number of links changed.
 int RelinkByJointResidual(const Trajectories& t, const std::vector<std::vector<int>>& groups, int root,
-                          int reference_frame, int num_threads, std::vector<int>* parent) {
+                          int reference_frame, int num_threads, const std::function<bool(int, int)>& weighable,
+                          std::vector<int>* parent) {
   const int G = static_cast<int>(groups.size());
   std::vector<std::pair<int, int>> pairs;
   for (int g = 0; g < G; ++g) {
@@ -123,10 +125,10 @@ int RelinkByJointResidual(const Trajectories& t, const std::vector<std::vector<i
   int changes = 0;
   for (int g : order) {
     const int p = (*parent)[g];
-    if (p < 0 || std::isnan(j(g, p))) continue;
+    if (p < 0 || std::isnan(j(g, p)) || !weighable(g, p)) continue;
     int best = p;
     for (int h = 0; h < G; ++h) {
-      if (h != g && !std::isnan(j(g, h)) && j(g, h) < j(g, best) && !in_subtree(h, g)) best = h;
+      if (h != g && !std::isnan(j(g, h)) && j(g, h) < j(g, best) && !in_subtree(h, g) && weighable(g, h)) best = h;
     }
     if (best != p) (*parent)[g] = best, ++changes;
   }
@@ -263,6 +265,7 @@ nlohmann::json AutoOptions::ToJson() const {
           {"refine", refine},
           {"parents", std::string(ParentRuleName(parents))},
           {"joint_relink", joint_relink},
+          {"relink_turning_only", relink_turning_only},
           {"axis_markers", std::string(AxisMarkerRuleName(axis_markers))},
           {"min_valid_fraction", min_valid_fraction},
           {"computed_max_range_mm", computed_max_range_mm}};
@@ -580,8 +583,22 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       }
       parent = SpanningTreeParents(w, root);
     }
+    // Whether the residual of groups g and h can weigh a link: they turn against each other
+    // (or their rotation cannot be measured), when relink_turning_only; cached per pair.
+    Eigen::MatrixXi turns = Eigen::MatrixXi::Constant(G, G, -1);
+    auto weighable = [&](int g, int h) {
+      if (!options.relink_turning_only) return true;
+      if (turns(g, h) < 0) {
+        double sigma_gh = 0;
+        for (int m : groups[g]) sigma_gh = std::max(sigma_gh, sigma(m));
+        for (int m : groups[h]) sigma_gh = std::max(sigma_gh, sigma(m));
+        const RelativeRotation rot = ComputeRelativeRotation(t, groups[g], groups[h], sigma_gh, tdcb.static_frame);
+        turns(g, h) = turns(h, g) = !rot.ok || rot.p99_deg > std::max(options.min_rotation_deg, 3.0 * rot.noise_sd_deg);
+      }
+      return turns(g, h) == 1;
+    };
     joint_relinks = options.joint_relink && G > 1
-                        ? RelinkByJointResidual(t, groups, root, tdcb.static_frame, range_options.num_threads, &parent)
+                        ? RelinkByJointResidual(t, groups, root, tdcb.static_frame, range_options.num_threads, weighable, &parent)
                         : 0;
   };
   build_tree();

@@ -178,6 +178,17 @@ struct AutoOptions {
   // the thorax is below its R^E to the pelvis. Links between two groups of fewer than three
   // markers have no residual and stay. false: the tree of `parents` alone.
   bool joint_relink = true;
+  // The relink weighs only links whose two groups turn against each other (issue 10, ninth
+  // session): two parts that do not turn (the P99 of their relative rotation within
+  // max(min_rotation_deg, 3 noise sd), structure/relative_rotation.h) fit any pivot, so their
+  // joint residual is only their relative translation and says nothing about a joint. With
+  // this, a group that does not turn against its parent keeps it, and a candidate that does not
+  // turn against the group is not taken. Pairs whose rotation cannot be measured (neither group
+  // of three markers) count as turning. false: every residual counts (the seventh session's
+  // rule). Experiment 04, 50 captures per condition, paired against false: dog gait edge F1
+  // 0.933 -> 0.989 (rooted accuracy 0.934 -> 0.989), gait only ARI +0.019, every other
+  // condition the same models.
+  bool relink_turning_only = true;
   // Spatial tie-break of the parents (the votes and the nearest-mean tree; not kSpanningTree,
   // which keeps the smallest R^E): a candidate's R^E plus this many rigid thresholds (the R^E
   // of a rigid pair, step 2) per median inter-marker distance in the most static frame. Differences of R^E below the

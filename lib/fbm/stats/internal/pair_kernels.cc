@@ -1,6 +1,7 @@
 #include "fbm/stats/internal/pair_kernels.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -82,6 +83,13 @@ void FillValidityBits(const float* p, std::size_t n, std::size_t lag, std::uint6
     position[w] = pw;
     gradient[w] = gw;
   }
+}
+
+[[gnu::target_clones("popcnt", "default")]] std::size_t CountCommonBits(const std::uint64_t* a, const std::uint64_t* b,
+                                                                          std::size_t first_word, std::size_t end_word) {
+  std::size_t n = 0;
+  for (std::size_t w = first_word; w < end_word; ++w) n += static_cast<std::size_t>(std::popcount(a[w] & b[w]));
+  return n;
 }
 
 double ExactSquaredDistance(const float* pa, const float* pb, std::size_t f) {

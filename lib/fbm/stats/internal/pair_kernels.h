@@ -32,6 +32,11 @@ constexpr int kMarkerBlockBytes = 1;
 // pair's count of frames where both are known is then the popcount of the AND of its words.
 void FillValidityBits(const float* xyz, std::size_t n, std::size_t lag, std::uint64_t* position, std::uint64_t* gradient);
 
+// The number of bits set in both a[w] and b[w] over words w in [first_word, end_word): a pair's
+// count of frames where both markers are known (FillValidityBits' words). Compiled with the
+// POPCNT instruction where the CPU has it (the baseline's std::popcount is a library call).
+std::size_t CountCommonBits(const std::uint64_t* a, const std::uint64_t* b, std::size_t first_word, std::size_t end_word);
+
 // Fills the double arrays of `out` for frames first, first + stride, ... (count of them) of one
 // marker (xyz: 3 floats per frame, NaN where missing); `out` arrays hold `count` values. Without
 // `gradients` only the positions are filled.
