@@ -187,59 +187,63 @@ TEST(AutoInference, BridgeRuleTakesHingeAxisMarkersToTheProximalPart) {
   EXPECT_GE(bridge_right, better_right + 3) << "bridge " << bridge_right << ", better " << better_right;
 }
 
+// The parent links `fbm score` counts correct, summed over captures, with one of auto's switches
+// off and on (the structure before the parents is computed once), and the links the relink
+// changed in each run.
+struct LinksBothWays {
+  int off_correct = 0, on_correct = 0, links = 0, off_relinks = 0, on_relinks = 0;
+};
+LinksBothWays CountLinksBothWays(const std::vector<synth::SynthOptions>& captures, bool AutoOptions::*flag) {
+  LinksBothWays n;
+  for (const synth::SynthOptions& so : captures) {
+    const synth::SynthResult s = synth::Synthesize(so);
+    FbmOptions o = AutoMethod();
+    o.automatic.*flag = false;
+    FbmResult off = InferFbm(o, s.capture);
+    o.automatic.*flag = true;
+    FbmResult on = off;
+    InferFbmStructure(o, s.capture, nullptr, &on);
+    n.off_correct += ScoreStructure(off.model, s.truth.structure).links_correct;
+    const StructureScore b = ScoreStructure(on.model, s.truth.structure);
+    n.on_correct += b.links_correct;
+    n.links += b.links;
+    n.off_relinks += off.model.decisions["joint_relinks"].get<int>();
+    n.on_relinks += on.model.decisions["joint_relinks"].get<int>();
+  }
+  return n;
+}
+
 // `joint_relink`: on a poor range of motion (every joint at 0.4 of its excursion) R^E barely
 // tells a thigh's true parent, the pelvis, from the back of the thorax (the lumbar joint moves
 // little too), and the nearest-mean tree links thighs to the thorax; a joint between thigh and
 // thorax leaves the lumbar joint's motion in the residual, and relinking by it fixes those links.
 // Four captures, links counted as `fbm score` counts them (GCC: 52 against 47 of 57 correct).
 TEST(AutoInference, JointRelinkGivesPartsTheParentTheirJointExplains) {
-  int tree_correct = 0, relinked_correct = 0, links = 0, changed = 0;
+  std::vector<synth::SynthOptions> captures;
   for (std::uint64_t seed : {2001, 2002, 2003, 2004}) {
-    synth::SynthOptions so = DemoArtefacts("human", seed);
-    so.motion.amplitude_scale = 0.4;
-    const synth::SynthResult s = synth::Synthesize(so);
-    FbmOptions o = AutoMethod();
-    o.automatic.joint_relink = false;
-    FbmResult tree = InferFbm(o, s.capture);
-    o.automatic.joint_relink = true;
-    FbmResult relinked = tree;
-    InferFbmStructure(o, s.capture, nullptr, &relinked);
-    const StructureScore a = ScoreStructure(tree.model, s.truth.structure);
-    const StructureScore b = ScoreStructure(relinked.model, s.truth.structure);
-    tree_correct += a.links_correct;
-    relinked_correct += b.links_correct;
-    links += b.links;
-    changed += relinked.model.decisions["joint_relinks"].get<int>();
-    EXPECT_EQ(tree.model.decisions["joint_relinks"].get<int>(), 0);
+    captures.push_back(DemoArtefacts("human", seed));
+    captures.back().motion.amplitude_scale = 0.4;
   }
-  EXPECT_GT(changed, 0);
-  EXPECT_GE(relinked_correct, tree_correct + 3) << "relinked " << relinked_correct << ", tree " << tree_correct << " of " << links;
+  const LinksBothWays n = CountLinksBothWays(captures, &AutoOptions::joint_relink);
+  EXPECT_EQ(n.off_relinks, 0);
+  EXPECT_GT(n.on_relinks, 0);
+  EXPECT_GE(n.on_correct, n.off_correct + 3) << "relinked " << n.on_correct << ", tree " << n.off_correct << " of " << n.links;
 }
 
 // `relink_turning_only`: in a dog's gait the trunk's parts barely turn against each other
 // (the pelvis against the thorax 0.30 deg, averaged over 0.25 s: results/04_method_comparison/
 // non_turning_parts), so their joint residual is their relative translation's and any pivot
-// fits; weighing it took the pelvis from the thorax to another trunk part in many captures.
-// Three captures, links counted as `fbm score` counts them; the rule must also keep relinking
-// where parts do turn (the thighs of the poor-ROM test above).
+// fits; weighing it hung the pelvis from the neck. Three captures (GCC: 54 against 51 of 54
+// correct); the poor-ROM test above runs with the rule on, so it must keep relinking where
+// parts do turn.
 TEST(AutoInference, JointRelinkWeighsOnlyPartsThatTurn) {
-  int all_correct = 0, turning_correct = 0, links = 0;
+  std::vector<synth::SynthOptions> captures;
   for (std::uint64_t seed : {3001, 3002, 3003}) {
-    synth::SynthOptions so = DemoArtefacts("dog", seed);
-    so.motion.type = synth::MotionType::kGait;
-    const synth::SynthResult s = synth::Synthesize(so);
-    FbmOptions o = AutoMethod();
-    o.automatic.relink_turning_only = false;
-    FbmResult all = InferFbm(o, s.capture);
-    o.automatic.relink_turning_only = true;
-    FbmResult turning = all;
-    InferFbmStructure(o, s.capture, nullptr, &turning);
-    all_correct += ScoreStructure(all.model, s.truth.structure).links_correct;
-    const StructureScore b = ScoreStructure(turning.model, s.truth.structure);
-    turning_correct += b.links_correct;
-    links += b.links;
+    captures.push_back(DemoArtefacts("dog", seed));
+    captures.back().motion.type = synth::MotionType::kGait;
   }
-  EXPECT_GE(turning_correct, all_correct + 2) << "turning only " << turning_correct << ", all " << all_correct << " of " << links;
+  const LinksBothWays n = CountLinksBothWays(captures, &AutoOptions::relink_turning_only);
+  EXPECT_GE(n.on_correct, n.off_correct + 2) << "turning only " << n.on_correct << ", all " << n.off_correct << " of " << n.links;
 }
 
 // Complete linkage splits a body part with many skin markers into pieces (soft tissue moves each
