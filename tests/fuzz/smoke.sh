@@ -51,7 +51,7 @@ case $kind in
   *) echo "smoke.sh: unknown kind $kind" >&2; exit 2 ;;
 esac
 [ -d "$src/tests/data/fuzz/$kind" ] && cp "$src/tests/data/fuzz/$kind"/* "$corpus"/ 2>/dev/null || true
-echo "fuzz $kind: $(ls "$corpus" | wc -l) seed inputs, $seconds s from seed 1"
+echo "fuzz $kind: $(ls "$corpus" | wc -l) seed inputs, $seconds s from seed 1${FBM_FUZZ_ARGS:+ (then FBM_FUZZ_ARGS, whose -seed wins: $FBM_FUZZ_ARGS)}"
 
 findings=$(dirname "$fuzzer")/findings
 mkdir -p "$findings"
