@@ -370,14 +370,20 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   // dissimilarity <= cut) and turn against each other by no more than max(min_rotation_deg,
   // 3 noise sd) and, `with_allowance`, the rotation the allowance lets clusters of their
   // size make: allowance / mean(r_a, r_b) rad, r the RMS radii.
-  auto turn_together = [&](const std::vector<int>& a, const std::vector<int>& b, bool with_allowance) {
-    if (!(MeanBetween(z, a, b) <= cut)) return false;
+  // The rotation of clusters a and b against each other (noise: the larger sigma of their
+  // markers), and the rotation below which they do not turn: max(min_rotation_deg, 3 noise sd).
+  auto relative_rotation = [&](const std::vector<int>& a, const std::vector<int>& b) {
     double sigma_ab = 0;
     for (int m : a) sigma_ab = std::max(sigma_ab, sigma(m));
     for (int m : b) sigma_ab = std::max(sigma_ab, sigma(m));
-    const RelativeRotation rot = ComputeRelativeRotation(t, a, b, sigma_ab, tdcb.static_frame);
+    return ComputeRelativeRotation(t, a, b, sigma_ab, tdcb.static_frame);
+  };
+  auto still_bound_deg = [&](const RelativeRotation& rot) { return std::max(options.min_rotation_deg, 3.0 * rot.noise_sd_deg); };
+  auto turn_together = [&](const std::vector<int>& a, const std::vector<int>& b, bool with_allowance) {
+    if (!(MeanBetween(z, a, b) <= cut)) return false;
+    const RelativeRotation rot = relative_rotation(a, b);
     if (!rot.ok) return false;
-    double bound = std::max(options.min_rotation_deg, 3.0 * rot.noise_sd_deg);
+    double bound = still_bound_deg(rot);
     if (with_allowance) bound = std::max(bound, 2.0 * allowance / (rot.radius_a_mm + rot.radius_b_mm) * 180.0 / M_PI);
     return rot.p99_deg <= bound;
   };
@@ -589,11 +595,8 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     auto weighable = [&](int g, int h) {
       if (!options.relink_turning_only) return true;
       if (turns(g, h) < 0) {
-        double sigma_gh = 0;
-        for (int m : groups[g]) sigma_gh = std::max(sigma_gh, sigma(m));
-        for (int m : groups[h]) sigma_gh = std::max(sigma_gh, sigma(m));
-        const RelativeRotation rot = ComputeRelativeRotation(t, groups[g], groups[h], sigma_gh, tdcb.static_frame);
-        turns(g, h) = turns(h, g) = !rot.ok || rot.p99_deg > std::max(options.min_rotation_deg, 3.0 * rot.noise_sd_deg);
+        const RelativeRotation rot = relative_rotation(groups[g], groups[h]);
+        turns(g, h) = turns(h, g) = !rot.ok || rot.p99_deg > still_bound_deg(rot);
       }
       return turns(g, h) == 1;
     };
