@@ -1,13 +1,68 @@
 #include "fbm/stats/streaming_tails.h"
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "fbm/stats/internal/select.h"
+
 namespace fbm {
 namespace {
+
+// The branch-free selection the tails use against std::nth_element, by the value at k and the
+// partition around it, on values in no order, few distinct values (ties), all equal, sorted both
+// ways, and an organ pipe (a median-of-three killer for naive pivots), for every k of short
+// arrays and sampled k of long ones, in both orders.
+TEST(SelectKth, AgreesWithNthElement) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> z;
+  auto check = [](std::vector<double> v, std::size_t k, bool ascending) {
+    std::vector<double> reference = v;
+    if (ascending) {
+      std::nth_element(reference.begin(), reference.begin() + static_cast<long>(k), reference.end());
+      internal::SelectKth(v.data(), v.size(), k);
+    } else {
+      std::nth_element(reference.begin(), reference.begin() + static_cast<long>(k), reference.end(), std::greater<>());
+      internal::SelectKth(v.data(), v.size(), k, std::greater<>());
+    }
+    ASSERT_EQ(v[k], reference[k]) << "n " << v.size() << " k " << k;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (i < k) {
+        ASSERT_TRUE(ascending ? v[i] <= v[k] : v[i] >= v[k]) << i;
+      } else if (i > k) {
+        ASSERT_TRUE(ascending ? v[i] >= v[k] : v[i] <= v[k]) << i;
+      }
+    }
+    std::sort(v.begin(), v.end());
+    std::sort(reference.begin(), reference.end());
+    ASSERT_EQ(v, reference);  // a permutation of the input
+  };
+  for (std::size_t n : {1u, 2u, 3u, 16u, 17u, 18u, 33u, 100u, 607u, 5000u}) {
+    for (int kind = 0; kind < 6; ++kind) {
+      std::vector<double> v(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        switch (kind) {
+          case 0: v[i] = z(rng); break;
+          case 1: v[i] = std::round(z(rng)); break;
+          case 2: v[i] = 4.0; break;
+          case 3: v[i] = static_cast<double>(i); break;
+          case 4: v[i] = -static_cast<double>(i); break;
+          default: v[i] = static_cast<double>(std::min(i, n - 1 - i)); break;
+        }
+      }
+      const std::size_t step = n <= 100 ? 1 : n / 37;
+      for (std::size_t k = 0; k < n; k += step) {
+        check(v, k, true);
+        check(v, k, false);
+      }
+      check(v, n - 1, true);
+    }
+  }
+}
 
 // Against the selection on all values, for every method, for counts from 1 to the bound, with
 // ties (values on a coarse grid), NaN gaps that must be skipped, and values added in pieces.

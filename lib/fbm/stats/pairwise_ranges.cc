@@ -7,12 +7,14 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <thread>
 
 #include "fbm/core/error.h"
 #include "fbm/core/internal/parallel.h"
 #include "fbm/stats/internal/pair_kernels.h"
+#include "fbm/stats/internal/select.h"
 #include "fbm/stats/streaming_tails.h"
 
 namespace fbm {
@@ -70,35 +72,53 @@ struct TileBlocks {
   }
 };
 
-// Offers the exact values at the flagged frames of a block to the tails.
+// Offers the exact values at the flagged frames of a block (PairBlockFlags' bits) to the tails.
 template <typename Exact>
-void OfferFlagged(const std::uint8_t* flags, std::size_t count, Exact exact, std::vector<double>* scratch, StreamingTails* tails) {
+void OfferFlagged(const std::uint64_t* flags, std::size_t count, Exact exact, std::vector<double>* scratch, StreamingTails* tails) {
   scratch->clear();
-  std::size_t i = 0;
-  for (; i + 8 <= count; i += 8) {
-    std::uint64_t word;
-    std::memcpy(&word, flags + i, 8);
-    if (word == 0) continue;
-    for (std::size_t j = i; j < i + 8; ++j) {
-      if (flags[j]) scratch->push_back(exact(j));
+  for (std::size_t w = 0; w < (count + 63) / 64; ++w) {
+    for (std::uint64_t word = flags[w]; word != 0; word &= word - 1) {
+      scratch->push_back(exact(64 * w + static_cast<std::size_t>(std::countr_zero(word))));
     }
-  }
-  for (; i < count; ++i) {
-    if (flags[i]) scratch->push_back(exact(i));
   }
   if (!scratch->empty()) tails->Offer(scratch->data(), scratch->size());
 }
 
 // The values of `sample` ranked `from_low` from the bottom and `from_high` from the top, NaN
-// skipped; false when there are too few.
+// skipped; false when there are too few. The seeds need ranks of a few (about 7 of 500 samples
+// at the default levels): then one pass keeps the lowest and highest few in order; deeper ranks
+// by selection. Both give the same two values.
 bool SampleThresholds(std::vector<double>& sample, std::size_t from_low, std::size_t from_high, double* below, double* above) {
+  constexpr std::size_t kFew = 16;
+  if (from_low < kFew && from_high < kFew) {
+    std::array<double, kFew> low{}, high{};  // ascending, descending
+    const std::size_t keep_low = from_low + 1, keep_high = from_high + 1;
+    std::size_t n_low = 0, n_high = 0, valid = 0;
+    auto insert = [](std::array<double, kFew>& kept, std::size_t& n, std::size_t keep, double x, auto before) {
+      if (n == keep && !before(x, kept[n - 1])) return;
+      std::size_t p = n < keep ? n++ : n - 1;
+      for (; p > 0 && before(x, kept[p - 1]); --p) kept[p] = kept[p - 1];
+      kept[p] = x;
+    };
+    for (const double x : sample) {
+      if (x != x) continue;
+      ++valid;
+      insert(low, n_low, keep_low, x, std::less<>());
+      insert(high, n_high, keep_high, x, std::greater<>());
+    }
+    if (valid <= from_low + from_high + 1) return false;
+    *below = low[from_low];
+    *above = high[from_high];
+    return *below < *above;
+  }
   sample.erase(std::remove_if(sample.begin(), sample.end(), [](double x) { return x != x; }), sample.end());
   if (sample.size() <= from_low + from_high + 1) return false;
-  std::nth_element(sample.begin(), sample.begin() + static_cast<long>(from_low), sample.end());
+  internal::SelectKth(sample.data(), sample.size(), from_low);
   *below = sample[from_low];
-  const auto top = static_cast<long>(sample.size() - 1 - from_high);
-  std::nth_element(sample.begin(), sample.begin() + top, sample.end());
-  *above = sample[static_cast<std::size_t>(top)];
+  // Every value after from_low is at least *below, and the top's rank lies among them.
+  const std::size_t top = sample.size() - 1 - from_high, after = from_low + 1;
+  internal::SelectKth(sample.data() + after, sample.size() - after, top - after);
+  *above = sample[top];
   return *below < *above;
 }
 
@@ -175,7 +195,7 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
     std::vector<double> squared_distance, coherence;
     std::vector<StreamingTails> distance_tails(kTile * kTile), coherence_tails(kTile * kTile);
     std::vector<std::pair<int, int>> pairs, again;
-    std::vector<std::uint8_t> distance_flag(kBlock), coherence_flag(kBlock);
+    std::vector<std::uint64_t> distance_flag(kBlock / 64), coherence_flag(kBlock / 64);
     std::vector<double> offered;
     // Streams every block of the listed pairs through their tails.
     auto stream = [&](const std::vector<std::pair<int, int>>& list, int a0, int b0, bool same_tile) {

@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "fbm/core/error.h"
+#include "fbm/stats/internal/select.h"
 
 namespace fbm {
 
@@ -68,12 +69,12 @@ bool StreamingTails::Exact() const {
 
 void StreamingTails::Compact() {
   if (small_.size() > keep_small_) {
-    std::nth_element(small_.begin(), small_.begin() + static_cast<long>(keep_small_ - 1), small_.end());
+    internal::SelectKth(small_.data(), small_.size(), keep_small_ - 1);
     small_threshold_ = small_[keep_small_ - 1];  // the largest kept: every kept value is <= it
     small_.resize(keep_small_);
   }
   if (large_.size() > keep_large_) {
-    std::nth_element(large_.begin(), large_.begin() + static_cast<long>(keep_large_ - 1), large_.end(), std::greater<>());
+    internal::SelectKth(large_.data(), large_.size(), keep_large_ - 1, std::greater<>());
     large_threshold_ = large_[keep_large_ - 1];
     large_.resize(keep_large_);
   }
@@ -115,7 +116,7 @@ namespace {
 // selection and one scan.
 template <typename Vector, typename Before>
 std::pair<double, double> Adjacent(Vector& v, std::size_t j, Before before) {
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(j), v.end(), before);
+  internal::SelectKth(v.data(), v.size(), j, before);
   double next = v[j];
   if (j + 1 < v.size()) {
     next = *std::min_element(v.begin() + static_cast<long>(j) + 1, v.end(), before);

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 namespace fbm::internal {
 
@@ -119,11 +120,36 @@ float FloatBelow(double x) {
   return static_cast<double>(f) <= x ? f : std::nextafter(f, -INFINITY);
 }
 
+// Flags of `count` frames as bits: bit i % 64 of words[i / 64] is flag(i) (0 or 1), the bits past
+// count 0. Each 64 frames' flags are computed as bytes (a loop that vectorises) and packed by
+// a multiplication: the byte b_j (0 or 1) of an 8-byte word times 0x0102040810204080 lands on
+// bit 56 + j, and no two of the 64 partial products share a bit, so nothing carries.
+template <typename Flag>
+inline void FlagWords(std::size_t count, std::uint64_t* words, Flag flag) {
+  static_assert(std::endian::native == std::endian::little, "byte j of a word is its j-th in memory");
+  for (std::size_t first = 0; first < count; first += 64) {
+    const std::size_t n = std::min<std::size_t>(64, count - first);
+    alignas(32) std::uint8_t bytes[64] = {};
+    if (n == 64) {
+      for (std::size_t i = 0; i < 64; ++i) bytes[i] = flag(first + i);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) bytes[i] = flag(first + i);
+    }
+    std::uint64_t word = 0;
+    for (int j = 0; j < 8; ++j) {
+      std::uint64_t eight;
+      std::memcpy(&eight, bytes + 8 * j, 8);
+      word |= ((eight * 0x0102040810204080ULL) >> 56) << (8 * j);
+    }
+    words[first / 64] = word;
+  }
+}
+
 }  // namespace
 
 [[gnu::target_clones("avx2", "default")]] void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count,
                                                                 bool sum_denominator, const FilterBounds& bounds,
-                                                                std::uint8_t* distance_flag, std::uint8_t* coherence_flag) {
+                                                                std::uint64_t* distance_flags, std::uint64_t* coherence_flags) {
   constexpr double kDistanceMargin = 1e-6;
   constexpr float kCoherenceMargin = 1.5e-6f;
   // e_f >= e_low proves e >= distance_low, e_f <= e_high proves e <= distance_high; a NaN e_f
@@ -133,34 +159,33 @@ float FloatBelow(double x) {
   const float c_low = FloatAbove(bounds.coherence_low), c_high = FloatBelow(bounds.coherence_high);
   const float *__restrict ax = a.fx, *__restrict ay = a.fy, *__restrict az = a.fz, *__restrict bx = b.fx, *__restrict by = b.fy,
               *__restrict bz = b.fz;
-  std::uint8_t *__restrict ef = distance_flag, *__restrict cf = coherence_flag;
-  for (std::size_t i = 0; i < count; ++i) {
+  FlagWords(count, distance_flags, [&](std::size_t i) -> std::uint8_t {
     const float dx = ax[i] - bx[i], dy = ay[i] - by[i], dz = az[i] - bz[i];
     const float e = dx * dx + dy * dy + dz * dz;
-    ef[i] = (e < e_low) | (e > e_high);
-  }
-  if (coherence_flag == nullptr) return;
+    return (e < e_low) | (e > e_high);
+  });
+  if (coherence_flags == nullptr) return;
   const std::uint8_t *__restrict ag = a.gradient_ok, *__restrict bg = b.gradient_ok;
   const float *__restrict aux = a.fux, *__restrict auy = a.fuy, *__restrict auz = a.fuz, *__restrict an = a.fnorm,
               *__restrict bux = b.fux, *__restrict buy = b.fuy, *__restrict buz = b.fuz, *__restrict bn = b.fnorm;
   if (sum_denominator) {
-    for (std::size_t i = 0; i < count; ++i) {
+    FlagWords(count, coherence_flags, [&](std::size_t i) -> std::uint8_t {
       const float cosine = aux[i] * bux[i] + auy[i] * buy[i] + auz[i] * buz[i];
       const float sum = an[i] + bn[i], product = an[i] * bn[i];
       const float c = 0.5f * sum - 0.5f * product * cosine;
       const float margin = kCoherenceMargin * (sum + product);
       const std::uint8_t ok = ag[i] & bg[i];
-      cf[i] = ok & !(c - margin >= c_low && c + margin <= c_high);
-    }
+      return ok & !(c - margin >= c_low && c + margin <= c_high);
+    });
   } else {
-    for (std::size_t i = 0; i < count; ++i) {
+    FlagWords(count, coherence_flags, [&](std::size_t i) -> std::uint8_t {
       const float cosine = aux[i] * bux[i] + auy[i] * buy[i] + auz[i] * buz[i];
       const float sum = an[i] + bn[i];
       const float c = 0.5f * sum * (1.0f - cosine);
       const float margin = kCoherenceMargin * sum;
       const std::uint8_t ok = ag[i] & bg[i];
-      cf[i] = ok & !(c - margin >= c_low && c + margin <= c_high);
-    }
+      return ok & !(c - margin >= c_low && c + margin <= c_high);
+    });
   }
 }
 

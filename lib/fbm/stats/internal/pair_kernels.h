@@ -63,13 +63,15 @@ double ExactCoherence(const float* pa, const float* pb, std::size_t f, std::size
 // 1.5e-6 (|dA| + |dB| + |dA| |dB|) with the sum (below 1.2e-7 (|dA| + |dB|) + 3e-7 |dA| |dB|).
 // Frames where a value is undefined are never flagged (a missing position makes the float e
 // NaN, which fails both comparisons; D^c is masked by the usability bytes); the counts of
-// defined values come from FillValidityBits. A null `coherence_flag` skips D^c.
+// defined values come from FillValidityBits. The flags are bits: frame i is bit i % 64 of word
+// i / 64 ((count + 63) / 64 words, the bits past count 0), so that a caller finds the few flagged
+// frames by counting trailing zeros. A null `coherence_flags` skips D^c.
 struct FilterBounds {
   double distance_low, distance_high;    // the tail thresholds of e (squared distance)
   double coherence_low, coherence_high;  // of D^c
 };
 void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator, const FilterBounds& bounds,
-                    std::uint8_t* distance_flag, std::uint8_t* coherence_flag);
+                    std::uint64_t* distance_flags, std::uint64_t* coherence_flags);
 
 // For each frame of the block: the squared distance |P_A - P_B|^2 (eq. 1 before the root;
 // NaN where either is missing) and D^c (eq. 3; NaN where either gradient is undefined), with
