@@ -7,7 +7,7 @@ target_compile_definitions(fbm_core PRIVATE FBM_DEFAULT_DATA_DIR="${FBM_DEFAULT_
 # Comparisons that may not raise floating-point exceptions can become vector blends: without this
 # the branch-free exp loops stay scalar. It changes no value.
 # fp-contract=off: no FMA in the AVX2 builds either, so values are the same on every CPU.
-set_source_files_properties(fbm/core/vector_math.cc fbm/stats/internal/pair_kernels.cc fbm/stats/streaming_tails.cc
+set_source_files_properties(fbm/core/vector_math.cc fbm/stats/internal/pair_kernels.cc fbm/stats/pairwise_ranges.cc fbm/stats/streaming_tails.cc
                             fbm/structure/vertical.cc PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
 
 fbm_add_library(fbm_io

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "fbm/core/error.h"
+#include "fbm/stats/internal/pair_kernels.h"
 #include "fbm/stats/quantile.h"
 #include "fbm/synth/rigid_chain.h"
 #include "tests/support/test_data.h"
@@ -37,6 +38,69 @@ void BruteForce(const Trajectories& t, int a, int b, bool sum_denominator, doubl
   }
   *re = SortedPercentile(de, 99.5) - SortedPercentile(de, 0.5);
   *rc = SortedPercentile(dc, 99) - SortedPercentile(dc, 1);
+}
+
+// The float filter's flags (bits, eight or 64 frames at a time on AVX2) against the tests
+// written in double, frame by frame, for block lengths that are not multiples of 8 or 64, with
+// missing positions (never flagged) and unusable gradients (never flagged for D^c), both
+// denominators, on both paths (AVX2 where the CPU has it, and the portable one). Frames within
+// 1e-3 (relative) of a threshold may go either way and are skipped.
+TEST(PairKernels, FlagBitsAreTheThresholdTests) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (std::size_t count : {1u, 7u, 8u, 9u, 63u, 64u, 65u, 200u, 256u}) {
+    std::vector<float> f(2 * 7 * count);
+    std::vector<std::uint8_t> ok(2 * count);
+    internal::MarkerBlock m[2];
+    for (int k = 0; k < 2; ++k) {
+      float* p = &f[k * 7 * count];
+      m[k].fx = p, m[k].fy = p + count, m[k].fz = p + 2 * count, m[k].fux = p + 3 * count, m[k].fuy = p + 4 * count,
+      m[k].fuz = p + 5 * count, m[k].fnorm = p + 6 * count, m[k].gradient_ok = &ok[k * count];
+      for (std::size_t i = 0; i < count; ++i) {
+        m[k].fx[i] = 10 * u(rng), m[k].fy[i] = 10 * u(rng), m[k].fz[i] = 10 * u(rng);
+        if (rng() % 9 == 0) m[k].fx[i] = NAN;
+        Eigen::Vector3f g(u(rng), u(rng), u(rng));
+        g.normalize();
+        m[k].fux[i] = g.x(), m[k].fuy[i] = g.y(), m[k].fuz[i] = g.z(), m[k].fnorm[i] = 2 + 2 * u(rng);
+        m[k].gradient_ok[i] = rng() % 7 != 0;
+      }
+    }
+    for (auto [sum_denominator, portable] : {std::pair{false, false}, std::pair{true, false}, std::pair{false, true}, std::pair{true, true}}) {
+      const internal::FilterBounds bounds{40.0, 150.0, 0.8, 2.5};
+      std::vector<std::uint64_t> distance((count + 63) / 64, ~0ULL), coherence(distance.size(), ~0ULL);
+      (portable ? internal::PortablePairBlockFlags : internal::PairBlockFlags)(m[0], m[1], count, sum_denominator, bounds, distance.data(),
+                                                                              coherence.data());
+      int flagged = 0, skipped = 0;
+      for (std::size_t i = 0; i < count; ++i) {
+        const bool d_bit = (distance[i / 64] >> (i % 64)) & 1, c_bit = (coherence[i / 64] >> (i % 64)) & 1;
+        const double dx = double{m[0].fx[i]} - m[1].fx[i], dy = double{m[0].fy[i]} - m[1].fy[i], dz = double{m[0].fz[i]} - m[1].fz[i];
+        const double e = dx * dx + dy * dy + dz * dz;
+        if (std::isnan(e)) {
+          EXPECT_FALSE(d_bit) << "frame " << i << " of " << count;
+        } else if (std::abs(e - bounds.distance_low) < 1e-3 * e || std::abs(e - bounds.distance_high) < 1e-3 * e) {
+          ++skipped;
+        } else {
+          EXPECT_EQ(d_bit, e < bounds.distance_low || e > bounds.distance_high) << "frame " << i << " of " << count;
+          flagged += d_bit;
+        }
+        const double cosine = double{m[0].fux[i]} * m[1].fux[i] + double{m[0].fuy[i]} * m[1].fuy[i] + double{m[0].fuz[i]} * m[1].fuz[i];
+        const double na = m[0].fnorm[i], nb = m[1].fnorm[i];
+        const double c = sum_denominator ? 0.5 * (na + nb) - 0.5 * na * nb * cosine : 0.5 * (na + nb) * (1 - cosine);
+        if (!(m[0].gradient_ok[i] && m[1].gradient_ok[i])) {
+          EXPECT_FALSE(c_bit) << "frame " << i << " of " << count;
+        } else if (std::abs(c - bounds.coherence_low) > 1e-3 && std::abs(c - bounds.coherence_high) > 1e-3) {
+          EXPECT_EQ(c_bit, c < bounds.coherence_low || c > bounds.coherence_high) << "frame " << i << " of " << count;
+        }
+      }
+      for (std::size_t i = count; i < 64 * distance.size(); ++i) {
+        EXPECT_FALSE((distance[i / 64] >> (i % 64)) & 1) << "bit past the block";
+        EXPECT_FALSE((coherence[i / 64] >> (i % 64)) & 1) << "bit past the block";
+      }
+      if (count >= 64) {
+        EXPECT_GT(flagged, 0);
+      }
+    }
+  }
 }
 
 TEST(PairwiseRanges, AgreesWithBruteForceWithGaps) {

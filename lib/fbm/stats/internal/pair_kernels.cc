@@ -6,6 +6,10 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace fbm::internal {
 
 [[gnu::target_clones("avx2", "default")]] void FillMarkerBlock(const float* p, std::size_t first, std::size_t count,
@@ -93,21 +97,6 @@ void FillValidityBits(const float* p, std::size_t n, std::size_t lag, std::uint6
   return n;
 }
 
-double ExactSquaredDistance(const float* pa, const float* pb, std::size_t f) {
-  const double dx = double{pa[3 * f]} - pb[3 * f], dy = double{pa[3 * f + 1]} - pb[3 * f + 1], dz = double{pa[3 * f + 2]} - pb[3 * f + 2];
-  return dx * dx + dy * dy + dz * dz;
-}
-
-double ExactCoherence(const float* pa, const float* pb, std::size_t f, std::size_t lag, bool sum_denominator) {
-  const std::size_t b = 3 * (f - lag);
-  const double ax = double{pa[3 * f]} - pa[b], ay = double{pa[3 * f + 1]} - pa[b + 1], az = double{pa[3 * f + 2]} - pa[b + 2];
-  const double bx = double{pb[3 * f]} - pb[b], by = double{pb[3 * f + 1]} - pb[b + 1], bz = double{pb[3 * f + 2]} - pb[b + 2];
-  const double na = std::sqrt(ax * ax + ay * ay + az * az), nb = std::sqrt(bx * bx + by * by + bz * bz);
-  const double dot = ax * bx + ay * by + az * bz;
-  const double cosine = sum_denominator ? dot / (na + nb) : dot / (na * nb);
-  return 0.5 * (na + nb) * (1.0 - cosine);
-}
-
 namespace {
 
 // The float nearest above (below) x: float bounds that never widen the double interval.
@@ -145,48 +134,129 @@ inline void FlagWords(std::size_t count, std::uint64_t* words, Flag flag) {
   }
 }
 
-}  // namespace
-
-[[gnu::target_clones("avx2", "default")]] void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count,
-                                                                bool sum_denominator, const FilterBounds& bounds,
-                                                                std::uint64_t* distance_flags, std::uint64_t* coherence_flags) {
-  constexpr double kDistanceMargin = 1e-6;
-  constexpr float kCoherenceMargin = 1.5e-6f;
-  // e_f >= e_low proves e >= distance_low, e_f <= e_high proves e <= distance_high; a NaN e_f
-  // (a position missing) fails both tests and is not flagged.
-  const float e_low = FloatAbove(bounds.distance_low * (1 + kDistanceMargin));
-  const float e_high = FloatBelow(bounds.distance_high * (1 - kDistanceMargin));
-  const float c_low = FloatAbove(bounds.coherence_low), c_high = FloatBelow(bounds.coherence_high);
-  const float *__restrict ax = a.fx, *__restrict ay = a.fy, *__restrict az = a.fz, *__restrict bx = b.fx, *__restrict by = b.fy,
-              *__restrict bz = b.fz;
-  FlagWords(count, distance_flags, [&](std::size_t i) -> std::uint8_t {
-    const float dx = ax[i] - bx[i], dy = ay[i] - by[i], dz = az[i] - bz[i];
+// The filter's tests, frame by frame: the scalar form of both paths below.
+struct FlagTests {
+  float e_low, e_high, c_low, c_high;
+  bool sum_denominator;
+  std::uint8_t Distance(const MarkerBlock& a, const MarkerBlock& b, std::size_t i) const {
+    const float dx = a.fx[i] - b.fx[i], dy = a.fy[i] - b.fy[i], dz = a.fz[i] - b.fz[i];
     const float e = dx * dx + dy * dy + dz * dz;
     return (e < e_low) | (e > e_high);
-  });
-  if (coherence_flags == nullptr) return;
-  const std::uint8_t *__restrict ag = a.gradient_ok, *__restrict bg = b.gradient_ok;
-  const float *__restrict aux = a.fux, *__restrict auy = a.fuy, *__restrict auz = a.fuz, *__restrict an = a.fnorm,
-              *__restrict bux = b.fux, *__restrict buy = b.fuy, *__restrict buz = b.fuz, *__restrict bn = b.fnorm;
-  if (sum_denominator) {
-    FlagWords(count, coherence_flags, [&](std::size_t i) -> std::uint8_t {
-      const float cosine = aux[i] * bux[i] + auy[i] * buy[i] + auz[i] * buz[i];
-      const float sum = an[i] + bn[i], product = an[i] * bn[i];
-      const float c = 0.5f * sum - 0.5f * product * cosine;
-      const float margin = kCoherenceMargin * (sum + product);
-      const std::uint8_t ok = ag[i] & bg[i];
-      return ok & !(c - margin >= c_low && c + margin <= c_high);
-    });
-  } else {
-    FlagWords(count, coherence_flags, [&](std::size_t i) -> std::uint8_t {
-      const float cosine = aux[i] * bux[i] + auy[i] * buy[i] + auz[i] * buz[i];
-      const float sum = an[i] + bn[i];
-      const float c = 0.5f * sum * (1.0f - cosine);
-      const float margin = kCoherenceMargin * sum;
-      const std::uint8_t ok = ag[i] & bg[i];
-      return ok & !(c - margin >= c_low && c + margin <= c_high);
-    });
   }
+  std::uint8_t Coherence(const MarkerBlock& a, const MarkerBlock& b, std::size_t i) const {
+    const float cosine = a.fux[i] * b.fux[i] + a.fuy[i] * b.fuy[i] + a.fuz[i] * b.fuz[i];
+    const float sum = a.fnorm[i] + b.fnorm[i];
+    float c, margin;
+    if (sum_denominator) {
+      const float product = a.fnorm[i] * b.fnorm[i];
+      c = 0.5f * sum - 0.5f * product * cosine;
+      margin = kCoherenceMargin * (sum + product);
+    } else {
+      c = 0.5f * sum * (1.0f - cosine);
+      margin = kCoherenceMargin * sum;
+    }
+    const std::uint8_t ok = a.gradient_ok[i] & b.gradient_ok[i];
+    return ok & !(c - margin >= c_low && c + margin <= c_high);
+  }
+  static constexpr float kCoherenceMargin = 1.5e-6f;
+};
+
+[[gnu::target_clones("avx2", "default")]] void PortableFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count,
+                                                               const FlagTests& t, std::uint64_t* distance_flags,
+                                                               std::uint64_t* coherence_flags) {
+  const MarkerBlock &a_ = a, &b_ = b;
+  FlagWords(count, distance_flags, [&](std::size_t i) { return t.Distance(a_, b_, i); });
+  if (coherence_flags != nullptr) FlagWords(count, coherence_flags, [&](std::size_t i) { return t.Coherence(a_, b_, i); });
+}
+
+#if defined(__x86_64__)
+// The same tests eight frames at a time in AVX2, with the same float operations in the same
+// order (no FMA), each comparison's lanes turned into bits by a movemask: no bytes in between.
+__attribute__((target("avx2"))) void Avx2Flags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, const FlagTests& t,
+                                               std::uint64_t* distance_flags, std::uint64_t* coherence_flags) {
+  const __m256 e_low = _mm256_set1_ps(t.e_low), e_high = _mm256_set1_ps(t.e_high);
+  for (std::size_t first = 0; first < count; first += 64) {
+    const std::size_t n = std::min<std::size_t>(64, count - first);
+    std::uint64_t word = 0;
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      const std::size_t f = first + i;
+      const __m256 dx = _mm256_sub_ps(_mm256_loadu_ps(a.fx + f), _mm256_loadu_ps(b.fx + f));
+      const __m256 dy = _mm256_sub_ps(_mm256_loadu_ps(a.fy + f), _mm256_loadu_ps(b.fy + f));
+      const __m256 dz = _mm256_sub_ps(_mm256_loadu_ps(a.fz + f), _mm256_loadu_ps(b.fz + f));
+      const __m256 e = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)), _mm256_mul_ps(dz, dz));
+      const __m256 beyond = _mm256_or_ps(_mm256_cmp_ps(e, e_low, _CMP_LT_OQ), _mm256_cmp_ps(e, e_high, _CMP_GT_OQ));
+      word |= static_cast<std::uint64_t>(static_cast<unsigned>(_mm256_movemask_ps(beyond))) << i;
+    }
+    for (; i < n; ++i) word |= static_cast<std::uint64_t>(t.Distance(a, b, first + i)) << i;
+    distance_flags[first / 64] = word;
+  }
+  if (coherence_flags == nullptr) return;
+  const __m256 c_low = _mm256_set1_ps(t.c_low), c_high = _mm256_set1_ps(t.c_high), half = _mm256_set1_ps(0.5f),
+               one = _mm256_set1_ps(1.0f), k = _mm256_set1_ps(FlagTests::kCoherenceMargin);
+  for (std::size_t first = 0; first < count; first += 64) {
+    const std::size_t n = std::min<std::size_t>(64, count - first);
+    std::uint64_t word = 0;
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+      const std::size_t f = first + i;
+      const __m256 cosine = _mm256_add_ps(
+          _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(a.fux + f), _mm256_loadu_ps(b.fux + f)),
+                        _mm256_mul_ps(_mm256_loadu_ps(a.fuy + f), _mm256_loadu_ps(b.fuy + f))),
+          _mm256_mul_ps(_mm256_loadu_ps(a.fuz + f), _mm256_loadu_ps(b.fuz + f)));
+      const __m256 na = _mm256_loadu_ps(a.fnorm + f), nb = _mm256_loadu_ps(b.fnorm + f);
+      const __m256 sum = _mm256_add_ps(na, nb);
+      __m256 c, margin;
+      if (t.sum_denominator) {
+        const __m256 product = _mm256_mul_ps(na, nb);
+        c = _mm256_sub_ps(_mm256_mul_ps(half, sum), _mm256_mul_ps(_mm256_mul_ps(half, product), cosine));
+        margin = _mm256_mul_ps(k, _mm256_add_ps(sum, product));
+      } else {
+        c = _mm256_mul_ps(_mm256_mul_ps(half, sum), _mm256_sub_ps(one, cosine));
+        margin = _mm256_mul_ps(k, sum);
+      }
+      const __m256 inside = _mm256_and_ps(_mm256_cmp_ps(_mm256_sub_ps(c, margin), c_low, _CMP_GE_OQ),
+                                          _mm256_cmp_ps(_mm256_add_ps(c, margin), c_high, _CMP_LE_OQ));
+      std::uint64_t ga, gb;
+      std::memcpy(&ga, a.gradient_ok + f, 8);
+      std::memcpy(&gb, b.gradient_ok + f, 8);
+      const __m256i ok = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(ga & gb)));
+      const __m256 usable = _mm256_castsi256_ps(_mm256_cmpgt_epi32(ok, _mm256_setzero_si256()));
+      word |= static_cast<std::uint64_t>(static_cast<unsigned>(_mm256_movemask_ps(_mm256_andnot_ps(inside, usable)))) << i;
+    }
+    for (; i < n; ++i) word |= static_cast<std::uint64_t>(t.Coherence(a, b, first + i)) << i;
+    coherence_flags[first / 64] = word;
+  }
+}
+#endif
+
+}  // namespace
+
+namespace {
+
+FlagTests MakeFlagTests(const FilterBounds& bounds, bool sum_denominator) {
+  constexpr double kDistanceMargin = 1e-6;
+  // e_f >= e_low proves e >= distance_low, e_f <= e_high proves e <= distance_high; a NaN e_f
+  // (a position missing) fails both tests and is not flagged.
+  return {FloatAbove(bounds.distance_low * (1 + kDistanceMargin)), FloatBelow(bounds.distance_high * (1 - kDistanceMargin)),
+          FloatAbove(bounds.coherence_low), FloatBelow(bounds.coherence_high), sum_denominator};
+}
+
+}  // namespace
+
+void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator, const FilterBounds& bounds,
+                    std::uint64_t* distance_flags, std::uint64_t* coherence_flags) {
+  const FlagTests t = MakeFlagTests(bounds, sum_denominator);
+#if defined(__x86_64__)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) return Avx2Flags(a, b, count, t, distance_flags, coherence_flags);
+#endif
+  PortableFlags(a, b, count, t, distance_flags, coherence_flags);
+}
+
+void PortablePairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator,
+                            const FilterBounds& bounds, std::uint64_t* distance_flags, std::uint64_t* coherence_flags) {
+  PortableFlags(a, b, count, MakeFlagTests(bounds, sum_denominator), distance_flags, coherence_flags);
 }
 
 [[gnu::target_clones("avx2", "default")]] void PairBlockValues(const MarkerBlock& a, const MarkerBlock& b, std::size_t count,

@@ -5,6 +5,7 @@
 // time), without contraction into FMA, so that every exact value is bit-identical to the scalar
 // formulas of eqs. (1)-(3) on any CPU.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -49,8 +50,23 @@ void FillFilterBlock(const float* xyz, std::size_t first, std::size_t count, std
 
 // The exact values of PairBlockValues at frame f of markers with positions pa and pb (the
 // same operations, so the same doubles); ExactCoherence needs f >= lag.
-double ExactSquaredDistance(const float* pa, const float* pb, std::size_t f);
-double ExactCoherence(const float* pa, const float* pb, std::size_t f, std::size_t lag, bool sum_denominator);
+// Inline: they run once per flagged frame. A file that includes this header is compiled
+// without FMA contraction (lib/CMakeLists.txt), as the kernels are.
+inline double ExactSquaredDistance(const float* pa, const float* pb, std::size_t f) {
+  const double dx = double{pa[3 * f]} - pb[3 * f], dy = double{pa[3 * f + 1]} - pb[3 * f + 1], dz = double{pa[3 * f + 2]} - pb[3 * f + 2];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+inline double ExactCoherence(const float* pa, const float* pb, std::size_t f, std::size_t lag, bool sum_denominator) {
+  const std::size_t b = 3 * (f - lag);
+  const double ax = double{pa[3 * f]} - pa[b], ay = double{pa[3 * f + 1]} - pa[b + 1], az = double{pa[3 * f + 2]} - pa[b + 2];
+  const double bx = double{pb[3 * f]} - pb[b], by = double{pb[3 * f + 1]} - pb[b + 1], bz = double{pb[3 * f + 2]} - pb[b + 2];
+  const double na = std::sqrt(ax * ax + ay * ay + az * az), nb = std::sqrt(bx * bx + by * by + bz * bz);
+  const double dot = ax * bx + ay * by + az * bz;
+  const double cosine = sum_denominator ? dot / (na + nb) : dot / (na * nb);
+  return 0.5 * (na + nb) * (1.0 - cosine);
+}
+
 
 // The float filter of the streaming tails. A frame whose exact squared distance e satisfies
 // low <= e <= high, or whose exact D^c does, can change no kept order statistic of its tail;
@@ -72,6 +88,10 @@ struct FilterBounds {
 };
 void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator, const FilterBounds& bounds,
                     std::uint64_t* distance_flags, std::uint64_t* coherence_flags);
+// PairBlockFlags takes an AVX2 path where the CPU has it (comparisons turned into bits by
+// movemask); this is the path without it (bytes packed into bits), for the tests to compare.
+void PortablePairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator,
+                            const FilterBounds& bounds, std::uint64_t* distance_flags, std::uint64_t* coherence_flags);
 
 // For each frame of the block: the squared distance |P_A - P_B|^2 (eq. 1 before the root;
 // NaN where either is missing) and D^c (eq. 3; NaN where either gradient is undefined), with
