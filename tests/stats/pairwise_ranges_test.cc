@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <random>
 
@@ -38,6 +39,29 @@ void BruteForce(const Trajectories& t, int a, int b, bool sum_denominator, doubl
   }
   *re = SortedPercentile(de, 99.5) - SortedPercentile(de, 0.5);
   *rc = SortedPercentile(dc, 99) - SortedPercentile(dc, 1);
+}
+
+// The filter's float bounds against std::nextafter: the float nearest above (below) a double,
+// across magnitudes, signs, zeros, denormals, infinities and values beyond float range.
+TEST(PairKernels, FloatBoundsAreTheNearestFloats) {
+  auto above = [](double x) {
+    const float f = static_cast<float>(x);
+    return static_cast<double>(f) >= x ? f : std::nextafter(f, INFINITY);
+  };
+  auto below = [](double x) {
+    const float f = static_cast<float>(x);
+    return static_cast<double>(f) <= x ? f : std::nextafter(f, -INFINITY);
+  };
+  std::vector<double> xs = {0.0, -0.0, 1e-46, -1e-46, 1e-40, -1e-40, 1e39, -1e39, 3.4028234e38, -3.4028234e38, INFINITY, -INFINITY,
+                            1.0, -1.0, 0.1, -0.1};
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> mantissa(-1, 1);
+  std::uniform_int_distribution<int> exponent(-160, 140);
+  for (int i = 0; i < 20000; ++i) xs.push_back(std::ldexp(mantissa(rng), exponent(rng)));
+  for (const double x : xs) {
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(internal::FloatAbove(x)), std::bit_cast<std::uint32_t>(above(x))) << x;
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(internal::FloatBelow(x)), std::bit_cast<std::uint32_t>(below(x))) << x;
+  }
 }
 
 // The float filter's flags (bits, eight or 64 frames at a time on AVX2) against the tests

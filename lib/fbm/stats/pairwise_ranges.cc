@@ -30,13 +30,20 @@ constexpr int kTile = 32;
 constexpr std::size_t kBlock = 256;
 static_assert(kBlock % 64 == 0, "a block starts at a word of the validity bits");
 // Series of at least kSampleFrom frames first look at about kSampleSize evenly spaced frames
-// (every 16th at least): the sample's order statistics at twice the rank a tail needs seed its
-// threshold, so that the full pass keeps about twice the values it must instead of every value
+// (every 16th at least): the sample's order statistics beyond the rank a tail needs seed its
+// threshold, so that the full pass keeps a few times the values it must instead of every value
 // of a trend towards the extremes. A seed that proves too tight (StreamingTails::Exact) makes
-// the pair run again unseeded. From 256 frames (16 samples) on, seeding paid at every size of
+// the pair run again (kSecondLooseness). From 256 frames (16 samples) on, seeding paid at every size of
 // the benchmark sweep (1 000 markers x 1 000 frames: 3.8 s unseeded, 2.0 s seeded).
 constexpr std::size_t kSampleFrom = 256;
 constexpr std::size_t kSampleSize = 512;
+// The seeds sit at 1.5 times the ranks a tail needs; a pair whose seed proves too tight runs again
+// seeded at 4 times, and only if that fails too, unseeded. At 400 x 30 000 (R^E alone) the
+// seeds at twice the ranks (the rule before, with no second chance) kept 2.7 times the values a
+// tail needs and 0.06 % of the pairs ran again; at 1.5 times 2.8 % run again, none a third time,
+// and the whole pass took 1.12 s against 1.21 s (the same run; both exact).
+constexpr double kFirstLooseness = 1.5;
+constexpr double kSecondLooseness = 4.0;
 
 // The blocks of the markers of one tile, `length` frames each: the float arrays and the gradient's
 // usability bytes of the filter (FillFilterBlock), or the double arrays of the exact values
@@ -268,8 +275,12 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
             internal::FillMarkerBlock(t.MarkerData(b), 0, sample_length, stride, lag, b_sample.blocks[b - b0], o.coherence);
           }
         }
+      }
+      // Seeds each listed pair's tails from its sample at `looseness` times the ranks they need.
+      auto seed = [&](const std::vector<std::pair<int, int>>& list, double looseness) {
+        if (sample_length == 0) return;
         const TileBlocks& bs = same_tile ? a_sample : b_sample;
-        for (const auto& [a, b] : pairs) {
+        for (const auto& [a, b] : list) {
           squared_distance.resize(sample_length);
           coherence.resize(sample_length);
           internal::PairBlockValues(a_sample.blocks[a - a0], bs.blocks[b - b0], sample_length, sum_denominator, squared_distance.data(),
@@ -278,17 +289,27 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
           double below, above;
           for (auto [tails, values] : {std::pair{&distance_tails[k], &squared_distance}, std::pair{&coherence_tails[k], &coherence}}) {
             if (!o.coherence && tails == &coherence_tails[k]) continue;
-            if (SampleThresholds(*values, 2 * tails->KeptSmall() / stride + 2, 2 * tails->KeptLarge() / stride + 2, &below, &above)) {
-              tails->Seed(below, above);
-            }
+            auto rank = [&](std::size_t kept) { return static_cast<std::size_t>(looseness * static_cast<double>(kept) / static_cast<double>(stride)) + 2; };
+            if (SampleThresholds(*values, rank(tails->KeptSmall()), rank(tails->KeptLarge()), &below, &above)) tails->Seed(below, above);
           }
         }
-      }
+      };
+      auto inexact = [&](const std::vector<std::pair<int, int>>& list) {
+        std::vector<std::pair<int, int>> out;
+        for (const auto& [a, b] : list) {
+          const int k = (a - a0) * kTile + (b - b0);
+          if (!distance_tails[k].Exact() || (o.coherence && !coherence_tails[k].Exact())) out.emplace_back(a, b);
+        }
+        return out;
+      };
+      seed(pairs, kFirstLooseness);
       stream(pairs, a0, b0, same_tile);
-      again.clear();
-      for (const auto& [a, b] : pairs) {
-        const int k = (a - a0) * kTile + (b - b0);
-        if (!distance_tails[k].Exact() || (o.coherence && !coherence_tails[k].Exact())) again.emplace_back(a, b);
+      again = inexact(pairs);
+      if (!again.empty()) {  // a second chance from the same sample, looser, before none at all
+        for (const auto& [a, b] : again) reset(a, b, a0, b0);
+        seed(again, kSecondLooseness);
+        stream(again, a0, b0, same_tile);
+        again = inexact(again);
       }
       if (!again.empty()) {
         for (const auto& [a, b] : again) reset(a, b, a0, b0);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -97,17 +98,25 @@ void FillValidityBits(const float* p, std::size_t n, std::size_t lag, std::uint6
   return n;
 }
 
-namespace {
+// std::nextafter(f, +inf) without the library call (it runs for every pair and block): one step
+// of the bit pattern, away from zero for positive f and towards it for negative f.
+static float NextUp(float f) {
+  if (f != f || f == INFINITY) return f;
+  if (f == 0) return std::numeric_limits<float>::denorm_min();
+  const auto bits = std::bit_cast<std::uint32_t>(f);
+  return std::bit_cast<float>(f > 0 ? bits + 1 : bits - 1);
+}
 
-// The float nearest above (below) x: float bounds that never widen the double interval.
 float FloatAbove(double x) {
   const float f = static_cast<float>(x);
-  return static_cast<double>(f) >= x ? f : std::nextafter(f, INFINITY);
+  return static_cast<double>(f) >= x ? f : NextUp(f);
 }
 float FloatBelow(double x) {
   const float f = static_cast<float>(x);
-  return static_cast<double>(f) <= x ? f : std::nextafter(f, -INFINITY);
+  return static_cast<double>(f) <= x ? f : -NextUp(-f);
 }
+
+namespace {
 
 // Flags of `count` frames as bits: bit i % 64 of words[i / 64] is flag(i) (0 or 1), the bits past
 // count 0. Each 64 frames' flags are computed as bytes (a loop that vectorises) and packed by

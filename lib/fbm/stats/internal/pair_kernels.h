@@ -82,6 +82,11 @@ inline double ExactCoherence(const float* pa, const float* pb, std::size_t f, st
 // defined values come from FillValidityBits. The flags are bits: frame i is bit i % 64 of word
 // i / 64 ((count + 63) / 64 words, the bits past count 0), so that a caller finds the few flagged
 // frames by counting trailing zeros. A null `coherence_flags` skips D^c.
+// The float nearest above (below) x, so that float bounds never widen a double interval (x may
+// be infinite or beyond float range).
+float FloatAbove(double x);
+float FloatBelow(double x);
+
 struct FilterBounds {
   double distance_low, distance_high;    // the tail thresholds of e (squared distance)
   double coherence_low, coherence_high;  // of D^c
