@@ -6,15 +6,17 @@
 #include <vector>
 
 #include "fbm/core/error.h"
+#include "fbm/stats/internal/select.h"
 #include "fbm/stats/streaming_tails.h"
 
 namespace fbm {
 namespace {
 
-// The k-th smallest of values[from, n) after nth_element on [from, n). Elements before `from`
-// are all <= those after, as left by an earlier selection.
+// The k-th smallest of values[from, n) after a selection on [from, n) (the branch-free
+// quickselect: the same value as std::nth_element, about twice as fast on values in no order).
+// Elements before `from` are all <= those after, as left by an earlier selection.
 double Select(std::span<double> v, std::size_t from, std::size_t k) {
-  std::nth_element(v.begin() + static_cast<long>(from), v.begin() + static_cast<long>(k), v.end());
+  internal::SelectKth(v.data() + from, v.size() - from, k - from);
   return v[k];
 }
 
@@ -28,7 +30,11 @@ double PercentileFrom(std::span<double> v, std::size_t from, double p, QuantileM
   *lo_index = lo;
   auto at_lo = [&] { return Select(v, std::min(from, lo), lo); };
   // After selecting lo, the smallest element of (lo, n) is x_{lo+1}.
-  auto next = [&] { return hi == lo ? v[lo] : *std::min_element(v.begin() + static_cast<long>(lo) + 1, v.end()); };
+  auto next = [&] {
+    double m = v[hi];
+    for (std::size_t i = hi + 1; i < n; ++i) m = v[i] < m ? v[i] : m;  // a value loop: it vectorises
+    return m;
+  };
   switch (method) {
     case QuantileMethod::kLower: return at_lo();
     case QuantileMethod::kHigher: {
