@@ -200,7 +200,10 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
     TileBlocks a_sample(sampled, sample_length, TileBlocks::Kind::kExact), b_sample(sampled, sample_length, TileBlocks::Kind::kExact);
     // The sample's exact values; SampleThresholds reorders and shortens them.
     std::vector<double> squared_distance, coherence;
-    std::vector<StreamingTails> distance_tails(kTile * kTile), coherence_tails(kTile * kTile);
+    std::vector<StreamingTails> distance_tails(kTile * kTile), coherence_tails(o.coherence ? kTile * kTile : 0);
+    // Each pair's frames with both gradients defined: needed without R^c too (a pair needs
+    // enough of them either way), and then no coherence tail is allocated.
+    std::vector<std::size_t> gradient_count(kTile * kTile);
     std::vector<std::pair<int, int>> pairs, again;
     std::vector<std::uint64_t> distance_flag(kBlock / 64), coherence_flag(kBlock / 64);
     std::vector<double> offered;
@@ -231,28 +234,32 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
         for (const auto& [a, b] : list) {
           const internal::MarkerBlock &ma = a_blocks.blocks[a - a0], &mb = bb.blocks[b - b0];
           const int k = (a - a0) * kTile + (b - b0);
-          StreamingTails &dt = distance_tails[k], &ct = coherence_tails[k];
+          StreamingTails& dt = distance_tails[k];
           // The float filter flags the frames that may matter; only those are computed exactly.
-          const internal::FilterBounds bounds{dt.SmallThreshold(), dt.LargeThreshold(), ct.SmallThreshold(), ct.LargeThreshold()};
+          internal::FilterBounds bounds{dt.SmallThreshold(), dt.LargeThreshold(), 0, 0};
+          if (o.coherence) bounds.coherence_low = coherence_tails[k].SmallThreshold(), bounds.coherence_high = coherence_tails[k].LargeThreshold();
           internal::PairBlockFlags(ma, mb, count, sum_denominator, bounds, distance_flag.data(),
                                    o.coherence ? coherence_flag.data() : nullptr);
           dt.AddCount(common(position_bits, a, b, first, count));
           // Without R^c too: a pair needs enough frames with both gradients defined either way.
-          ct.AddCount(common(gradient_bits, a, b, first, count));
+          const std::size_t gradients = common(gradient_bits, a, b, first, count);
+          gradient_count[k] += gradients;
+          if (o.coherence) coherence_tails[k].AddCount(gradients);
           const float *pa = t.MarkerData(a), *pb = t.MarkerData(b);
           OfferFlagged(distance_flag.data(), count,
                        [&](std::size_t i) { return internal::ExactSquaredDistance(pa, pb, first + i); }, &offered, &dt);
           if (!o.coherence) continue;
           OfferFlagged(coherence_flag.data(), count,
                        [&](std::size_t i) { return internal::ExactCoherence(pa, pb, first + i, lag, sum_denominator); }, &offered,
-                       &ct);
+                       &coherence_tails[k]);
         }
       }
     };
     auto reset = [&](int a, int b, int a0, int b0) {
       const int k = (a - a0) * kTile + (b - b0);
       distance_tails[k].Reset(N, o.distance_low_percent, o.distance_high_percent, o.quantile);
-      coherence_tails[k].Reset(N, o.coherence_low_percent, o.coherence_high_percent, o.quantile);  // counts frames without R^c
+      gradient_count[k] = 0;
+      if (o.coherence) coherence_tails[k].Reset(N, o.coherence_low_percent, o.coherence_high_percent, o.quantile);
     };
     while (true) {
       const std::size_t job = next.fetch_add(1);
@@ -287,8 +294,9 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
                                     o.coherence ? coherence.data() : nullptr);
           const int k = (a - a0) * kTile + (b - b0);
           double below, above;
-          for (auto [tails, values] : {std::pair{&distance_tails[k], &squared_distance}, std::pair{&coherence_tails[k], &coherence}}) {
-            if (!o.coherence && tails == &coherence_tails[k]) continue;
+          for (auto [tails, values] : {std::pair{&distance_tails[k], &squared_distance},
+                                       std::pair{o.coherence ? &coherence_tails[k] : nullptr, &coherence}}) {
+            if (tails == nullptr) continue;
             auto rank = [&](std::size_t kept) { return static_cast<std::size_t>(looseness * static_cast<double>(kept) / static_cast<double>(stride)) + 2; };
             if (SampleThresholds(*values, rank(tails->KeptSmall()), rank(tails->KeptLarge()), &below, &above)) tails->Seed(below, above);
           }
@@ -317,7 +325,7 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
       }
       for (const auto& [a, b] : pairs) {
         const int k = (a - a0) * kTile + (b - b0);
-        const std::size_t ne = distance_tails[k].Count(), nc = coherence_tails[k].Count();
+        const std::size_t ne = distance_tails[k].Count(), nc = gradient_count[k];
         // Each pair's cells are written by this thread only.
         r.common_frames(a, b) = r.common_frames(b, a) = static_cast<int>(ne);
         r.gradient_frames(a, b) = r.gradient_frames(b, a) = static_cast<int>(nc);
