@@ -17,27 +17,37 @@ Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& m) {
   return svd.matrixU() * d * svd.matrixV().transpose();
 }
 
+RigidFitter::RigidFitter(const Eigen::Ref<const Eigen::Matrix3Xd>& a, double min_spread_mm) {
+  const Eigen::Index n = a.cols();
+  if (n < 3) return;
+  ca_ = a.rowwise().mean();
+  a0_ = a.colwise() - ca_;
+  // Spread of a: the singular values of a0 are sqrt of the eigenvalues of a0 a0^T.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(a0_ * a0_.transpose(), Eigen::EigenvaluesOnly);
+  spread_mm_ = std::sqrt(std::max(0.0, spread.eigenvalues()(1)) / static_cast<double>(n));
+  usable_ = spread_mm_ >= min_spread_mm;
+}
+
+RigidFit RigidFitter::Fit(const Eigen::Ref<const Eigen::Matrix3Xd>& b) const {
+  FBM_CHECK(a0_.cols() == b.cols() || a0_.cols() == 0);
+  RigidFit fit;
+  if (b.cols() < 3) return fit;
+  fit.spread_mm = spread_mm_;
+  if (!usable_) return fit;
+  const Eigen::Vector3d cb = b.rowwise().mean();
+  const Eigen::Matrix3Xd b0 = b.colwise() - cb;
+  const Eigen::Matrix3d r = NearestRotation(b0 * a0_.transpose());
+  fit.b_from_a.linear() = r;
+  fit.b_from_a.translation() = cb - r * ca_;
+  fit.rms_mm = std::sqrt(((r * a0_) - b0).colwise().squaredNorm().mean());
+  fit.ok = true;
+  return fit;
+}
+
 RigidFit FitRigidTransform(const Eigen::Ref<const Eigen::Matrix3Xd>& a, const Eigen::Ref<const Eigen::Matrix3Xd>& b,
                            double min_spread_mm) {
   FBM_CHECK(a.cols() == b.cols());
-  RigidFit fit;
-  const Eigen::Index n = a.cols();
-  if (n < 3) return fit;
-  const Eigen::Vector3d ca = a.rowwise().mean();
-  const Eigen::Vector3d cb = b.rowwise().mean();
-  const Eigen::Matrix3Xd a0 = a.colwise() - ca;
-  const Eigen::Matrix3Xd b0 = b.colwise() - cb;
-  // Spread of a: the singular values of a0 are sqrt of the eigenvalues of a0 a0^T.
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(a0 * a0.transpose(), Eigen::EigenvaluesOnly);
-  fit.spread_mm = std::sqrt(std::max(0.0, spread.eigenvalues()(1)) / static_cast<double>(n));
-  if (!(fit.spread_mm >= min_spread_mm)) return fit;
-
-  const Eigen::Matrix3d r = NearestRotation(b0 * a0.transpose());
-  fit.b_from_a.linear() = r;
-  fit.b_from_a.translation() = cb - r * ca;
-  fit.rms_mm = std::sqrt(((r * a0) - b0).colwise().squaredNorm().mean());
-  fit.ok = true;
-  return fit;
+  return RigidFitter(a, min_spread_mm).Fit(b);
 }
 
 }  // namespace fbm

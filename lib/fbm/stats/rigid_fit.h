@@ -28,4 +28,19 @@ Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& m);
 RigidFit FitRigidTransform(const Eigen::Ref<const Eigen::Matrix3Xd>& a, const Eigen::Ref<const Eigen::Matrix3Xd>& b,
                            double min_spread_mm = 1.0);
 
+// FitRigidTransform from one reference shape `a` to many images b (a cluster's pose in every
+// frame): a's centroid, centred points and spread are computed once, and Fit(b) gives the same
+// doubles as FitRigidTransform(a, b, min_spread_mm).
+class RigidFitter {
+ public:
+  explicit RigidFitter(const Eigen::Ref<const Eigen::Matrix3Xd>& a, double min_spread_mm = 1.0);
+  RigidFit Fit(const Eigen::Ref<const Eigen::Matrix3Xd>& b) const;
+
+ private:
+  Eigen::Vector3d ca_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3Xd a0_;
+  double spread_mm_ = 0.0;
+  bool usable_ = false;  // 3 points or more, spread at least min_spread_mm
+};
+
 }  // namespace fbm

@@ -12,9 +12,19 @@ namespace {
 
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
+// The markers' positions at frame f as the columns of *p (resized only when it must be, so
+// that a loop over frames reuses one matrix).
+void PositionsInto(const Trajectories& t, const std::vector<int>& markers, int f, Eigen::Matrix3Xd* p) {
+  p->resize(3, static_cast<Eigen::Index>(markers.size()));
+  for (std::size_t k = 0; k < markers.size(); ++k) {
+    const float* xyz = t.MarkerData(markers[k]) + 3 * static_cast<std::size_t>(f);
+    p->col(static_cast<Eigen::Index>(k)) << xyz[0], xyz[1], xyz[2];
+  }
+}
+
 Eigen::Matrix3Xd Positions(const Trajectories& t, const std::vector<int>& markers, int f) {
-  Eigen::Matrix3Xd p(3, static_cast<int>(markers.size()));
-  for (std::size_t k = 0; k < markers.size(); ++k) p.col(static_cast<int>(k)) = t.Position(markers[k], f);
+  Eigen::Matrix3Xd p;
+  PositionsInto(t, markers, f, &p);
   return p;
 }
 
@@ -67,13 +77,17 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& t, const std::vecto
   const double ra = RmsRadius(a_ref), rb = RmsRadius(b_ref);
   if (!(ra > 0 && rb > 0)) return r;
   std::vector<double> angles;
+  const RigidFitter fit_a(a_ref), fit_b(b_ref);
+  Eigen::Matrix3Xd pa, pb;
   ForSampledValidFrames(t, both, max_frames, [&](int f) {
-    const RigidFit fa = FitRigidTransform(a_ref, Positions(t, a, f));
+    PositionsInto(t, a, f, &pa);
+    const RigidFit fa = fit_a.Fit(pa);
     if (!fa.ok) return;
-    const Eigen::Matrix3Xd q = fa.b_from_a.inverse() * Positions(t, b, f);  // b in a's reference frame
+    PositionsInto(t, b, f, &pb);
+    const Eigen::Matrix3Xd q = fa.b_from_a.inverse() * pb;  // b in a's reference frame
     double angle = 0;
     if (b.size() >= 3) {
-      const RigidFit fb = FitRigidTransform(b_ref, q);
+      const RigidFit fb = fit_b.Fit(q);
       if (!fb.ok) return;
       angle = Eigen::AngleAxisd(fb.b_from_a.rotation()).angle();
     } else {
@@ -102,8 +116,11 @@ double ComputeRelativeDisplacement(const Trajectories& t, const std::vector<int>
   const Eigen::Matrix3Xd c_ref = Positions(t, cluster, ref);
   const Eigen::Vector3d m_ref = t.Position(marker, ref);
   std::vector<double> moved;
+  const RigidFitter fitter(c_ref);
+  Eigen::Matrix3Xd p;
   ForSampledValidFrames(t, all, max_frames, [&](int f) {
-    const RigidFit fit = FitRigidTransform(c_ref, Positions(t, cluster, f));
+    PositionsInto(t, cluster, f, &p);
+    const RigidFit fit = fitter.Fit(p);
     if (fit.ok) moved.push_back((fit.b_from_a.inverse() * Eigen::Vector3d(t.Position(marker, f)) - m_ref).norm());
   });
   if (moved.size() < 20) return NAN;
@@ -116,9 +133,11 @@ ClusterPoses ComputeClusterPoses(const Trajectories& t, const std::vector<int>& 
   if (cluster.size() < 3) return poses;
   const int ref = ReferenceFrame(t, cluster, reference_frame);
   if (ref < 0) return poses;
-  const Eigen::Matrix3Xd shape = Positions(t, cluster, ref);
+  const RigidFitter fitter(Positions(t, cluster, ref));
+  Eigen::Matrix3Xd p;
   ForSampledValidFrames(t, cluster, max_frames, [&](int f) {
-    const RigidFit fit = FitRigidTransform(shape, Positions(t, cluster, f));
+    PositionsInto(t, cluster, f, &p);
+    const RigidFit fit = fitter.Fit(p);
     if (!fit.ok) return;
     poses.frames.push_back(f);
     poses.reference_from_world.push_back(fit.b_from_a.inverse());
@@ -133,7 +152,10 @@ double ComputeJointResidual(const Trajectories& t, const ClusterPoses& posed, co
   for (std::size_t i = 0; i < posed.frames.size(); ++i) {
     const int f = posed.frames[i];
     if (!AllValid(t, other, f)) continue;
-    for (std::size_t j = 0; j < other.size(); ++j) points[j].push_back(posed.reference_from_world[i] * Eigen::Vector3d(t.Position(other[j], f)));
+    for (std::size_t j = 0; j < other.size(); ++j) {
+      const float* xyz = t.MarkerData(other[j]) + 3 * static_cast<std::size_t>(f);  // valid: AllValid above
+      points[j].push_back(posed.reference_from_world[i] * Eigen::Vector3d(xyz[0], xyz[1], xyz[2]));
+    }
     ++frames;
   }
   if (frames < 20) return NAN;
