@@ -179,63 +179,67 @@ struct FlagTests {
 }
 
 #if defined(__x86_64__)
+// Flags of `count` frames as bits (FlagWords' layout): eight(f) gives the bits of frames
+// f..f+7 from one AVX2 comparison's movemask, one(f) the flag of a single frame for the rest.
+template <typename Eight, typename One>
+__attribute__((target("avx2"))) inline void Avx2FlagWords(std::size_t count, std::uint64_t* words, Eight eight, One one) {
+  for (std::size_t first = 0; first < count; first += 64) {
+    const std::size_t n = std::min<std::size_t>(64, count - first);
+    std::uint64_t word = 0;
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) word |= static_cast<std::uint64_t>(eight(first + i)) << i;
+    for (; i < n; ++i) word |= static_cast<std::uint64_t>(one(first + i)) << i;
+    words[first / 64] = word;
+  }
+}
+
 // The same tests eight frames at a time in AVX2, with the same float operations in the same
 // order (no FMA), each comparison's lanes turned into bits by a movemask: no bytes in between.
 __attribute__((target("avx2"))) void Avx2Flags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, const FlagTests& t,
                                                std::uint64_t* distance_flags, std::uint64_t* coherence_flags) {
   const __m256 e_low = _mm256_set1_ps(t.e_low), e_high = _mm256_set1_ps(t.e_high);
-  for (std::size_t first = 0; first < count; first += 64) {
-    const std::size_t n = std::min<std::size_t>(64, count - first);
-    std::uint64_t word = 0;
-    std::size_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-      const std::size_t f = first + i;
-      const __m256 dx = _mm256_sub_ps(_mm256_loadu_ps(a.fx + f), _mm256_loadu_ps(b.fx + f));
-      const __m256 dy = _mm256_sub_ps(_mm256_loadu_ps(a.fy + f), _mm256_loadu_ps(b.fy + f));
-      const __m256 dz = _mm256_sub_ps(_mm256_loadu_ps(a.fz + f), _mm256_loadu_ps(b.fz + f));
-      const __m256 e = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)), _mm256_mul_ps(dz, dz));
-      const __m256 beyond = _mm256_or_ps(_mm256_cmp_ps(e, e_low, _CMP_LT_OQ), _mm256_cmp_ps(e, e_high, _CMP_GT_OQ));
-      word |= static_cast<std::uint64_t>(static_cast<unsigned>(_mm256_movemask_ps(beyond))) << i;
-    }
-    for (; i < n; ++i) word |= static_cast<std::uint64_t>(t.Distance(a, b, first + i)) << i;
-    distance_flags[first / 64] = word;
-  }
+  Avx2FlagWords(
+      count, distance_flags,
+      [&](std::size_t f) __attribute__((target("avx2"))) {
+        const __m256 dx = _mm256_sub_ps(_mm256_loadu_ps(a.fx + f), _mm256_loadu_ps(b.fx + f));
+        const __m256 dy = _mm256_sub_ps(_mm256_loadu_ps(a.fy + f), _mm256_loadu_ps(b.fy + f));
+        const __m256 dz = _mm256_sub_ps(_mm256_loadu_ps(a.fz + f), _mm256_loadu_ps(b.fz + f));
+        const __m256 e = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)), _mm256_mul_ps(dz, dz));
+        const __m256 beyond = _mm256_or_ps(_mm256_cmp_ps(e, e_low, _CMP_LT_OQ), _mm256_cmp_ps(e, e_high, _CMP_GT_OQ));
+        return static_cast<unsigned>(_mm256_movemask_ps(beyond));
+      },
+      [&](std::size_t f) { return t.Distance(a, b, f); });
   if (coherence_flags == nullptr) return;
   const __m256 c_low = _mm256_set1_ps(t.c_low), c_high = _mm256_set1_ps(t.c_high), half = _mm256_set1_ps(0.5f),
                one = _mm256_set1_ps(1.0f), k = _mm256_set1_ps(FlagTests::kCoherenceMargin);
-  for (std::size_t first = 0; first < count; first += 64) {
-    const std::size_t n = std::min<std::size_t>(64, count - first);
-    std::uint64_t word = 0;
-    std::size_t i = 0;
-    for (; i + 8 <= n; i += 8) {
-      const std::size_t f = first + i;
-      const __m256 cosine = _mm256_add_ps(
-          _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(a.fux + f), _mm256_loadu_ps(b.fux + f)),
-                        _mm256_mul_ps(_mm256_loadu_ps(a.fuy + f), _mm256_loadu_ps(b.fuy + f))),
-          _mm256_mul_ps(_mm256_loadu_ps(a.fuz + f), _mm256_loadu_ps(b.fuz + f)));
-      const __m256 na = _mm256_loadu_ps(a.fnorm + f), nb = _mm256_loadu_ps(b.fnorm + f);
-      const __m256 sum = _mm256_add_ps(na, nb);
-      __m256 c, margin;
-      if (t.sum_denominator) {
-        const __m256 product = _mm256_mul_ps(na, nb);
-        c = _mm256_sub_ps(_mm256_mul_ps(half, sum), _mm256_mul_ps(_mm256_mul_ps(half, product), cosine));
-        margin = _mm256_mul_ps(k, _mm256_add_ps(sum, product));
-      } else {
-        c = _mm256_mul_ps(_mm256_mul_ps(half, sum), _mm256_sub_ps(one, cosine));
-        margin = _mm256_mul_ps(k, sum);
-      }
-      const __m256 inside = _mm256_and_ps(_mm256_cmp_ps(_mm256_sub_ps(c, margin), c_low, _CMP_GE_OQ),
-                                          _mm256_cmp_ps(_mm256_add_ps(c, margin), c_high, _CMP_LE_OQ));
-      std::uint64_t ga, gb;
-      std::memcpy(&ga, a.gradient_ok + f, 8);
-      std::memcpy(&gb, b.gradient_ok + f, 8);
-      const __m256i ok = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(ga & gb)));
-      const __m256 usable = _mm256_castsi256_ps(_mm256_cmpgt_epi32(ok, _mm256_setzero_si256()));
-      word |= static_cast<std::uint64_t>(static_cast<unsigned>(_mm256_movemask_ps(_mm256_andnot_ps(inside, usable)))) << i;
-    }
-    for (; i < n; ++i) word |= static_cast<std::uint64_t>(t.Coherence(a, b, first + i)) << i;
-    coherence_flags[first / 64] = word;
-  }
+  Avx2FlagWords(
+      count, coherence_flags,
+      [&](std::size_t f) __attribute__((target("avx2"))) {
+        const __m256 cosine = _mm256_add_ps(
+            _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(a.fux + f), _mm256_loadu_ps(b.fux + f)),
+                          _mm256_mul_ps(_mm256_loadu_ps(a.fuy + f), _mm256_loadu_ps(b.fuy + f))),
+            _mm256_mul_ps(_mm256_loadu_ps(a.fuz + f), _mm256_loadu_ps(b.fuz + f)));
+        const __m256 na = _mm256_loadu_ps(a.fnorm + f), nb = _mm256_loadu_ps(b.fnorm + f);
+        const __m256 sum = _mm256_add_ps(na, nb);
+        __m256 c, margin;
+        if (t.sum_denominator) {
+          const __m256 product = _mm256_mul_ps(na, nb);
+          c = _mm256_sub_ps(_mm256_mul_ps(half, sum), _mm256_mul_ps(_mm256_mul_ps(half, product), cosine));
+          margin = _mm256_mul_ps(k, _mm256_add_ps(sum, product));
+        } else {
+          c = _mm256_mul_ps(_mm256_mul_ps(half, sum), _mm256_sub_ps(one, cosine));
+          margin = _mm256_mul_ps(k, sum);
+        }
+        const __m256 inside = _mm256_and_ps(_mm256_cmp_ps(_mm256_sub_ps(c, margin), c_low, _CMP_GE_OQ),
+                                            _mm256_cmp_ps(_mm256_add_ps(c, margin), c_high, _CMP_LE_OQ));
+        std::uint64_t ga, gb;
+        std::memcpy(&ga, a.gradient_ok + f, 8);
+        std::memcpy(&gb, b.gradient_ok + f, 8);
+        const __m256i ok = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(ga & gb)));
+        const __m256 usable = _mm256_castsi256_ps(_mm256_cmpgt_epi32(ok, _mm256_setzero_si256()));
+        return static_cast<unsigned>(_mm256_movemask_ps(_mm256_andnot_ps(inside, usable)));
+      },
+      [&](std::size_t f) { return t.Coherence(a, b, f); });
 }
 #endif
 
