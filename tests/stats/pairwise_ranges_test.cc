@@ -92,7 +92,8 @@ TEST(PairKernels, FlagBitsAreTheThresholdTests) {
     for (auto [sum_denominator, portable] : {std::pair{false, false}, std::pair{true, false}, std::pair{false, true}, std::pair{true, true}}) {
       const internal::FilterBounds bounds{40.0, 150.0, 0.8, 2.5};
       std::vector<std::uint64_t> distance((count + 63) / 64, ~0ULL), coherence(distance.size(), ~0ULL);
-      (portable ? internal::PortablePairBlockFlags : internal::PairBlockFlags)(m[0], m[1], count, sum_denominator, bounds, distance.data(),
+      (portable ? internal::PortablePairBlockFlags : internal::PairBlockFlags)(m[0], m[1], count, sum_denominator,
+                                                                              internal::ToFloatBounds(bounds), distance.data(),
                                                                               coherence.data());
       int flagged = 0, skipped = 0;
       for (std::size_t i = 0; i < count; ++i) {

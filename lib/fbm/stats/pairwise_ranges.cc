@@ -204,6 +204,9 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
     // Each pair's frames with both gradients defined: needed without R^c too (a pair needs
     // enough of them either way), and then no coherence tail is allocated.
     std::vector<std::size_t> gradient_count(kTile * kTile);
+    // Each pair's filter bounds as last converted to float (NaN: none yet; Reset starts them again).
+    std::vector<internal::FilterBounds> bounds_seen(kTile * kTile);
+    std::vector<internal::FloatBounds> float_bounds(kTile * kTile);
     std::vector<std::pair<int, int>> pairs, again;
     std::vector<std::uint64_t> distance_flag(kBlock / 64), coherence_flag(kBlock / 64);
     std::vector<double> offered;
@@ -238,7 +241,13 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
           // The float filter flags the frames that may matter; only those are computed exactly.
           internal::FilterBounds bounds{dt.SmallThreshold(), dt.LargeThreshold(), 0, 0};
           if (o.coherence) bounds.coherence_low = coherence_tails[k].SmallThreshold(), bounds.coherence_high = coherence_tails[k].LargeThreshold();
-          internal::PairBlockFlags(ma, mb, count, sum_denominator, bounds, distance_flag.data(),
+          internal::FilterBounds& seen = bounds_seen[k];
+          if (!(seen.distance_low == bounds.distance_low && seen.distance_high == bounds.distance_high &&
+                seen.coherence_low == bounds.coherence_low && seen.coherence_high == bounds.coherence_high)) {
+            seen = bounds;
+            float_bounds[k] = internal::ToFloatBounds(bounds);
+          }
+          internal::PairBlockFlags(ma, mb, count, sum_denominator, float_bounds[k], distance_flag.data(),
                                    o.coherence ? coherence_flag.data() : nullptr);
           dt.AddCount(common(position_bits, a, b, first, count));
           // Without R^c too: a pair needs enough frames with both gradients defined either way.
@@ -259,6 +268,7 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
       const int k = (a - a0) * kTile + (b - b0);
       distance_tails[k].Reset(N, o.distance_low_percent, o.distance_high_percent, o.quantile);
       gradient_count[k] = 0;
+      bounds_seen[k] = {NAN, NAN, NAN, NAN};
       if (o.coherence) coherence_tails[k].Reset(N, o.coherence_low_percent, o.coherence_high_percent, o.quantile);
     };
     while (true) {

@@ -145,7 +145,7 @@ inline void FlagWords(std::size_t count, std::uint64_t* words, Flag flag) {
 
 // The filter's tests, frame by frame: the scalar form of both paths below.
 struct FlagTests {
-  float e_low, e_high, c_low, c_high;
+  float e_low, e_high, c_low, c_high;  // FloatBounds'
   bool sum_denominator;
   std::uint8_t Distance(const MarkerBlock& a, const MarkerBlock& b, std::size_t i) const {
     const float dx = a.fx[i] - b.fx[i], dy = a.fy[i] - b.fy[i], dz = a.fz[i] - b.fz[i];
@@ -245,19 +245,23 @@ __attribute__((target("avx2"))) void Avx2Flags(const MarkerBlock& a, const Marke
 
 }  // namespace
 
-namespace {
-
-FlagTests MakeFlagTests(const FilterBounds& bounds, bool sum_denominator) {
+FloatBounds ToFloatBounds(const FilterBounds& bounds) {
   constexpr double kDistanceMargin = 1e-6;
   // e_f >= e_low proves e >= distance_low, e_f <= e_high proves e <= distance_high; a NaN e_f
   // (a position missing) fails both tests and is not flagged.
   return {FloatAbove(bounds.distance_low * (1 + kDistanceMargin)), FloatBelow(bounds.distance_high * (1 - kDistanceMargin)),
-          FloatAbove(bounds.coherence_low), FloatBelow(bounds.coherence_high), sum_denominator};
+          FloatAbove(bounds.coherence_low), FloatBelow(bounds.coherence_high)};
+}
+
+namespace {
+
+FlagTests MakeFlagTests(const FloatBounds& f, bool sum_denominator) {
+  return {f.distance_low, f.distance_high, f.coherence_low, f.coherence_high, sum_denominator};
 }
 
 }  // namespace
 
-void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator, const FilterBounds& bounds,
+void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator, const FloatBounds& bounds,
                     std::uint64_t* distance_flags, std::uint64_t* coherence_flags) {
   const FlagTests t = MakeFlagTests(bounds, sum_denominator);
 #if defined(__x86_64__)
@@ -268,7 +272,7 @@ void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t coun
 }
 
 void PortablePairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator,
-                            const FilterBounds& bounds, std::uint64_t* distance_flags, std::uint64_t* coherence_flags) {
+                            const FloatBounds& bounds, std::uint64_t* distance_flags, std::uint64_t* coherence_flags) {
   PortableFlags(a, b, count, MakeFlagTests(bounds, sum_denominator), distance_flags, coherence_flags);
 }
 

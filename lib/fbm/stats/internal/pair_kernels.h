@@ -91,12 +91,20 @@ struct FilterBounds {
   double distance_low, distance_high;    // the tail thresholds of e (squared distance)
   double coherence_low, coherence_high;  // of D^c
 };
-void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator, const FilterBounds& bounds,
+// The float thresholds the filter compares with: each the float nearest inside its double bound,
+// the distance ones moved inside by the relative margin. A caller keeps them while its tails'
+// thresholds stay the same (they change only when a tail compacts), instead of converting them
+// for every block.
+struct FloatBounds {
+  float distance_low, distance_high, coherence_low, coherence_high;
+};
+FloatBounds ToFloatBounds(const FilterBounds& bounds);
+void PairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator, const FloatBounds& bounds,
                     std::uint64_t* distance_flags, std::uint64_t* coherence_flags);
 // PairBlockFlags takes an AVX2 path where the CPU has it (comparisons turned into bits by
 // movemask); this is the path without it (bytes packed into bits), for the tests to compare.
 void PortablePairBlockFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, bool sum_denominator,
-                            const FilterBounds& bounds, std::uint64_t* distance_flags, std::uint64_t* coherence_flags);
+                            const FloatBounds& bounds, std::uint64_t* distance_flags, std::uint64_t* coherence_flags);
 
 // For each frame of the block: the squared distance |P_A - P_B|^2 (eq. 1 before the root;
 // NaN where either is missing) and D^c (eq. 3; NaN where either gradient is undefined), with
