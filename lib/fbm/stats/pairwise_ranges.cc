@@ -33,8 +33,8 @@ static_assert(kBlock % 64 == 0, "a block starts at a word of the validity bits")
 // (every 16th at least): the sample's order statistics beyond the rank a tail needs seed its
 // threshold, so that the full pass keeps a few times the values it must instead of every value
 // of a trend towards the extremes. A seed that proves too tight (StreamingTails::Exact) makes
-// the pair run again (kSecondLooseness). From 256 frames (16 samples) on, seeding paid at every size of
-// the benchmark sweep (1 000 markers x 1 000 frames: 3.8 s unseeded, 2.0 s seeded).
+// the pair run again (kSecondLooseness). From 256 frames (16 samples) on, seeding paid at every
+// size of the benchmark sweep (1 000 markers x 1 000 frames: 3.8 s unseeded, 2.0 s seeded).
 constexpr std::size_t kSampleFrom = 256;
 constexpr std::size_t kSampleSize = 512;
 // The seeds sit at 1.5 times the ranks a tail needs; a pair whose seed proves too tight runs again
@@ -240,7 +240,10 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
           StreamingTails& dt = distance_tails[k];
           // The float filter flags the frames that may matter; only those are computed exactly.
           internal::FilterBounds bounds{dt.SmallThreshold(), dt.LargeThreshold(), 0, 0};
-          if (o.coherence) bounds.coherence_low = coherence_tails[k].SmallThreshold(), bounds.coherence_high = coherence_tails[k].LargeThreshold();
+          if (o.coherence) {
+            bounds.coherence_low = coherence_tails[k].SmallThreshold();
+            bounds.coherence_high = coherence_tails[k].LargeThreshold();
+          }
           internal::FilterBounds& seen = bounds_seen[k];
           if (!(seen.distance_low == bounds.distance_low && seen.distance_high == bounds.distance_high &&
                 seen.coherence_low == bounds.coherence_low && seen.coherence_high == bounds.coherence_high)) {
@@ -307,8 +310,12 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
           for (auto [tails, values] : {std::pair{&distance_tails[k], &squared_distance},
                                        std::pair{o.coherence ? &coherence_tails[k] : nullptr, &coherence}}) {
             if (tails == nullptr) continue;
-            auto rank = [&](std::size_t kept) { return static_cast<std::size_t>(looseness * static_cast<double>(kept) / static_cast<double>(stride)) + 2; };
-            if (SampleThresholds(*values, rank(tails->KeptSmall()), rank(tails->KeptLarge()), &below, &above)) tails->Seed(below, above);
+            auto rank = [&](std::size_t kept) {
+              return static_cast<std::size_t>(looseness * static_cast<double>(kept) / static_cast<double>(stride)) + 2;
+            };
+            if (SampleThresholds(*values, rank(tails->KeptSmall()), rank(tails->KeptLarge()), &below, &above)) {
+              tails->Seed(below, above);
+            }
           }
         }
       };
