@@ -16,7 +16,7 @@ namespace {
 // The branch-free selection the tails use against std::nth_element, by the value at k and the
 // partition around it, on values in no order, few distinct values (ties), all equal, sorted both
 // ways, and an organ pipe (a median-of-three killer for naive pivots), for every k of short
-// arrays and sampled k of long ones, in both orders.
+// arrays and sampled k of long ones, in both orders; and the value after the k-th (FirstAfterKth).
 TEST(SelectKth, AgreesWithNthElement) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> z;
@@ -30,6 +30,16 @@ TEST(SelectKth, AgreesWithNthElement) {
       internal::SelectKth(v.data(), v.size(), k, std::greater<>());
     }
     ASSERT_EQ(v[k], reference[k]) << "n " << v.size() << " k " << k;
+    // The next value in that order: the sorted reference's (k + 1)-th, or the k-th at the end.
+    std::vector<double> in_order = reference;
+    if (ascending) {
+      std::sort(in_order.begin(), in_order.end());
+    } else {
+      std::sort(in_order.begin(), in_order.end(), std::greater<>());
+    }
+    const double next = ascending ? internal::FirstAfterKth(v.data(), v.size(), k, std::less<>())
+                                  : internal::FirstAfterKth(v.data(), v.size(), k, std::greater<>());
+    ASSERT_EQ(next, in_order[std::min(k + 1, v.size() - 1)]) << "n " << v.size() << " k " << k;
     for (std::size_t i = 0; i < v.size(); ++i) {
       if (i < k) {
         ASSERT_TRUE(ascending ? v[i] <= v[k] : v[i] >= v[k]) << i;

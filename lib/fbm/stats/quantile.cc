@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -25,16 +26,11 @@ double PercentileFrom(std::span<double> v, std::size_t from, double p, QuantileM
   const std::size_t n = v.size();
   const double h = (static_cast<double>(n) - 1.0) * p / 100.0;
   const auto lo = static_cast<std::size_t>(std::floor(h));
-  const std::size_t hi = std::min(lo + 1, n - 1);
   const double frac = h - static_cast<double>(lo);
   *lo_index = lo;
   auto at_lo = [&] { return Select(v, std::min(from, lo), lo); };
   // After selecting lo, the smallest element of (lo, n) is x_{lo+1}.
-  auto next = [&] {
-    double m = v[hi];
-    for (std::size_t i = hi + 1; i < n; ++i) m = v[i] < m ? v[i] : m;  // a value loop: it vectorises
-    return m;
-  };
+  auto next = [&] { return internal::FirstAfterKth(v.data(), n, lo, std::less<>()); };
   switch (method) {
     case QuantileMethod::kLower: return at_lo();
     case QuantileMethod::kHigher: {

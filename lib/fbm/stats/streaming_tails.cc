@@ -117,13 +117,7 @@ namespace {
 template <typename Vector, typename Before>
 std::pair<double, double> Adjacent(Vector& v, std::size_t j, Before before) {
   internal::SelectKth(v.data(), v.size(), j, before);
-  double next = v[j];
-  // The first after j under `before`, as a value loop (it vectorises; no NaN is ever kept).
-  if (j + 1 < v.size()) {
-    next = v[j + 1];
-    for (std::size_t i = j + 2; i < v.size(); ++i) next = before(v[i], next) ? v[i] : next;
-  }
-  return {v[j], next};
+  return {v[j], internal::FirstAfterKth(v.data(), v.size(), j, before)};
 }
 
 }  // namespace

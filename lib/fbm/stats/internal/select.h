@@ -77,4 +77,14 @@ void SelectKth(T* v, std::size_t n, std::size_t k) {
   SelectKth(v, n, k, [](const T& x, const T& y) { return x < y; });
 }
 
+// After SelectKth(v, n, k, before): the (k + 1)-th value under `before`, the first of v(k, n),
+// or v[k] when k is the last. A value loop (it vectorises; no NaN under std::less).
+template <typename T, typename Before>
+T FirstAfterKth(const T* v, std::size_t n, std::size_t k, Before before) {
+  if (k + 1 >= n) return v[k];
+  T first = v[k + 1];
+  for (std::size_t i = k + 2; i < n; ++i) first = before(v[i], first) ? v[i] : first;
+  return first;
+}
+
 }  // namespace fbm::internal
