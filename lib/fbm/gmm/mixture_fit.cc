@@ -4,7 +4,6 @@
 #include <atomic>
 #include <charconv>
 #include <cmath>
-#include <thread>
 
 #include "fbm/core/error.h"
 #include "fbm/core/internal/parallel.h"
@@ -143,8 +142,7 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
       fits[static_cast<std::size_t>(k - 1)] = FitGaussianMixtureEm(options.em, values, sorted, k);  // one sort for all k
     }
   };
-  const int threads = std::min(kmax, options.num_threads > 0 ? options.num_threads
-                                                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+  const int threads = std::min(kmax, options.num_threads > 0 ? options.num_threads : internal::HardwareThreads());
   internal::RunOnThreads(threads, [&](int) { worker(); });
   double best = INFINITY;
   for (int k = 1; k <= kmax; ++k) {

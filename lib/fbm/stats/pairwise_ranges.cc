@@ -9,7 +9,6 @@
 #include <cstring>
 #include <functional>
 #include <limits>
-#include <thread>
 
 #include "fbm/core/error.h"
 #include "fbm/core/internal/parallel.h"
@@ -355,7 +354,7 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
       if (o.on_pairs_done) o.on_pairs_done(pairs.size());
     }
   };
-  const int threads = o.num_threads > 0 ? o.num_threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = o.num_threads > 0 ? o.num_threads : internal::HardwareThreads();
   internal::RunOnThreads(std::max(1, std::min<int>(threads, static_cast<int>(tile_pairs.size()))), [&](int) { worker(); });
 
   for (int m = 0; m < M; ++m) {

@@ -1,6 +1,7 @@
 #include "fbm/structure/vertical.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -249,18 +250,19 @@ VerticalEstimate EstimateVertical(const Trajectories& t, int num_threads) {
     }
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Covariance(path));
     constexpr double kTravelMm = 100.0;
-    auto add = [&](const Eigen::Vector3d& d) {
-      dirs.push_back(d.normalized());
-      spread.push_back(FloorSpread(points, dirs.back(), &scratch));
-    };
     if (std::sqrt(std::max(0.0, eig.eigenvalues()[2])) > kTravelMm) {
       const Eigen::Vector3d a = eig.eigenvectors().col(0), b = eig.eigenvectors().col(1);
-      for (int k = 0; k < 720; ++k) add(std::cos(k * kPi / 360.0) * a + std::sin(k * kPi / 360.0) * b);
+      for (int k = 0; k < 720; ++k) dirs.push_back((std::cos(k * kPi / 360.0) * a + std::sin(k * kPi / 360.0) * b).normalized());
     }
     if (std::sqrt(std::max(0.0, eig.eigenvalues()[1])) > kTravelMm) {
-      add(eig.eigenvectors().col(0));
-      add(-eig.eigenvectors().col(0));
+      dirs.push_back(eig.eigenvectors().col(0).normalized());
+      dirs.push_back((-eig.eigenvectors().col(0)).normalized());
     }
+    spread.resize(dirs.size());
+    internal::ParallelFor(dirs.size() - kDirections, [&](std::size_t begin, std::size_t end) {
+      std::vector<double> own;
+      for (std::size_t i = kDirections + begin; i < kDirections + end; ++i) spread[i] = FloorSpread(points, dirs[i], &own);
+    }, 64, static_cast<unsigned>(std::max(0, num_threads)));
   }
   const int num_directions = static_cast<int>(dirs.size());
   // 2. Candidates: the best directions at least 15 degrees apart.
@@ -277,8 +279,14 @@ VerticalEstimate EstimateVertical(const Trajectories& t, int num_threads) {
     if (!near) seeds.push_back(dirs[i]);
   }
   // 3. Each refined: the plane through its contact points, then a local search.
-  std::vector<Candidate> candidates;
-  for (const auto& seed : seeds) candidates.push_back(Refine(frames, points, seed, &scratch));
+  // The refinements are independent and take unequal times: handed out one at a time.
+  std::vector<Candidate> candidates(seeds.size());
+  std::atomic<std::size_t> next_seed{0};
+  const int refine_threads = std::min(static_cast<int>(seeds.size()), num_threads > 0 ? num_threads : internal::HardwareThreads());
+  internal::RunOnThreads(refine_threads, [&](int) {
+    std::vector<double> own;
+    for (std::size_t c; (c = next_seed.fetch_add(1)) < seeds.size();) candidates[c] = Refine(frames, points, seeds[c], &own);
+  });
   // 4. The best candidate whose contact points span a floor; if none does, the best of all.
   int best = -1;
   for (int pass = 0; pass < 2 && best < 0; ++pass) {

@@ -12,6 +12,9 @@
 
 namespace fbm::internal {
 
+// The hardware threads, at least 1.
+inline int HardwareThreads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
 // Calls fn(0) on the calling thread and fn(1) ... fn(threads - 1) on threads of their own, and
 // returns when all are done. An exception thrown by any call (std::bad_alloc, an fbm::Error) is
 // rethrown here after every thread has been joined (the first one thrown is kept): an exception
@@ -45,7 +48,7 @@ void RunOnThreads(int threads, Fn fn) {
 // hardware threads), serially when n is below `min_per_thread` per thread.
 template <typename Fn>
 void ParallelFor(std::size_t n, Fn fn, std::size_t min_per_thread = 1, unsigned max_threads = 0) {
-  unsigned threads = max_threads > 0 ? max_threads : std::max(1u, std::thread::hardware_concurrency());
+  unsigned threads = max_threads > 0 ? max_threads : static_cast<unsigned>(HardwareThreads());
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, n / std::max<std::size_t>(1, min_per_thread))));
   if (threads <= 1) {
     fn(std::size_t{0}, n);
