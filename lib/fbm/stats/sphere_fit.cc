@@ -26,15 +26,32 @@ double RmsRadial(const std::vector<std::vector<Eigen::Vector3d>>& points, const 
   return total > 0 ? std::sqrt(sum_sq / total) : 0.0;
 }
 
-// The minimum-norm solution of the symmetric system a x = b (a positive semi-definite): the
-// pseudo-inverse, eigenvalues below 1e-12 of the largest taken as zero.
-Eigen::VectorXd MinimumNormSolution(const Eigen::MatrixXd& a, const Eigen::VectorXd& b) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(a);
-  const Eigen::VectorXd& lambda = eig.eigenvalues();
+// The normal equations of both fits, [A B; B^T diag(d)] x = g: A (3 x 3) for the centre, b_j
+// (column j of B) coupling it with marker j's unknown, d_j that marker's point count. Solved by
+// eliminating the markers' unknowns: the centre's part from the Schur complement
+// S = A - sum_j b_j b_j^T / d_j, pseudo-inverted (its eigenvalues below 1e-12 of the largest taken
+// as zero: on a hinge the centre's part along the axis is 0, so the centre does not slide along
+// it), then x_j = (g_j - b_j . x_c) / d_j; a marker without points (d_j = 0) gets 0. O(k) where an
+// eigendecomposition of the whole (3 + k) x (3 + k) system cost O(k^3) per step.
+Eigen::VectorXd SolveNormalEquations(const Eigen::Matrix3d& a, const Eigen::Matrix3Xd& b, const Eigen::VectorXd& d,
+                                     const Eigen::VectorXd& g) {
+  const Eigen::Index k = d.size();
+  Eigen::Matrix3d s = a;
+  Eigen::Vector3d gc = g.head<3>();
+  for (Eigen::Index j = 0; j < k; ++j) {
+    if (!(d(j) > 0)) continue;
+    s -= b.col(j) * b.col(j).transpose() / d(j);
+    gc -= b.col(j) * (g(3 + j) / d(j));
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(s);
+  const Eigen::Vector3d& lambda = eig.eigenvalues();
   const double cutoff = 1e-12 * std::max(lambda.cwiseAbs().maxCoeff(), 1e-300);
-  Eigen::VectorXd coef = eig.eigenvectors().transpose() * b;
-  for (int i = 0; i < coef.size(); ++i) coef(i) = lambda(i) > cutoff ? coef(i) / lambda(i) : 0.0;
-  return eig.eigenvectors() * coef;
+  Eigen::Vector3d coef = eig.eigenvectors().transpose() * gc;
+  for (int i = 0; i < 3; ++i) coef(i) = lambda(i) > cutoff ? coef(i) / lambda(i) : 0.0;
+  Eigen::VectorXd x(3 + k);
+  x.head<3>() = eig.eigenvectors() * coef;
+  for (Eigen::Index j = 0; j < k; ++j) x(3 + j) = d(j) > 0 ? (g(3 + j) - b.col(j).dot(x.head<3>())) / d(j) : 0.0;
+  return x;
 }
 
 }  // namespace
@@ -48,14 +65,15 @@ ConcentricSpheres FitConcentricSpheresAlgebraic(const std::vector<std::vector<Ei
   // In coordinates q = p - m about the points' mean m (so that the normal equations are well
   // scaled), the rows [2 q^T, e_j] x = |q|^2, x = (c - m, r_j^2 - |c - m|^2), summed into the
   // normal equations marker by marker (a QR of the points x (3 + k) rows cost 20 times the
-  // Gauss-Newton fit that follows), solved as that fit's steps are: the minimum-norm solution.
+  // Gauss-Newton fit that follows), solved as that fit's steps are (SolveNormalEquations).
   Eigen::Vector3d m = Eigen::Vector3d::Zero();
   for (const auto& pj : points) {
     for (const auto& p : pj) m += p;
   }
   m /= static_cast<double>(fit.points);
-  Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(3 + k, 3 + k);
-  Eigen::VectorXd atb = Eigen::VectorXd::Zero(3 + k);
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3Xd b(3, k);
+  Eigen::VectorXd d(k), atb = Eigen::VectorXd::Zero(3 + k);
   for (int j = 0; j < k; ++j) {
     Eigen::Matrix3d qq = Eigen::Matrix3d::Zero();
     Eigen::Vector3d sq = Eigen::Vector3d::Zero(), qn = Eigen::Vector3d::Zero();
@@ -68,14 +86,13 @@ ConcentricSpheres FitConcentricSpheresAlgebraic(const std::vector<std::vector<Ei
       qn += q * n2;
       nn += n2;
     }
-    ata.topLeftCorner<3, 3>() += 4.0 * qq;
-    ata.block(0, 3 + j, 3, 1) = 2.0 * sq;
-    ata.block(3 + j, 0, 1, 3) = 2.0 * sq.transpose();
-    ata(3 + j, 3 + j) = static_cast<double>(points[static_cast<std::size_t>(j)].size());
+    a += 4.0 * qq;
+    b.col(j) = 2.0 * sq;
+    d(j) = static_cast<double>(points[static_cast<std::size_t>(j)].size());
     atb.head<3>() += 2.0 * qn;
     atb(3 + j) = nn;
   }
-  const Eigen::VectorXd x = MinimumNormSolution(ata, atb);
+  const Eigen::VectorXd x = SolveNormalEquations(a, b, d, atb);
   if (!x.allFinite()) return fit;
   const Eigen::Vector3d c = x.head<3>();
   fit.centre = c + m;
@@ -103,13 +120,15 @@ ConcentricSpheres FitConcentricSpheres(const std::vector<std::vector<Eigen::Vect
   }
   // Gauss-Newton on the normal equations J^T J x = -J^T r, accumulated marker by marker (J is
   // points x (3 + k); a row is [u^T, -1 in the marker's column], u = -(p - c) / |p - c|, and
-  // r = |p - c| - r_j), solved by the pseudo-inverse of J^T J: the minimum-norm step, as J's own
-  // least-squares solution.
-  Eigen::MatrixXd jtj(3 + k, 3 + k);
-  Eigen::VectorXd jtr(3 + k);
+  // r = |p - c| - r_j), solved by eliminating the radii (SolveNormalEquations).
+  Eigen::Matrix3d jtj;
+  Eigen::Matrix3Xd coupling(3, k);
+  Eigen::VectorXd counts(k), jtr(3 + k);
   Eigen::ArrayXd ux, uy, uz, r, inv;
   for (fit.iterations = 0; fit.iterations < 50;) {
     jtj.setZero();
+    coupling.setZero();
+    counts.setZero();
     jtr.setZero();
     for (int j = 0; j < k; ++j) {
       const auto sj = static_cast<std::size_t>(j);
@@ -128,14 +147,13 @@ ConcentricSpheres FitConcentricSpheres(const std::vector<std::vector<Eigen::Vect
       cc(0, 2) = cc(2, 0) = (ux * uz).sum();
       cc(1, 2) = cc(2, 1) = (uy * uz).sum();
       const Eigen::Vector3d cu(ux.sum(), uy.sum(), uz.sum()), cr((ux * r).sum(), (uy * r).sum(), (uz * r).sum());
-      jtj.topLeftCorner<3, 3>() += cc;
-      jtj.block(0, 3 + j, 3, 1) = -cu;
-      jtj.block(3 + j, 0, 1, 3) = -cu.transpose();
-      jtj(3 + j, 3 + j) = static_cast<double>(n);
+      jtj += cc;
+      coupling.col(j) = -cu;
+      counts(j) = static_cast<double>(n);
       jtr.head<3>() += cr;
       jtr(3 + j) = -r.sum();
     }
-    const Eigen::VectorXd step = MinimumNormSolution(jtj, -jtr);
+    const Eigen::VectorXd step = SolveNormalEquations(jtj, coupling, counts, -jtr);
     if (!step.allFinite()) break;
     fit.centre += step.head<3>();
     for (int j = 0; j < k; ++j) fit.radii_mm[static_cast<std::size_t>(j)] += step(3 + j);

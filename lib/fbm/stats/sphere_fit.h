@@ -5,12 +5,12 @@
 //
 // FitConcentricSpheresAlgebraic (Kasa): |p|^2 = 2 p.c + (r_j^2 - |c|^2) is linear in c and one
 //   constant per marker; least squares by the normal equations about the points' mean, the
-//   minimum-norm solution (so a hinge's free axis gives the point of the axis nearest that
-//   mean). Biased toward small spheres on short arcs: a start.
+//   constants eliminated and the centre's part pseudo-inverted (so a hinge's free axis gives the
+//   point of the axis nearest that mean). Biased toward small spheres on short arcs: a start.
 // FitConcentricSpheres: from that start, the geometric fit, minimising
 //   sum_j sum_i (|p_ji - c| - r_j)^2
-//   by Gauss-Newton with the minimum-norm step (the pseudo-inverse of the normal equations: on a
-//   hinge the centre may slide along the axis at no cost, and the step does not), until the step
+//   by Gauss-Newton, each step solved the same way (on a hinge the centre may slide along the
+//   axis at no cost, and the step does not), until the step
 //   moves the centre by less than 1e-6 mm or 50 iterations. rms_mm is the RMS of the radial residuals.
 // A marker without points gets radius 0 and does not count.
 
