@@ -82,7 +82,8 @@ constexpr int kJointResidualFrames = 500;
 // own, so the result does not depend on the threads), then, in breadth-first order from the root
 // of the tree as built, each group takes the candidate outside its own subtree with the smallest
 // residual when that is below its parent's. A link without a residual (both groups under three
-// markers) is kept. Returns the number of links changed.
+// markers) is kept, and so is one that weighable(g, h) (asked with g < h, from several threads at
+// once) says cannot be weighed. Returns the number of links changed.
 int RelinkByJointResidual(const Trajectories& t, const std::vector<std::vector<int>>& groups, int root,
                           int reference_frame, int num_threads, const std::function<bool(int, int)>& weighable,
                           std::vector<int>* parent) {
@@ -122,13 +123,38 @@ int RelinkByJointResidual(const Trajectories& t, const std::vector<std::vector<i
     }
     return false;
   };
+  // Whether each link the loop below may weigh can be weighed, in parallel, for the pair (g, h)
+  // as weighable(min, max): g's link to its parent and to every group with a smaller residual (a
+  // group's parent changes only at its own turn, so these are all the loop can ask about).
+  Eigen::Matrix<char, Eigen::Dynamic, Eigen::Dynamic> can_weigh = Eigen::Matrix<char, Eigen::Dynamic, Eigen::Dynamic>::Zero(G, G);
+  std::vector<std::pair<int, int>> asked;
+  auto ask = [&](int g, int h) {
+    if (can_weigh(g, h)) return;
+    can_weigh(g, h) = can_weigh(h, g) = 1;
+    asked.emplace_back(std::min(g, h), std::max(g, h));
+  };
+  for (int g = 0; g < G; ++g) {
+    const int p = (*parent)[g];
+    if (p < 0 || std::isnan(j(g, p))) continue;
+    ask(g, p);
+    for (int h = 0; h < G; ++h) {
+      if (h != g && j(g, h) < j(g, p)) ask(g, h);  // NaN: never
+    }
+  }
+  std::vector<char> asked_weighable(asked.size(), 0);
+  internal::ParallelFor(asked.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) asked_weighable[i] = weighable(asked[i].first, asked[i].second);
+  }, 1, static_cast<unsigned>(std::max(0, num_threads)));
+  for (std::size_t i = 0; i < asked.size(); ++i) {
+    can_weigh(asked[i].first, asked[i].second) = can_weigh(asked[i].second, asked[i].first) = asked_weighable[i];
+  }
   int changes = 0;
   for (int g : order) {
     const int p = (*parent)[g];
-    if (p < 0 || std::isnan(j(g, p)) || !weighable(g, p)) continue;
+    if (p < 0 || std::isnan(j(g, p)) || !can_weigh(g, p)) continue;
     int best = p;
     for (int h = 0; h < G; ++h) {
-      if (h != g && !std::isnan(j(g, h)) && j(g, h) < j(g, best) && !in_subtree(h, g) && weighable(g, h)) best = h;
+      if (h != g && !std::isnan(j(g, h)) && j(g, h) < j(g, best) && !in_subtree(h, g) && can_weigh(g, h)) best = h;
     }
     if (best != p) (*parent)[g] = best, ++changes;
   }
@@ -590,15 +616,12 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       parent = SpanningTreeParents(w, root);
     }
     // Whether the residual of groups g and h can weigh a link: they turn against each other
-    // (or their rotation cannot be measured), when relink_turning_only; cached per pair.
-    Eigen::MatrixXi turns = Eigen::MatrixXi::Constant(G, G, -1);
+    // (or their rotation cannot be measured), when relink_turning_only. Called from several
+    // threads at once: nothing shared is written.
     auto weighable = [&](int g, int h) {
       if (!options.relink_turning_only) return true;
-      if (turns(g, h) < 0) {
-        const RelativeRotation rot = relative_rotation(groups[g], groups[h]);
-        turns(g, h) = turns(h, g) = !rot.ok || rot.p99_deg > still_bound_deg(rot);
-      }
-      return turns(g, h) == 1;
+      const RelativeRotation rot = relative_rotation(groups[g], groups[h]);
+      return !rot.ok || rot.p99_deg > still_bound_deg(rot);
     };
     joint_relinks = options.joint_relink && G > 1
                         ? RelinkByJointResidual(t, groups, root, tdcb.static_frame, range_options.num_threads, weighable, &parent)
