@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <map>
 #include <numeric>
 
 #include <boost/math/distributions/normal.hpp>
@@ -77,39 +78,59 @@ double MeanBetween(const Eigen::MatrixXd& d, const std::vector<int>& a, const st
 // Frames of the joint residuals: 500 spread over the capture (a residual is an RMS over them).
 constexpr int kJointResidualFrames = 500;
 
+// The poses, joint residuals and answers of `weighable` of RelinkByJointResidual, by the groups'
+// markers: functions of the markers alone, kept for a later call on groups of which only some
+// changed (the tree rebuilt after step 6 moved a few markers).
+struct JointEvidenceCache {
+  using Markers = std::vector<int>;
+  std::map<Markers, ClusterPoses> poses;
+  std::map<std::pair<Markers, Markers>, double> residual;  // (posed, other)
+  std::map<std::pair<Markers, Markers>, char> weighable;   // (lower index, higher index)
+};
+
 // Step 5b: each link checked by its joint (see AutoOptions::joint_relink). The joint residual of
 // every pair of groups of which one has three or more markers (in parallel; each pair on its
 // own, so the result does not depend on the threads), then, in breadth-first order from the root
 // of the tree as built, each group takes the candidate outside its own subtree with the smallest
 // residual when that is below its parent's. A link without a residual (both groups under three
 // markers) is kept, and so is one that weighable(g, h) (asked with g < h, from several threads at
-// once) says cannot be weighed. Returns the number of links changed.
+// once) says cannot be weighed. What `cache` holds is not computed again. Returns the number of
+// links changed.
 int RelinkByJointResidual(const Trajectories& t, const std::vector<std::vector<int>>& groups, int root,
                           int reference_frame, int num_threads, const std::function<bool(int, int)>& weighable,
-                          std::vector<int>* parent) {
+                          JointEvidenceCache* cache, std::vector<int>* parent) {
   const int G = static_cast<int>(groups.size());
-  std::vector<std::pair<int, int>> pairs;
+  const auto threads = static_cast<unsigned>(std::max(0, num_threads));
+  // Each group's poses once (a group of three or more markers is posed in its pairs; of two such
+  // groups the first), then every pair: those not in the cache, on all threads.
+  std::vector<int> to_pose;
+  for (int g = 0; g < G; ++g) {
+    if (groups[g].size() >= 3 && !cache->poses.count(groups[g])) to_pose.push_back(g);
+  }
+  std::vector<ClusterPoses> new_poses(to_pose.size());
+  internal::ParallelFor(to_pose.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) new_poses[i] = ComputeClusterPoses(t, groups[to_pose[i]], reference_frame, kJointResidualFrames);
+  }, 1, threads);
+  for (std::size_t i = 0; i < to_pose.size(); ++i) cache->poses.emplace(groups[to_pose[i]], std::move(new_poses[i]));
+  std::vector<std::pair<int, int>> pairs, to_fit;  // (posed, other)
   for (int g = 0; g < G; ++g) {
     for (int h = g + 1; h < G; ++h) {
-      if (groups[g].size() >= 3 || groups[h].size() >= 3) pairs.emplace_back(g, h);
+      if (groups[g].size() < 3 && groups[h].size() < 3) continue;
+      const auto pair = groups[g].size() >= 3 ? std::pair{g, h} : std::pair{h, g};
+      pairs.push_back(pair);
+      if (!cache->residual.count({groups[pair.first], groups[pair.second]})) to_fit.push_back(pair);
     }
   }
-  // Each group's poses once (a group of three or more markers is posed in its pairs; of two such
-  // groups the first), then every pair.
-  std::vector<ClusterPoses> poses(static_cast<std::size_t>(G));
-  internal::ParallelFor(static_cast<std::size_t>(G), [&](std::size_t b, std::size_t e) {
-    for (std::size_t g = b; g < e; ++g) poses[g] = ComputeClusterPoses(t, groups[g], reference_frame, kJointResidualFrames);
-  }, 1, static_cast<unsigned>(std::max(0, num_threads)));
-  std::vector<double> residual(pairs.size(), NAN);
-  internal::ParallelFor(pairs.size(), [&](std::size_t b, std::size_t e) {
+  std::vector<double> residual(to_fit.size(), NAN);
+  internal::ParallelFor(to_fit.size(), [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i) {
-      const auto [g, h] = pairs[i];
-      const bool g_posed = groups[g].size() >= 3;
-      residual[i] = ComputeJointResidual(t, poses[g_posed ? g : h], groups[g_posed ? h : g]);
+      const auto [posed, other] = to_fit[i];
+      residual[i] = ComputeJointResidual(t, cache->poses.at(groups[posed]), groups[other]);
     }
-  }, 1, static_cast<unsigned>(std::max(0, num_threads)));
+  }, 1, threads);
+  for (std::size_t i = 0; i < to_fit.size(); ++i) cache->residual.emplace(std::pair{groups[to_fit[i].first], groups[to_fit[i].second]}, residual[i]);
   Eigen::MatrixXd j = Eigen::MatrixXd::Constant(G, G, NAN);
-  for (std::size_t i = 0; i < pairs.size(); ++i) j(pairs[i].first, pairs[i].second) = j(pairs[i].second, pairs[i].first) = residual[i];
+  for (const auto& [g, h] : pairs) j(g, h) = j(h, g) = cache->residual.at({groups[g], groups[h]});
   std::vector<int> order = {root};
   for (std::size_t k = 0; k < order.size(); ++k) {
     for (int g = 0; g < G; ++g) {
@@ -141,13 +162,16 @@ int RelinkByJointResidual(const Trajectories& t, const std::vector<std::vector<i
       if (h != g && j(g, h) < j(g, p)) ask(g, h);  // NaN: never
     }
   }
-  std::vector<char> asked_weighable(asked.size(), 0);
-  internal::ParallelFor(asked.size(), [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) asked_weighable[i] = weighable(asked[i].first, asked[i].second);
-  }, 1, static_cast<unsigned>(std::max(0, num_threads)));
-  for (std::size_t i = 0; i < asked.size(); ++i) {
-    can_weigh(asked[i].first, asked[i].second) = can_weigh(asked[i].second, asked[i].first) = asked_weighable[i];
+  std::vector<std::pair<int, int>> to_ask;
+  for (const auto& [g, h] : asked) {
+    if (!cache->weighable.count({groups[g], groups[h]})) to_ask.emplace_back(g, h);
   }
+  std::vector<char> answers(to_ask.size(), 0);
+  internal::ParallelFor(to_ask.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) answers[i] = weighable(to_ask[i].first, to_ask[i].second);
+  }, 1, threads);
+  for (std::size_t i = 0; i < to_ask.size(); ++i) cache->weighable.emplace(std::pair{groups[to_ask[i].first], groups[to_ask[i].second]}, answers[i]);
+  for (const auto& [g, h] : asked) can_weigh(g, h) = can_weigh(h, g) = cache->weighable.at({groups[g], groups[h]});
   int changes = 0;
   for (int g : order) {
     const int p = (*parent)[g];
@@ -585,6 +609,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   ParentVotesResult votes;
   std::vector<int> parent;
   int joint_relinks = 0;
+  JointEvidenceCache joint_evidence;  // across the builds of the tree
   auto build_tree = [&] {
     for (auto& g : groups) std::sort(g.begin(), g.end(), [&](int a, int b) { return rank[a] < rank[b]; });
     std::sort(groups.begin(), groups.end(), [&](const auto& a, const auto& b) { return rank[a[0]] < rank[b[0]]; });
@@ -624,7 +649,8 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       return !rot.ok || rot.p99_deg > still_bound_deg(rot);
     };
     joint_relinks = options.joint_relink && G > 1
-                        ? RelinkByJointResidual(t, groups, root, tdcb.static_frame, range_options.num_threads, weighable, &parent)
+                        ? RelinkByJointResidual(t, groups, root, tdcb.static_frame, range_options.num_threads, weighable,
+                                                &joint_evidence, &parent)
                         : 0;
   };
   build_tree();
