@@ -170,8 +170,9 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
   }
   if (options.tdcb.root_marker >= M) throw Error(name + ": root marker index out of range");
   if (options.min_motion_mm > 0) {
+    // One marker that moves enough settles it; only a static capture has every marker measured.
     double most = 0;
-    for (int m = 0; m < M; ++m) most = std::max(most, MotionExtent(t, m));
+    for (int m = 0; m < M && most < options.min_motion_mm; ++m) most = std::max(most, MotionExtent(t, m));
     if (most < options.min_motion_mm) {
       char buf[160];
       std::snprintf(buf, sizeof buf, "static capture: no marker moves more than %.1f mm (the minimum is %.1f mm)", most,
