@@ -33,42 +33,47 @@ struct FramePoints {
   }
 };
 
-// The lowest of the heights (nx x + ny y) + nz z of points [begin, end): Eigen's order of
-// operations for n.dot(p) of 3-vectors, so the same doubles as that.
-[[gnu::target_clones("avx2", "default")]] double LowestHeight(const double* __restrict x, const double* __restrict y,
-                                                                const double* __restrict z, std::size_t begin, std::size_t end,
-                                                                double nx, double ny, double nz) {
+// Each frame's lowest height (nx x + ny y) + nz z of its points (frame f's are [offset[f],
+// offset[f + 1]) of x, y, z) into lowest[f]: Eigen's order of operations for n.dot(p) of
+// 3-vectors, so the same doubles as that. One call for all frames (the AVX2 clone is chosen once
+// per direction, not per frame).
+[[gnu::target_clones("avx2", "default")]] void LowestHeights(const double* __restrict x, const double* __restrict y,
+                                                             const double* __restrict z, const std::size_t* __restrict offset,
+                                                             std::size_t frames, double nx, double ny, double nz,
+                                                             double* __restrict lowest) {
   // Running minima four at a time (GCC vector extensions: the minimum does not depend on the
   // order in which it is taken), then the rest one by one.
   typedef double V4 __attribute__((vector_size(32)));
   const V4 vx = {nx, nx, nx, nx}, vy = {ny, ny, ny, ny}, vz = {nz, nz, nz, nz};
   const double inf = std::numeric_limits<double>::infinity();
-  V4 lo = {inf, inf, inf, inf};
-  std::size_t i = begin;
-  for (; i + 4 <= end; i += 4) {
-    V4 px, py, pz;
-    std::memcpy(&px, x + i, sizeof px);
-    std::memcpy(&py, y + i, sizeof py);
-    std::memcpy(&pz, z + i, sizeof pz);
-    const V4 h = (vx * px + vy * py) + vz * pz;
-    lo = h < lo ? h : lo;
+  for (std::size_t f = 0; f < frames; ++f) {
+    const std::size_t end = offset[f + 1];
+    V4 lo = {inf, inf, inf, inf};
+    std::size_t i = offset[f];
+    for (; i + 4 <= end; i += 4) {
+      V4 px, py, pz;
+      std::memcpy(&px, x + i, sizeof px);
+      std::memcpy(&py, y + i, sizeof py);
+      std::memcpy(&pz, z + i, sizeof pz);
+      const V4 h = (vx * px + vy * py) + vz * pz;
+      lo = h < lo ? h : lo;
+    }
+    double m = inf;
+    for (int k = 0; k < 4; ++k) m = lo[k] < m ? lo[k] : m;
+    for (; i < end; ++i) {
+      const double h = (nx * x[i] + ny * y[i]) + nz * z[i];
+      m = h < m ? h : m;
+    }
+    lowest[f] = m;
   }
-  double m = inf;
-  for (int k = 0; k < 4; ++k) m = lo[k] < m ? lo[k] : m;
-  for (; i < end; ++i) {
-    const double h = (nx * x[i] + ny * y[i]) + nz * z[i];
-    m = h < m ? h : m;
-  }
-  return m;
 }
 
 // P90 - P10 over the frames of the lowest marker's height along n.
 double FloorSpread(const FramePoints& frames, const Eigen::Vector3d& n, std::vector<double>* scratch) {
-  scratch->clear();
-  for (std::size_t f = 0; f + 1 < frames.offset.size(); ++f) {
-    scratch->push_back(LowestHeight(frames.x.data(), frames.y.data(), frames.z.data(), frames.offset[f], frames.offset[f + 1], n.x(),
-                                    n.y(), n.z()));
-  }
+  const std::size_t count = frames.offset.size() - 1;
+  scratch->resize(count);
+  LowestHeights(frames.x.data(), frames.y.data(), frames.z.data(), frames.offset.data(), count, n.x(), n.y(), n.z(),
+                scratch->data());
   return InterPercentileRange(*scratch, 10.0, 90.0);
 }
 
