@@ -9,6 +9,9 @@ target_compile_definitions(fbm_core PRIVATE FBM_DEFAULT_DATA_DIR="${FBM_DEFAULT_
 # fp-contract=off: no FMA in the AVX2 builds either, so values are the same on every CPU.
 set_source_files_properties(fbm/core/vector_math.cc fbm/stats/internal/pair_kernels.cc fbm/stats/pairwise_ranges.cc fbm/stats/streaming_tails.cc
                             fbm/structure/vertical.cc PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
+# The sphere fit's square roots are of sums of squares: without errno to set they vectorise.
+set_source_files_properties(fbm/stats/internal/sphere_kernels.cc PROPERTIES COMPILE_OPTIONS
+                            "-fno-trapping-math;-ffp-contract=off;-fno-math-errno")
 
 fbm_add_library(fbm_io
   SOURCES fbm/io/file.cc fbm/io/internal/binary.cc fbm/io/c3d_reader.cc
@@ -17,7 +20,7 @@ fbm_add_library(fbm_io
   DEPS fbm_core nlohmann_json::nlohmann_json)
 
 fbm_add_library(fbm_stats
-  SOURCES fbm/stats/quantile.cc fbm/stats/streaming_tails.cc fbm/stats/internal/pair_kernels.cc fbm/stats/pairwise_ranges.cc fbm/stats/partition_metrics.cc fbm/stats/marker_noise.cc fbm/stats/rigid_fit.cc fbm/stats/sphere_fit.cc
+  SOURCES fbm/stats/quantile.cc fbm/stats/streaming_tails.cc fbm/stats/internal/pair_kernels.cc fbm/stats/pairwise_ranges.cc fbm/stats/partition_metrics.cc fbm/stats/marker_noise.cc fbm/stats/rigid_fit.cc fbm/stats/sphere_fit.cc fbm/stats/internal/sphere_kernels.cc
           fbm/stats/confidence_intervals.cc fbm/stats/hypothesis_tests.cc
   DEPS fbm_core Threads::Threads Boost::headers)
 

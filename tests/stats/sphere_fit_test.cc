@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include "fbm/stats/internal/sphere_kernels.h"
+
 namespace fbm {
 namespace {
 
@@ -62,6 +64,35 @@ TEST(ConcentricSpheres, AHingeFitsItsCirclesWithTheCentreOnItsAxis) {
   EXPECT_LT(fit.rms_mm, 1e-6);
   const Eigen::Vector3d off = fit.centre - c;
   EXPECT_LT(std::hypot(off.x(), off.z()), 1e-6);  // on the axis, wherever along it
+}
+
+// The vectorised sums of a Gauss-Newton step against the same sums taken point by point in
+// long double, for counts around the vector width, with a point exactly at the centre.
+TEST(ConcentricSpheres, StepSumsAreThoseOfEachPoint) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g(0.0, 100.0);
+  const double cx = 12, cy = -40, cz = 300, r = 150;
+  for (std::size_t n : {0u, 1u, 3u, 4u, 5u, 7u, 8u, 17u, 500u}) {
+    std::vector<double> x(n), y(n), z(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = cx + g(rng), y[i] = cy + g(rng), z[i] = cz + g(rng);
+    if (n > 2) x[2] = cx, y[2] = cy, z[2] = cz;  // no direction: counts for its residual only
+    long double expected[internal::kSphereStepSums] = {};
+    for (std::size_t i = 0; i < n; ++i) {
+      const long double dx = cx - x[i], dy = cy - y[i], dz = cz - z[i];
+      const long double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const long double ux = d > 0 ? dx / d : 0, uy = d > 0 ? dy / d : 0, uz = d > 0 ? dz / d : 0, e = d - r;
+      const long double terms[] = {ux * ux, uy * uy, uz * uz, ux * uy, ux * uz, uy * uz, ux,
+                                   uy,      uz,      ux * e,  uy * e,  uz * e,  e};
+      for (int k = 0; k < internal::kSphereStepSums; ++k) expected[k] += terms[k];
+    }
+    double sums[internal::kSphereStepSums];
+    internal::SphereStepSums(x.data(), y.data(), z.data(), n, cx, cy, cz, r, sums);
+    for (int k = 0; k < internal::kSphereStepSums; ++k) {
+      // Sums of n terms of size up to max(1, |e|): rounding of order n ulp of that.
+      EXPECT_NEAR(sums[k], static_cast<double>(expected[k]), 1e-13 * (1.0 + static_cast<double>(n)) * 400.0)
+          << "n " << n << " sum " << k;
+    }
+  }
 }
 
 TEST(ConcentricSpheres, TooFewPointsAreNotAFit) {

@@ -5,6 +5,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "fbm/stats/internal/sphere_kernels.h"
+
 namespace fbm {
 namespace {
 
@@ -124,7 +126,7 @@ ConcentricSpheres FitConcentricSpheres(const std::vector<std::vector<Eigen::Vect
   Eigen::Matrix3d jtj;
   Eigen::Matrix3Xd coupling(3, k);
   Eigen::VectorXd counts(k), jtr(3 + k);
-  Eigen::ArrayXd ux, uy, uz, r, inv;
+  double sums[internal::kSphereStepSums];
   for (fit.iterations = 0; fit.iterations < 50;) {
     jtj.setZero();
     coupling.setZero();
@@ -134,24 +136,18 @@ ConcentricSpheres FitConcentricSpheres(const std::vector<std::vector<Eigen::Vect
       const auto sj = static_cast<std::size_t>(j);
       const Eigen::Index n = px[sj].size();
       if (n == 0) continue;  // no points: its row and column stay zero
-      ux = fit.centre.x() - px[sj];
-      uy = fit.centre.y() - py[sj];
-      uz = fit.centre.z() - pz[sj];
-      r = (ux.square() + uy.square() + uz.square()).sqrt();  // |p - c|
-      inv = (r > 0).select(r.inverse(), 0.0);                 // a point at the centre has no direction
-      ux *= inv, uy *= inv, uz *= inv;
-      r -= fit.radii_mm[sj];
+      internal::SphereStepSums(px[sj].data(), py[sj].data(), pz[sj].data(), static_cast<std::size_t>(n), fit.centre.x(),
+                               fit.centre.y(), fit.centre.z(), fit.radii_mm[sj], sums);
       Eigen::Matrix3d cc;
-      cc(0, 0) = ux.square().sum(), cc(1, 1) = uy.square().sum(), cc(2, 2) = uz.square().sum();
-      cc(0, 1) = cc(1, 0) = (ux * uy).sum();
-      cc(0, 2) = cc(2, 0) = (ux * uz).sum();
-      cc(1, 2) = cc(2, 1) = (uy * uz).sum();
-      const Eigen::Vector3d cu(ux.sum(), uy.sum(), uz.sum()), cr((ux * r).sum(), (uy * r).sum(), (uz * r).sum());
+      cc(0, 0) = sums[0], cc(1, 1) = sums[1], cc(2, 2) = sums[2];
+      cc(0, 1) = cc(1, 0) = sums[3];
+      cc(0, 2) = cc(2, 0) = sums[4];
+      cc(1, 2) = cc(2, 1) = sums[5];
       jtj += cc;
-      coupling.col(j) = -cu;
+      coupling.col(j) = -Eigen::Vector3d(sums[6], sums[7], sums[8]);
       counts(j) = static_cast<double>(n);
-      jtr.head<3>() += cr;
-      jtr(3 + j) = -r.sum();
+      jtr.head<3>() += Eigen::Vector3d(sums[9], sums[10], sums[11]);
+      jtr(3 + j) = -sums[12];
     }
     const Eigen::VectorXd step = SolveNormalEquations(jtj, coupling, counts, -jtr);
     if (!step.allFinite()) break;
