@@ -48,6 +48,38 @@ TEST(Percentile, AgreesWithFullSortForEveryMethod) {
   }
 }
 
+// Long series take a bracket from a sample of their values (and select on all of them when the
+// sample misleads): the same value as the full sort, exactly, on values in no order, ties, sorted
+// runs both ways, and a series built so that its evenly spaced sample is all zeros.
+TEST(Percentile, LongSeriesAgreeWithFullSortExactly) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal;
+  std::uniform_int_distribution<int> small(0, 9);
+  for (std::size_t n : {8191u, 8192u, 8193u, 10000u, 90001u}) {
+    const std::size_t stride = n / 1024;
+    for (int kind = 0; kind < 5; ++kind) {
+      std::vector<double> v(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        switch (kind) {
+          case 0: v[i] = normal(rng); break;
+          case 1: v[i] = small(rng); break;
+          case 2: v[i] = static_cast<double>(i); break;
+          case 3: v[i] = -static_cast<double>(i); break;
+          default: v[i] = i % stride == stride / 2 ? 0.0 : static_cast<double>(i); break;  // a misleading sample
+        }
+      }
+      for (auto m : {QuantileMethod::kLinear, QuantileMethod::kLower, QuantileMethod::kHigher, QuantileMethod::kNearest,
+                     QuantileMethod::kMidpoint}) {
+        for (double p : {0.0, 0.5, 1.0, 10.0, 37.3, 50.0, 90.0, 99.0, 99.5, 100.0}) {
+          std::vector<double> w = v;
+          ASSERT_EQ(Percentile(w, p, m), BruteForce(v, p, m)) << "n " << n << " kind " << kind << " "
+                                                              << QuantileMethodName(m) << " p=" << p;
+        }
+      }
+    }
+  }
+}
+
 TEST(Percentile, HandWorked) {
   std::vector<double> v = {4, 1, 3, 2};  // sorted 1 2 3 4; h = 3p/100
   EXPECT_DOUBLE_EQ(Percentile(v, 50), 2.5);

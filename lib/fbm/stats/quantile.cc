@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -70,6 +71,52 @@ bool TailRanges(std::span<const double> v, double low, double high, QuantileMeth
   return true;
 }
 
+// A percentile of a long series by a bracket: the order statistics it is made of lie, all but
+// surely, between two values of an evenly spaced sample of the series (the sample ranks of the
+// wanted rank, widened by 4 sd of a sample rank and 4). One pass counts the values below the
+// bracket and gathers those inside it (a tenth of them at the median), and the selection among
+// those gives the same order statistics: they are values of the series. False, with nothing
+// computed, when the series is short or the sample misled (the wanted ranks outside the
+// bracket; the caller selects on all values then).
+constexpr std::size_t kBracketMinValues = 8192, kBracketSample = 1024;
+bool BracketedPercentile(std::span<const double> v, double p, QuantileMethod method, double* result) {
+  const std::size_t n = v.size();
+  if (n < kBracketMinValues) return false;
+  const QuantileRanks ranks = RanksOfPercentile(n, p, method);
+  thread_local std::vector<double> sample, inside;  // kept from call to call
+  sample.resize(kBracketSample);
+  const std::size_t stride = n / kBracketSample;
+  for (std::size_t i = 0; i < kBracketSample; ++i) sample[i] = v[i * stride + stride / 2];
+  const double q = static_cast<double>(ranks.a) / static_cast<double>(n - 1);
+  const double centre = q * static_cast<double>(kBracketSample - 1);
+  const double margin = 4.0 * std::sqrt(static_cast<double>(kBracketSample) * q * (1.0 - q)) + 4.0;
+  const double lo_rank = std::floor(centre - margin), hi_rank = std::ceil(centre + margin);
+  double low = -std::numeric_limits<double>::infinity(), high = std::numeric_limits<double>::infinity();
+  if (lo_rank >= 0) {
+    internal::SelectKth(sample.data(), kBracketSample, static_cast<std::size_t>(lo_rank));
+    low = sample[static_cast<std::size_t>(lo_rank)];
+  }
+  if (hi_rank <= static_cast<double>(kBracketSample - 1)) {
+    internal::SelectKth(sample.data(), kBracketSample, static_cast<std::size_t>(hi_rank));
+    high = sample[static_cast<std::size_t>(hi_rank)];
+  }
+  if (inside.size() < n) inside.resize(n);
+  std::size_t below = 0, m = 0;
+  for (std::size_t i = 0; i < n; ++i) {  // branch-free: every value is written, kept or not
+    const double x = v[i];
+    inside[m] = x;
+    m += (x >= low) & (x <= high);
+    below += x < low;
+  }
+  if (below > ranks.a || ranks.b >= below + m) return false;
+  const std::size_t a = ranks.a - below;
+  internal::SelectKth(inside.data(), m, a);
+  const double xa = inside[a];
+  const double xb = ranks.b == ranks.a ? xa : internal::FirstAfterKth(inside.data(), m, a, std::less<>());
+  *result = PercentileFromRanks(xa, xb, ranks, method);
+  return true;
+}
+
 }  // namespace
 
 QuantileRanks RanksOfPercentile(std::size_t n, double p, QuantileMethod method) {
@@ -118,6 +165,7 @@ std::optional<QuantileMethod> ParseQuantileMethod(std::string_view name) {
 double Percentile(std::span<double> values, double p, QuantileMethod method) {
   FBM_CHECK(!values.empty());
   FBM_CHECK(p >= 0.0 && p <= 100.0);
+  if (double r; BracketedPercentile(values, p, method, &r)) return r;
   std::size_t lo;
   return PercentileFrom(values, 0, p, method, &lo);
 }
