@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "fbm/core/error.h"
+#include "fbm/core/internal/parallel.h"
 
 namespace fbm {
 namespace {
@@ -61,17 +62,27 @@ TdcbResult ComputeTdcbOrder(const TdcbOptions& options, const Trajectories& t) {
   FBM_CHECK(options.root_marker < M);
   TdcbResult r;
 
-  // 1. The most static frame.
+  // 1. The most static frame. Each frame's sums over the markers in marker order, taken marker
+  // by marker (the trajectories are stored so: one pass down each), on all threads by frames.
+  std::vector<double> sum(N, 0.0);
+  std::vector<int> valid(N, 0), with_gradient(N, 0);
+  internal::ParallelFor(static_cast<std::size_t>(N), [&](std::size_t begin, std::size_t end) {
+    for (int m = 0; m < M; ++m) {
+      for (auto f = static_cast<int>(begin); f < static_cast<int>(end); ++f) {
+        if (!t.IsValid(m, f)) continue;
+        ++valid[f];
+        if (f > 0 && t.IsValid(m, f - 1)) {
+          ++with_gradient[f];
+          sum[f] += GradientNorm(t, m, f);
+        }
+      }
+    }
+  }, 4096);
   int best = -1;
   double best_score = INFINITY;
   for (int f = 1; f < N; ++f) {
-    bool all = true;
-    for (int m = 0; m < M && all; ++m) all = t.IsValid(m, f) && t.IsValid(m, f - 1);
-    if (!all) continue;
-    double score = 0;
-    for (int m = 0; m < M; ++m) score += GradientNorm(t, m, f);
-    if (score < best_score) {
-      best_score = score;
+    if (with_gradient[f] == M && sum[f] < best_score) {  // every marker there and in the frame before
+      best_score = sum[f];
       best = f;
     }
   }
@@ -83,19 +94,9 @@ TdcbResult ComputeTdcbOrder(const TdcbOptions& options, const Trajectories& t) {
     int most = -1;
     double best_mean = INFINITY;
     for (int f = 0; f < N; ++f) {
-      int valid = 0, with_gradient = 0;
-      double sum = 0;
-      for (int m = 0; m < M; ++m) {
-        if (!t.IsValid(m, f)) continue;
-        ++valid;
-        if (f > 0 && t.IsValid(m, f - 1)) {
-          ++with_gradient;
-          sum += GradientNorm(t, m, f);
-        }
-      }
-      const double mean = with_gradient > 0 ? sum / with_gradient : INFINITY;
-      if (valid > most || (valid == most && mean < best_mean)) {
-        most = valid;
+      const double mean = with_gradient[f] > 0 ? sum[f] / with_gradient[f] : INFINITY;
+      if (valid[f] > most || (valid[f] == most && mean < best_mean)) {
+        most = valid[f];
         best_mean = mean;
         best = f;
       }
