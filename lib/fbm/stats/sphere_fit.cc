@@ -56,9 +56,9 @@ Eigen::VectorXd SolveNormalEquations(const Eigen::Matrix3d& a, const Eigen::Matr
   return x;
 }
 
-}  // namespace
-
-ConcentricSpheres FitConcentricSpheresAlgebraic(const std::vector<std::vector<Eigen::Vector3d>>& points) {
+// The algebraic fit; its RMS residual only `with_rms` (the geometric fit starts from it and
+// computes its own).
+ConcentricSpheres AlgebraicFit(const std::vector<std::vector<Eigen::Vector3d>>& points, bool with_rms) {
   ConcentricSpheres fit;
   const int k = static_cast<int>(points.size());
   fit.points = CountPoints(points);
@@ -101,14 +101,20 @@ ConcentricSpheres FitConcentricSpheresAlgebraic(const std::vector<std::vector<Ei
   for (int j = 0; j < k; ++j) {
     fit.radii_mm[static_cast<std::size_t>(j)] = std::sqrt(std::max(0.0, x(3 + j) + c.squaredNorm()));
   }
-  fit.rms_mm = RmsRadial(points, fit.centre, fit.radii_mm, fit.points);
+  if (with_rms) fit.rms_mm = RmsRadial(points, fit.centre, fit.radii_mm, fit.points);
   fit.ok = fit.points >= 4 + k;
   return fit;
 }
 
+}  // namespace
+
+ConcentricSpheres FitConcentricSpheresAlgebraic(const std::vector<std::vector<Eigen::Vector3d>>& points) {
+  return AlgebraicFit(points, true);
+}
+
 ConcentricSpheres FitConcentricSpheres(const std::vector<std::vector<Eigen::Vector3d>>& points) {
-  ConcentricSpheres fit = FitConcentricSpheresAlgebraic(points);
-  if (!fit.ok) return fit;
+  ConcentricSpheres fit = AlgebraicFit(points, false);
+  if (!fit.ok) return FitConcentricSpheresAlgebraic(points);  // as it was: no start, the algebraic fit reported
   const int k = static_cast<int>(points.size());
   // Each marker's points as three arrays, so that the sums of a step are vectorised array sums.
   std::vector<Eigen::ArrayXd> px(points.size()), py(points.size()), pz(points.size());
