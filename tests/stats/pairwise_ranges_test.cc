@@ -202,6 +202,59 @@ void ExpectBitIdentical(const Trajectories& t, const PairwiseRangeOptions& o) {
   }
 }
 
+// The filter block of one marker against its formulas frame by frame, read from the positions
+// directly: the same floats (bit for bit; NaN where undefined) for blocks at the capture's start
+// and inside it, lengths that are not multiples of the four frames the AVX2 path takes, lags
+// longer than a block, gaps and repeated positions (zero-length gradients, unusable).
+TEST(PairKernels, FilterBlockIsEachFramesGradient) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  const std::size_t n = 700;
+  std::vector<float> xyz(3 * n);
+  for (std::size_t f = 0; f < n; ++f) {
+    for (int k = 0; k < 3; ++k) xyz[3 * f + k] = 800 * u(rng) + (f > 0 ? xyz[3 * (f - 1) + k] : 0.0f);
+    if (f > 0 && rng() % 11 == 0) std::copy_n(&xyz[3 * (f - 1)], 3, &xyz[3 * f]);  // no motion
+  }
+  for (std::size_t f = 0; f < n; ++f) {
+    if (rng() % 13 == 0) xyz[3 * f + rng() % 3] = NAN;
+  }
+  auto same = [](float x, float y) { return std::bit_cast<std::uint32_t>(x) == std::bit_cast<std::uint32_t>(y) || (x != x && y != y); };
+  for (std::size_t lag : {1u, 2u, 3u, 5u, 300u}) {
+    for (auto [first, count] : {std::pair<std::size_t, std::size_t>{0, 256}, {0, 3}, {1, 13}, {256, 256}, {261, 255}, {640, 60}}) {
+      std::vector<float> f(7 * count);
+      std::vector<std::uint8_t> ok(count, 7);
+      const internal::MarkerBlock m{.x = nullptr, .y = nullptr, .z = nullptr, .gx = nullptr, .gy = nullptr, .gz = nullptr, .norm = nullptr,
+                                    .fx = f.data(), .fy = f.data() + count, .fz = f.data() + 2 * count, .fux = f.data() + 3 * count,
+                                    .fuy = f.data() + 4 * count, .fuz = f.data() + 5 * count, .fnorm = f.data() + 6 * count,
+                                    .gradient_ok = ok.data()};
+      internal::FillFilterBlock(xyz.data(), first, count, lag, m, true);
+      int usable = 0;
+      for (std::size_t i = 0; i < count; ++i) {
+        const std::size_t g = first + i;
+        SCOPED_TRACE("lag " + std::to_string(lag) + " frame " + std::to_string(g));
+        EXPECT_TRUE(same(m.fx[i], xyz[3 * g]) && same(m.fy[i], xyz[3 * g + 1]) && same(m.fz[i], xyz[3 * g + 2]));
+        if (g < lag) {
+          EXPECT_EQ(ok[i], 0);
+          EXPECT_TRUE(std::isnan(m.fux[i]) && std::isnan(m.fnorm[i]));
+          continue;
+        }
+        const double d[3] = {double{xyz[3 * g]} - xyz[3 * (g - lag)], double{xyz[3 * g + 1]} - xyz[3 * (g - lag) + 1],
+                             double{xyz[3 * g + 2]} - xyz[3 * (g - lag) + 2]};
+        const double norm = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        EXPECT_EQ(ok[i], norm > 0 ? 1 : 0);
+        usable += norm > 0;
+        EXPECT_TRUE(same(m.fnorm[i], static_cast<float>(norm)));
+        const double inverse = 1.0 / norm;
+        EXPECT_TRUE(same(m.fux[i], static_cast<float>(d[0] * inverse)) && same(m.fuy[i], static_cast<float>(d[1] * inverse)) &&
+                    same(m.fuz[i], static_cast<float>(d[2] * inverse)));
+      }
+      if (first + count > lag + 8) {
+        EXPECT_GT(usable, 0);
+      }
+    }
+  }
+}
+
 TEST(PairwiseRanges, BitIdenticalToTheScalarFormulasAcrossTilesAndBlocks) {
   const Capture cap = testing::MakeRandomCapture({.num_markers = 70, .num_frames = 1300, .gap_fraction = 0.1, .seed = 31});
   struct Variant {

@@ -40,34 +40,90 @@ namespace fbm::internal {
   }
 }
 
+namespace {
+
+// The filter's gradient at frame i of a block from the differences of its coordinates in double
+// (each the exact difference of two floats).
+inline void StoreFilterGradient(double dx, double dy, double dz, float* __restrict ux, float* __restrict uy, float* __restrict uz,
+                                float* __restrict fnorm, std::uint8_t* __restrict ok, std::size_t i) {
+  const double norm = std::sqrt(dx * dx + dy * dy + dz * dz);
+  // In double: the unit gradient is within 2^-24 of exact once rounded to float.
+  const double inverse = 1.0 / norm;
+  ok[i] = norm > 0;  // false for NaN (a gap) and for a zero-length gradient
+  ux[i] = static_cast<float>(dx * inverse);
+  uy[i] = static_cast<float>(dy * inverse);
+  uz[i] = static_cast<float>(dz * inverse);
+  fnorm[i] = static_cast<float>(norm);
+}
+
+#if defined(__x86_64__)
+// StoreFilterGradient for frames [from, to) of a block whose earlier frames are in it (fx[i -
+// lag]), four at a time with the same double operations; returns the first frame not done.
+__attribute__((target("avx2"))) std::size_t Avx2FilterGradients(const float* fx, const float* fy, const float* fz, std::size_t lag,
+                                                                std::size_t from, std::size_t to, float* ux, float* uy, float* uz,
+                                                                float* fnorm, std::uint8_t* ok) {
+  const __m256d one = _mm256_set1_pd(1.0), zero = _mm256_setzero_pd();
+  auto difference = [&](const float* c, std::size_t i) __attribute__((target("avx2"))) {
+    return _mm256_sub_pd(_mm256_cvtps_pd(_mm_loadu_ps(c + i)), _mm256_cvtps_pd(_mm_loadu_ps(c + i - lag)));
+  };
+  std::size_t i = from;
+  for (; i + 4 <= to; i += 4) {
+    const __m256d dx = difference(fx, i), dy = difference(fy, i), dz = difference(fz, i);
+    const __m256d norm = _mm256_sqrt_pd(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz)));
+    const __m256d inverse = _mm256_div_pd(one, norm);
+    _mm_storeu_ps(ux + i, _mm256_cvtpd_ps(_mm256_mul_pd(dx, inverse)));
+    _mm_storeu_ps(uy + i, _mm256_cvtpd_ps(_mm256_mul_pd(dy, inverse)));
+    _mm_storeu_ps(uz + i, _mm256_cvtpd_ps(_mm256_mul_pd(dz, inverse)));
+    _mm_storeu_ps(fnorm + i, _mm256_cvtpd_ps(norm));
+    const auto usable = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(norm, zero, _CMP_GT_OQ)));
+    // Bit j of `usable` becomes byte j (0 or 1): spread by the multiplication, no carries.
+    const std::uint32_t bytes = ((usable * 0x00204081u) & 0x01010101u);
+    std::memcpy(ok + i, &bytes, 4);
+  }
+  return i;
+}
+#endif
+
+}  // namespace
+
+// The positions are copied first; a gradient whose earlier frame lies in the block takes both
+// frames from those copies (the same floats as in xyz), four frames at a time in AVX2 where the
+// CPU has it. It was one frame at a time, reading xyz again, and the fills were an eighth of
+// `fbm infer --method paper` at 400 x 30 000.
 [[gnu::target_clones("avx2", "default")]] void FillFilterBlock(const float* p, std::size_t first, std::size_t count, std::size_t lag,
                                                                  const MarkerBlock& out, bool gradients) {
   const float nan = NAN;
+  float *__restrict fx = out.fx, *__restrict fy = out.fy, *__restrict fz = out.fz;
   for (std::size_t i = 0; i < count; ++i) {
     const std::size_t f = first + i;
-    out.fx[i] = p[3 * f];
-    out.fy[i] = p[3 * f + 1];
-    out.fz[i] = p[3 * f + 2];
+    fx[i] = p[3 * f];
+    fy[i] = p[3 * f + 1];
+    fz[i] = p[3 * f + 2];
   }
   if (!gradients) return;
-  std::size_t head = 0;
+  float *__restrict ux = out.fux, *__restrict uy = out.fuy, *__restrict uz = out.fuz, *__restrict fnorm = out.fnorm;
+  std::uint8_t* __restrict ok = out.gradient_ok;
+  std::size_t head = 0;  // the first `lag` frames of the capture have no gradient
   while (head < count && first + head < lag) ++head;
   for (std::size_t i = 0; i < head; ++i) {
-    out.fux[i] = out.fuy[i] = out.fuz[i] = out.fnorm[i] = nan;
-    out.gradient_ok[i] = 0;
+    ux[i] = uy[i] = uz[i] = fnorm[i] = nan;
+    ok[i] = 0;
   }
-  for (std::size_t i = head; i < count; ++i) {
+  // Frames whose earlier frame precedes the block.
+  const std::size_t inside = std::min(count, std::max(head, lag));
+  for (std::size_t i = head; i < inside; ++i) {
     const std::size_t f = first + i, b = 3 * (f - lag);
-    const double dx = double{p[3 * f]} - p[b], dy = double{p[3 * f + 1]} - p[b + 1], dz = double{p[3 * f + 2]} - p[b + 2];
-    const double norm = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const bool ok = norm > 0;  // false for NaN (a gap) and for a zero-length gradient
-    // In double: the unit gradient is within 2^-24 of exact once rounded to float.
-    const double inverse = 1.0 / norm;
-    out.gradient_ok[i] = ok;
-    out.fux[i] = static_cast<float>(dx * inverse);
-    out.fuy[i] = static_cast<float>(dy * inverse);
-    out.fuz[i] = static_cast<float>(dz * inverse);
-    out.fnorm[i] = static_cast<float>(norm);
+    StoreFilterGradient(double{p[3 * f]} - p[b], double{p[3 * f + 1]} - p[b + 1], double{p[3 * f + 2]} - p[b + 2], ux, uy, uz, fnorm,
+                        ok, i);
+  }
+  std::size_t i = inside;
+#if defined(__x86_64__)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) i = Avx2FilterGradients(fx, fy, fz, lag, inside, count, ux, uy, uz, fnorm, ok);
+#endif
+  for (; i < count; ++i) {
+    StoreFilterGradient(double{fx[i]} - fx[i - lag], double{fy[i]} - fy[i - lag], double{fz[i]} - fz[i - lag], ux, uy, uz, fnorm, ok,
+                        i);
   }
 }
 
