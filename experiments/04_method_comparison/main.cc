@@ -121,6 +121,9 @@ std::vector<Variant> AutoVariants() {
   with("auto-scan", [](fbm::AutoOptions& a) { a.clustering = fbm::AutoClustering::kScan; });
   with("auto-single-linkage", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kSingle; });
   with("auto-no-rejoin", [](fbm::AutoOptions& a) { a.rejoin_pieces = false; });
+  // Sliding pieces (step 5): off, and joined however little they move.
+  with("auto-no-slide", [](fbm::AutoOptions& a) { a.slide_min_noise = 0; });
+  with("auto-slide-any", [](fbm::AutoOptions& a) { a.slide_min_noise = 1e-9; });
   // The default before complete linkage and rejoining, with and without the veto.
   with("auto-average-linkage", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kAverage, a.rejoin_pieces = false; });
   with("auto-average-veto-0.25",
@@ -278,7 +281,7 @@ int RunReal(const std::string& out, const std::string& revision) {
     static const std::set<std::string> kRealVariants = {
         "auto",           "auto-no-local-scale",  "auto-axis-off",          "auto-axis-better", "auto-vote-distance-0", "auto-votes",
         "auto-no-rejoin", "auto-average-linkage", "auto-average-veto-0.25", "auto-no-computed", "auto-no-joint-relink",
-        "auto-relink-all-residuals"};
+        "auto-relink-all-residuals", "auto-no-slide"};
     for (const Variant& v : AutoVariants()) {
       if (!kRealVariants.count(v.name)) continue;
       fbm::InferFbmStructure(v.options, cap, nullptr, &shared);

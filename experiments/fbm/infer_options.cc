@@ -54,6 +54,7 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   x.rigid_cores = !a.auto_no_rigid_cores;
   x.local_scale = !a.auto_no_local_scale;
   x.min_rotation_deg = a.auto_min_rotation;
+  x.slide_min_noise = a.auto_slide_min_noise;
   x.vote_distance_weight = a.auto_vote_distance;
   x.gmm.em.seed = a.seed;
   if (a.auto_em == "plain") {
@@ -89,6 +90,10 @@ void AddInferOptions(CLI::App* cmd, InferArgs* args) {
       ->capture_default_str();
   cmd->add_option("--auto-min-rotation", args->auto_min_rotation,
                   "auto: rigid cores turning less than this (deg, or 3 noise sd) against each other are one part; 0: never")
+      ->capture_default_str();
+  cmd->add_option("--auto-slide", args->auto_slide_min_noise,
+                  "auto: a rigid two-marker piece that slides without turning in a large cluster's frame (spread within the allowance, "
+                  "by more than this many noise sd) joins it; 0: never")
       ->capture_default_str();
   cmd->add_flag("--auto-coherence", args->auto_coherence, "auto: judge pairs by R^c as well as R^E");
   cmd->add_option("--auto-axis-markers", args->auto_axis_markers,

@@ -35,6 +35,7 @@ struct InferArgs {
   double auto_veto = 1.0;
   std::string auto_axis_markers = "bridge";
   double auto_min_rotation = 3.0;
+  double auto_slide_min_noise = AutoOptions().slide_min_noise;
   double auto_vote_distance = 1.0;
   double auto_noise_floor = 1.25, auto_min_valid = 0.25;
 };

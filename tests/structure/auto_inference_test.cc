@@ -273,6 +273,41 @@ TEST(AutoInference, RejoinsPiecesOfOneBodyPart) {
   EXPECT_EQ(split.model.decisions["pieces_rejoined"].get<int>(), 0);
 }
 
+// `fbm synth --body human --amplitude 0.4 --artefacts demo --seed SEED` (experiment 04's poor
+// ROM): the thorax's front (CLAV, STRN, a rigid core of two markers) slides over its back with
+// the 5 mm of breathing, beyond the allowance of a capture whose joints move little. With
+// `slide_min_noise` it joins the back (it moves without turning); the hands, two-marker cores
+// too, turn at the wrist and stay apart; without it the front stays a group of its own.
+TEST(AutoInference, PiecesThatSlideWithoutTurningJoin) {
+  for (std::uint64_t seed : {2, 4}) {
+    synth::SynthOptions so = DemoArtefacts("human", seed);
+    so.motion.amplitude_scale = 0.4;
+    const synth::SynthResult s = synth::Synthesize(so);
+    auto group_of = [&](const FbmModel& m, const std::string& label) {
+      const int marker = static_cast<int>(std::find(m.markers.begin(), m.markers.end(), label) - m.markers.begin());
+      for (const FbmGroup& g : m.groups) {
+        if (std::find(g.markers.begin(), g.markers.end(), marker) != g.markers.end()) return g.id;
+      }
+      return -1;
+    };
+    FbmOptions o = AutoMethod();
+    o.automatic.slide_min_noise = 8;
+    const FbmModel on = InferFbm(o, s.capture).model;
+    o.automatic.slide_min_noise = 0;
+    const FbmModel off = InferFbm(o, s.capture).model;
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    EXPECT_GE(on.decisions["pieces_joined_sliding"].get<int>(), 1);
+    EXPECT_EQ(group_of(on, "CLAV"), group_of(on, "C7"));
+    EXPECT_EQ(group_of(on, "STRN"), group_of(on, "T10"));
+    EXPECT_NE(group_of(on, "RHND"), group_of(on, "RWRA"));
+    EXPECT_NE(group_of(on, "LFIN"), group_of(on, "LWRB"));
+    EXPECT_EQ(off.decisions["pieces_joined_sliding"].get<int>(), 0);
+    EXPECT_NE(group_of(off, "CLAV"), group_of(off, "C7"));
+    EXPECT_GT(ScoreStructure(on, s.truth.structure).partition.adjusted_rand_index,
+              ScoreStructure(off, s.truth.structure).partition.adjusted_rand_index + 0.03);
+  }
+}
+
 // `fbm synth --body dog --motion gait --artefacts demo --seconds 30 --seed SEED`.
 synth::SynthOptions DogGait(std::uint64_t seed) {
   synth::SynthOptions so = DemoArtefacts("dog", seed);

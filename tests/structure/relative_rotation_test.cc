@@ -81,6 +81,30 @@ TEST(RelativeDisplacement, ZeroOnTheClusterAndAChordAcrossAJoint) {
   EXPECT_TRUE(std::isnan(ComputeRelativeDisplacement(joint, {0, 1}, 4)));  // two markers give no frame
 }
 
+// A marker that slides +-6 mm along a line in the frame of a moving cluster (many periods, the
+// reference frame at a peak of the slide): its displacement from the reference position reaches
+// twice the amplitude, its spread about its median position the amplitude (the 99th percentile
+// of |6 sin| is 6 sin(0.99 pi / 2)); a marker riding on the cluster spreads by nothing.
+TEST(RelativeSpread, TheAmplitudeOfASlideWhereverTheReferenceFalls) {
+  const int N = 2000;
+  Trajectories t(5, N);
+  const Eigen::Vector3d a_local[4] = {{0, 0, 0}, {80, 0, 0}, {0, 60, 0}, {0, 0, 70}};
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, 2) / 3.0;
+  for (int f = 0; f < N; ++f) {
+    const double s = static_cast<double>(f) / (N - 1);
+    const Eigen::Isometry3d world_from_a =
+        Eigen::Translation3d(300 * s, -50 * s, 900) * Eigen::AngleAxisd(2.0 * s, Eigen::Vector3d(0.3, 0.4, 0.87).normalized());
+    for (int k = 0; k < 4; ++k) t.SetPosition(k, f, world_from_a * a_local[k]);
+    // Phase pi / 2 at frame 0: the reference frame is at a peak.
+    t.SetPosition(4, f, world_from_a * (Eigen::Vector3d(40, 40, 100) + 6.0 * std::cos(2 * M_PI * 37.3 * s) * axis));
+  }
+  const double amplitude_p99 = 6.0 * std::sin(0.99 * M_PI / 2);
+  EXPECT_NEAR(ComputeRelativeSpread(t, {0, 1, 2, 3}, 4), amplitude_p99, 0.05);
+  EXPECT_NEAR(ComputeRelativeDisplacement(t, {0, 1, 2, 3}, 4), 2 * amplitude_p99, 0.1);
+  EXPECT_LT(ComputeRelativeSpread(t, {0, 1, 2}, 3), 1e-3);  // marker 3 rides on the cluster
+  EXPECT_TRUE(std::isnan(ComputeRelativeSpread(t, {0, 1}, 4)));
+}
+
 // A chain of three parts: A (4 markers) moves freely; B (3 markers) turns about the joint J_AB,
 // fixed in A, through two angles at once (a ball joint); C (2 markers) turns about J_BC, fixed in
 // B, 120 mm from J_AB. In A's frame B's markers keep their distances to J_AB exactly; C's keep

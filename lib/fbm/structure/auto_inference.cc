@@ -274,6 +274,10 @@ bool AutoOptions::IsValid(std::string* error) const {
     *error = "auto: vote_distance_weight must be finite and >= 0";
     return false;
   }
+  if (!(slide_min_noise >= 0) || !std::isfinite(slide_min_noise)) {
+    *error = "auto: slide_min_noise must be finite and >= 0";
+    return false;
+  }
   if (!(deformation_allowance >= 0 && deformation_allowance < 1)) {
     *error = "auto: deformation_allowance must be in [0, 1)";
     return false;
@@ -312,6 +316,7 @@ nlohmann::json AutoOptions::ToJson() const {
           {"log_linkage", log_linkage},
           {"max_share_above", max_share_above},
           {"rejoin_pieces", rejoin_pieces},
+          {"slide_min_noise", slide_min_noise},
           {"refine", refine},
           {"parents", std::string(ParentRuleName(parents))},
           {"joint_relink", joint_relink},
@@ -415,7 +420,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   int moves = 0;
   std::vector<double> merge_heights;
   std::vector<int> core(M, -1);
-  int num_cores = 0, cores_unified = 0, pieces_rejoined = 0;
+  int num_cores = 0, cores_unified = 0, pieces_rejoined = 0, slid = 0;
   // Whether clusters a and b (one of three or more markers) are close on average (mean
   // dissimilarity <= cut) and turn against each other by no more than max(min_rotation_deg,
   // 3 noise sd) and, `with_allowance`, the rotation the allowance lets clusters of their
@@ -477,6 +482,21 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     for (int i = 0; i < C; ++i) {
       if ((*cs)[i].size() >= 3) large[sets.Find(i)].insert(large[sets.Find(i)].end(), (*cs)[i].begin(), (*cs)[i].end());
     }
+    // Whether piece a (two markers) slides in the frame of cluster c without turning.
+    auto slides = [&](const std::vector<int>& a, const std::vector<int>& c) {
+      if (a.size() != 2 || !(options.slide_min_noise > 0)) return false;
+      double moved = 0, sigma_ac = 0;
+      for (int x : a) {
+        const double d = ComputeRelativeSpread(t, c, x, tdcb.static_frame);
+        if (!(d <= allowance)) return false;  // NaN: no
+        moved = std::max(moved, d);
+      }
+      for (int m : a) sigma_ac = std::max(sigma_ac, sigma(m));
+      for (int m : c) sigma_ac = std::max(sigma_ac, sigma(m));
+      if (!(moved > options.slide_min_noise * sigma_ac)) return false;
+      const RelativeRotation rot = relative_rotation(c, a);
+      return rot.ok && rot.p99_deg <= still_bound_deg(rot);
+    };
     for (int i = 0; i < C; ++i) {
       const auto& a = (*cs)[i];
       if (a.size() >= 3) continue;
@@ -488,6 +508,15 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
         bool rides = true;
         for (int x : a) rides = rides && ComputeRelativeDisplacement(t, large[r], x, tdcb.static_frame) <= allowance;  // NaN: no
         if (rides) best = r, best_mean = mean;
+      }
+      if (best < 0 && a.size() == 2 && options.slide_min_noise > 0) {  // a sliding piece, whatever its ratios
+        double nearest = INFINITY;
+        for (int r = 0; r < C; ++r) {
+          if (large[r].empty() || sets.Find(r) == sets.Find(i)) continue;
+          const double mean = MeanBetween(z, a, large[r]);
+          if (mean < nearest && slides(a, large[r])) best = r, nearest = mean;
+        }
+        if (best >= 0) ++slid;
       }
       if (best >= 0) join(best, i);
     }
@@ -742,6 +771,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
                       {"rigid_cores", num_cores},
                       {"cores_joined_without_rotation", cores_unified},
                       {"pieces_rejoined", pieces_rejoined},
+                      {"pieces_joined_sliding", slid},
                       {"refinement_moves", moves},
                       {"axis_markers_to_parent", axis_moves},
                       {"joint_relinks", joint_relinks},

@@ -21,7 +21,8 @@
 //     of the two ratios), in the log domain; complete-linkage agglomeration merges clusters while
 //     every log ratio between them is <= 0 (structure/linkage_clusters.h; average linkage, the
 //     mean log ratio, is an option), then pieces of one body part are joined by how they turn
-//     and move against each other (`rejoin_pieces`). Every pair between two clusters counts,
+//     and move against each other (`rejoin_pieces`; a two-marker piece that slides without
+//     turning, `slide_min_noise`). Every pair between two clusters counts,
 //     instead of each marker against the first marker of its group only.
 //  4. Unassigned: a marker alone in its cluster that is seen in fewer than
 //     `min_valid_fraction` of the frames, or has no known pair, claims no body part: it goes to
@@ -161,6 +162,18 @@ struct AutoOptions {
   // (structure/relative_rotation.h). Complete linkage splits body parts with many skin markers
   // (each moves on its own, so some pair of a large part exceeds any limit); this joins them.
   bool rejoin_pieces = true;
+  // A rigid piece of two markers (a core of its own, so never joined above) joins the large
+  // cluster it is nearest to on average, whatever its mean ratio, when it slides in that
+  // cluster's frame without turning: its marker-to-marker direction turns by no more than the
+  // bound of the rotation test, each marker spreads about its median place there
+  // (structure/relative_rotation.h) by no more than the allowance, and one by more than
+  // `slide_min_noise` noise sd, so that a part that does not move against the cluster at all
+  // (a joint the capture does not use) stays apart: 8 is twice the 99th percentile that noise
+  // alone gives (3.37 sd of a marker's 3-D noise, times 1.2 for the cluster's pose). Joints turn;
+  // breathing moves the chest wall over the back without turning it. In experiment 04 (50
+  // captures per condition, paired) poor ROM's ARI +0.070 [+0.064, +0.074], every other condition
+  // level (README, step 5). 0: off.
+  double slide_min_noise = 8.0;
   // Off by default: in experiment 04 moving single markers to the cluster they fit best on
   // average lowered the ARI on Plug-in-Gait-like bodies (markers on joint axes fit both sides).
   bool refine = false;

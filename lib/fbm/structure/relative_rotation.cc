@@ -106,25 +106,58 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& t, const std::vecto
   return r;
 }
 
-double ComputeRelativeDisplacement(const Trajectories& t, const std::vector<int>& cluster, int marker, int reference_frame,
-                                   int max_frames) {
-  if (cluster.size() < 3) return NAN;
+namespace {
+
+// `marker` mapped into the reference frame of `cluster` (three or more markers) in every usable
+// frame (at most max_frames), and its position there at the reference frame; empty when the
+// cluster is too small, no frame has all of them, or fewer than 20 frames are usable.
+std::vector<Eigen::Vector3d> MarkerInClusterFrame(const Trajectories& t, const std::vector<int>& cluster, int marker,
+                                                  int reference_frame, int max_frames, Eigen::Vector3d* at_reference) {
+  std::vector<Eigen::Vector3d> mapped;
+  if (cluster.size() < 3) return mapped;
   std::vector<int> all = cluster;
   all.push_back(marker);
   const int ref = ReferenceFrame(t, all, reference_frame);
-  if (ref < 0) return NAN;
+  if (ref < 0) return mapped;
   const Eigen::Matrix3Xd c_ref = Positions(t, cluster, ref);
-  const Eigen::Vector3d m_ref = t.Position(marker, ref);
-  std::vector<double> moved;
+  *at_reference = t.Position(marker, ref);
   const RigidFitter fitter(c_ref);
   Eigen::Matrix3Xd p;
   ForSampledValidFrames(t, all, max_frames, [&](int f) {
     PositionsInto(t, cluster, f, &p);
     const RigidFit fit = fitter.Fit(p);
-    if (fit.ok) moved.push_back((fit.b_from_a.inverse() * Eigen::Vector3d(t.Position(marker, f)) - m_ref).norm());
+    if (fit.ok) mapped.push_back(fit.b_from_a.inverse() * Eigen::Vector3d(t.Position(marker, f)));
   });
-  if (moved.size() < 20) return NAN;
+  if (mapped.size() < 20) mapped.clear();
+  return mapped;
+}
+
+}  // namespace
+
+double ComputeRelativeDisplacement(const Trajectories& t, const std::vector<int>& cluster, int marker, int reference_frame,
+                                   int max_frames) {
+  Eigen::Vector3d m_ref;
+  const std::vector<Eigen::Vector3d> mapped = MarkerInClusterFrame(t, cluster, marker, reference_frame, max_frames, &m_ref);
+  if (mapped.empty()) return NAN;
+  std::vector<double> moved;
+  moved.reserve(mapped.size());
+  for (const Eigen::Vector3d& q : mapped) moved.push_back((q - m_ref).norm());
   return Percentile(moved, 99.0);
+}
+
+double ComputeRelativeSpread(const Trajectories& t, const std::vector<int>& cluster, int marker, int reference_frame,
+                             int max_frames) {
+  Eigen::Vector3d m_ref;
+  const std::vector<Eigen::Vector3d> mapped = MarkerInClusterFrame(t, cluster, marker, reference_frame, max_frames, &m_ref);
+  if (mapped.empty()) return NAN;
+  Eigen::Vector3d median;
+  std::vector<double> values(mapped.size());
+  for (int k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < mapped.size(); ++i) values[i] = mapped[i][k];
+    median[k] = Percentile(values, 50.0);
+  }
+  for (std::size_t i = 0; i < mapped.size(); ++i) values[i] = (mapped[i] - median).norm();
+  return Percentile(values, 99.0);
 }
 
 ClusterPoses ComputeClusterPoses(const Trajectories& t, const std::vector<int>& cluster, int reference_frame,

@@ -45,6 +45,13 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& trajectories, const
 double ComputeRelativeDisplacement(const Trajectories& trajectories, const std::vector<int>& cluster, int marker,
                                    int reference_frame = 0, int max_frames = 1000);
 
+// The same mapping, measured about the marker's median position there (per coordinate) instead of
+// its reference position: the 99th percentile of its distance from it (mm). Unlike the
+// displacement it does not depend on where in a back-and-forth motion (breathing) the reference
+// frame falls: a marker that slides by +-A about its place gives about A.
+double ComputeRelativeSpread(const Trajectories& trajectories, const std::vector<int>& cluster, int marker,
+                             int reference_frame = 0, int max_frames = 1000);
+
 // How well one joint explains how two clusters move against each other: the markers of one are
 // mapped into the reference frame of the other (`a` when it has three or more markers, else `b`;
 // a Kabsch fit per usable frame, at most `max_frames`), and the point of that frame from which
