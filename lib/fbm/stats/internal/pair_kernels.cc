@@ -249,6 +249,42 @@ __attribute__((target("avx2"))) inline void Avx2FlagWords(std::size_t count, std
   }
 }
 
+// D^c's flags of Avx2Flags, the denominator chosen at compile time so that the loop has no
+// branch (it then unrolls as the distance's does).
+template <bool kSumDenominator>
+__attribute__((target("avx2"))) void Avx2CoherenceFlags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count,
+                                                        const FlagTests& t, std::uint64_t* coherence_flags) {
+  const __m256 c_low = _mm256_set1_ps(t.c_low), c_high = _mm256_set1_ps(t.c_high), half = _mm256_set1_ps(0.5f),
+               one = _mm256_set1_ps(1.0f), k = _mm256_set1_ps(FlagTests::kCoherenceMargin);
+  Avx2FlagWords(
+      count, coherence_flags,
+      [&](std::size_t f) __attribute__((target("avx2"))) {
+        const __m256 cosine = _mm256_add_ps(
+            _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(a.fux + f), _mm256_loadu_ps(b.fux + f)),
+                          _mm256_mul_ps(_mm256_loadu_ps(a.fuy + f), _mm256_loadu_ps(b.fuy + f))),
+            _mm256_mul_ps(_mm256_loadu_ps(a.fuz + f), _mm256_loadu_ps(b.fuz + f)));
+        const __m256 na = _mm256_loadu_ps(a.fnorm + f), nb = _mm256_loadu_ps(b.fnorm + f);
+        const __m256 sum = _mm256_add_ps(na, nb);
+        __m256 c, margin;
+        if constexpr (kSumDenominator) {
+          const __m256 product = _mm256_mul_ps(na, nb);
+          c = _mm256_sub_ps(_mm256_mul_ps(half, sum), _mm256_mul_ps(_mm256_mul_ps(half, product), cosine));
+          margin = _mm256_mul_ps(k, _mm256_add_ps(sum, product));
+        } else {
+          c = _mm256_mul_ps(_mm256_mul_ps(half, sum), _mm256_sub_ps(one, cosine));
+          margin = _mm256_mul_ps(k, sum);
+        }
+        const __m256 inside = _mm256_and_ps(_mm256_cmp_ps(_mm256_sub_ps(c, margin), c_low, _CMP_GE_OQ),
+                                            _mm256_cmp_ps(_mm256_add_ps(c, margin), c_high, _CMP_LE_OQ));
+        // The eight usability bytes (0 or 1) of both, packed into bits as FlagWords does.
+        std::uint64_t ga, gb;
+        std::memcpy(&ga, a.gradient_ok + f, 8);
+        std::memcpy(&gb, b.gradient_ok + f, 8);
+        const auto usable = static_cast<unsigned>(((ga & gb) * 0x0102040810204080ULL) >> 56);
+        return usable & ~static_cast<unsigned>(_mm256_movemask_ps(inside));
+      },
+      [&](std::size_t f) { return t.Coherence(a, b, f); });
+}
 // The same tests eight frames at a time in AVX2, with the same float operations in the same
 // order (no FMA), each comparison's lanes turned into bits by a movemask: no bytes in between.
 __attribute__((target("avx2"))) void Avx2Flags(const MarkerBlock& a, const MarkerBlock& b, std::size_t count, const FlagTests& t,
@@ -266,36 +302,11 @@ __attribute__((target("avx2"))) void Avx2Flags(const MarkerBlock& a, const Marke
       },
       [&](std::size_t f) { return t.Distance(a, b, f); });
   if (coherence_flags == nullptr) return;
-  const __m256 c_low = _mm256_set1_ps(t.c_low), c_high = _mm256_set1_ps(t.c_high), half = _mm256_set1_ps(0.5f),
-               one = _mm256_set1_ps(1.0f), k = _mm256_set1_ps(FlagTests::kCoherenceMargin);
-  Avx2FlagWords(
-      count, coherence_flags,
-      [&](std::size_t f) __attribute__((target("avx2"))) {
-        const __m256 cosine = _mm256_add_ps(
-            _mm256_add_ps(_mm256_mul_ps(_mm256_loadu_ps(a.fux + f), _mm256_loadu_ps(b.fux + f)),
-                          _mm256_mul_ps(_mm256_loadu_ps(a.fuy + f), _mm256_loadu_ps(b.fuy + f))),
-            _mm256_mul_ps(_mm256_loadu_ps(a.fuz + f), _mm256_loadu_ps(b.fuz + f)));
-        const __m256 na = _mm256_loadu_ps(a.fnorm + f), nb = _mm256_loadu_ps(b.fnorm + f);
-        const __m256 sum = _mm256_add_ps(na, nb);
-        __m256 c, margin;
-        if (t.sum_denominator) {
-          const __m256 product = _mm256_mul_ps(na, nb);
-          c = _mm256_sub_ps(_mm256_mul_ps(half, sum), _mm256_mul_ps(_mm256_mul_ps(half, product), cosine));
-          margin = _mm256_mul_ps(k, _mm256_add_ps(sum, product));
-        } else {
-          c = _mm256_mul_ps(_mm256_mul_ps(half, sum), _mm256_sub_ps(one, cosine));
-          margin = _mm256_mul_ps(k, sum);
-        }
-        const __m256 inside = _mm256_and_ps(_mm256_cmp_ps(_mm256_sub_ps(c, margin), c_low, _CMP_GE_OQ),
-                                            _mm256_cmp_ps(_mm256_add_ps(c, margin), c_high, _CMP_LE_OQ));
-        std::uint64_t ga, gb;
-        std::memcpy(&ga, a.gradient_ok + f, 8);
-        std::memcpy(&gb, b.gradient_ok + f, 8);
-        const __m256i ok = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(ga & gb)));
-        const __m256 usable = _mm256_castsi256_ps(_mm256_cmpgt_epi32(ok, _mm256_setzero_si256()));
-        return static_cast<unsigned>(_mm256_movemask_ps(_mm256_andnot_ps(inside, usable)));
-      },
-      [&](std::size_t f) { return t.Coherence(a, b, f); });
+  if (t.sum_denominator) {
+    Avx2CoherenceFlags<true>(a, b, count, t, coherence_flags);
+  } else {
+    Avx2CoherenceFlags<false>(a, b, count, t, coherence_flags);
+  }
 }
 #endif
 
