@@ -103,6 +103,20 @@ TEST(RelativeSpread, TheAmplitudeOfASlideWhereverTheReferenceFalls) {
   EXPECT_NEAR(ComputeRelativeDisplacement(t, {0, 1, 2, 3}, 4), 2 * amplitude_p99, 0.1);
   EXPECT_LT(ComputeRelativeSpread(t, {0, 1, 2}, 3), 1e-3);  // marker 3 rides on the cluster
   EXPECT_TRUE(std::isnan(ComputeRelativeSpread(t, {0, 1}, 4)));
+
+  // From the cluster's poses: the very same double, with gaps in the marker, in the cluster and
+  // at the poses' reference frame (where the direct computation starts elsewhere).
+  for (int f = 0; f < N; f += 7) t.SetMissing(4, f);
+  for (int f = 3; f < N; f += 31) t.SetMissing(1, f);
+  const std::vector<int> cluster = {0, 1, 2, 3};
+  for (int reference : {0, 14, 500}) {
+    const ClusterPoses poses = ComputeClusterPoses(t, cluster, reference);
+    ASSERT_GE(poses.reference_frame, 0);
+    const double direct = ComputeRelativeSpread(t, cluster, 4, reference);
+    EXPECT_FALSE(std::isnan(direct));
+    EXPECT_EQ(ComputeRelativeSpread(t, poses, cluster, 4, reference), direct) << reference;
+  }
+  EXPECT_FALSE(t.IsValid(4, ComputeClusterPoses(t, cluster, 14).reference_frame));  // the fallback was taken
 }
 
 // A chain of three parts: A (4 markers) moves freely; B (3 markers) turns about the joint J_AB,

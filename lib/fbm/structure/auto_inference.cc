@@ -1,6 +1,7 @@
 #include "fbm/structure/auto_inference.h"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -482,12 +483,16 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     for (int i = 0; i < C; ++i) {
       if ((*cs)[i].size() >= 3) large[sets.Find(i)].insert(large[sets.Find(i)].end(), (*cs)[i].begin(), (*cs)[i].end());
     }
-    // Whether piece a (two markers) slides in the frame of cluster c without turning.
-    auto slides = [&](const std::vector<int>& a, const std::vector<int>& c) {
+    // Whether piece a (two markers) slides in the frame of large cluster r without turning; the
+    // cluster's poses are fitted once for all the pieces tried against it.
+    std::vector<std::optional<ClusterPoses>> large_poses(C);
+    auto slides = [&](const std::vector<int>& a, int r) {
+      const std::vector<int>& c = large[r];
       if (a.size() != 2 || !(options.slide_min_noise > 0)) return false;
+      if (!large_poses[r]) large_poses[r] = ComputeClusterPoses(t, c, tdcb.static_frame);
       double moved = 0, sigma_ac = 0;
       for (int x : a) {
-        const double d = ComputeRelativeSpread(t, c, x, tdcb.static_frame);
+        const double d = ComputeRelativeSpread(t, *large_poses[r], c, x, tdcb.static_frame);
         if (!(d <= allowance)) return false;  // NaN: no
         moved = std::max(moved, d);
       }
@@ -510,11 +515,20 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
         if (rides) best = r, best_mean = mean;
       }
       if (best < 0 && a.size() == 2 && options.slide_min_noise > 0) {  // a sliding piece, whatever its ratios
-        double nearest = INFINITY;
+        // The nearest large cluster it slides in: tried from the nearest on average (each test
+        // fits a pose per frame), the first that passes.
+        std::vector<std::pair<double, int>> nearest;
         for (int r = 0; r < C; ++r) {
           if (large[r].empty() || sets.Find(r) == sets.Find(i)) continue;
           const double mean = MeanBetween(z, a, large[r]);
-          if (mean < nearest && slides(a, large[r])) best = r, nearest = mean;
+          if (!std::isnan(mean)) nearest.emplace_back(mean, r);
+        }
+        std::sort(nearest.begin(), nearest.end());
+        for (const auto& [mean, r] : nearest) {
+          if (slides(a, r)) {
+            best = r;
+            break;
+          }
         }
         if (best >= 0) ++slid;
       }

@@ -145,10 +145,11 @@ double ComputeRelativeDisplacement(const Trajectories& t, const std::vector<int>
   return Percentile(moved, 99.0);
 }
 
-double ComputeRelativeSpread(const Trajectories& t, const std::vector<int>& cluster, int marker, int reference_frame,
-                             int max_frames) {
-  Eigen::Vector3d m_ref;
-  const std::vector<Eigen::Vector3d> mapped = MarkerInClusterFrame(t, cluster, marker, reference_frame, max_frames, &m_ref);
+namespace {
+
+// The 99th percentile of the distances of `mapped` from their per-coordinate median; NaN when
+// empty.
+double SpreadAboutMedian(const std::vector<Eigen::Vector3d>& mapped) {
   if (mapped.empty()) return NAN;
   Eigen::Vector3d median;
   std::vector<double> values(mapped.size());
@@ -160,12 +161,41 @@ double ComputeRelativeSpread(const Trajectories& t, const std::vector<int>& clus
   return Percentile(values, 99.0);
 }
 
+}  // namespace
+
+double ComputeRelativeSpread(const Trajectories& t, const std::vector<int>& cluster, int marker, int reference_frame,
+                             int max_frames) {
+  Eigen::Vector3d m_ref;
+  return SpreadAboutMedian(MarkerInClusterFrame(t, cluster, marker, reference_frame, max_frames, &m_ref));
+}
+
+double ComputeRelativeSpread(const Trajectories& t, const ClusterPoses& posed, const std::vector<int>& cluster, int marker,
+                             int reference_frame, int max_frames) {
+  // The direct computation starts from the first frame (from reference_frame on) where the
+  // cluster and the marker are valid, and maps the marker at the sampled frames where all are
+  // valid and the fit succeeds: the poses' frames where the marker is valid, when the poses
+  // start from that same frame.
+  if (posed.reference_frame < 0 || posed.max_frames != max_frames || !t.IsValid(marker, posed.reference_frame) ||
+      ReferenceFrame(t, cluster, reference_frame) != posed.reference_frame) {
+    return ComputeRelativeSpread(t, cluster, marker, reference_frame, max_frames);
+  }
+  std::vector<Eigen::Vector3d> mapped;
+  for (std::size_t i = 0; i < posed.frames.size(); ++i) {
+    const int f = posed.frames[i];
+    if (t.IsValid(marker, f)) mapped.push_back(posed.reference_from_world[i] * Eigen::Vector3d(t.Position(marker, f)));
+  }
+  if (mapped.size() < 20) return NAN;
+  return SpreadAboutMedian(mapped);
+}
+
 ClusterPoses ComputeClusterPoses(const Trajectories& t, const std::vector<int>& cluster, int reference_frame,
                                  int max_frames) {
   ClusterPoses poses;
   if (cluster.size() < 3) return poses;
   const int ref = ReferenceFrame(t, cluster, reference_frame);
   if (ref < 0) return poses;
+  poses.reference_frame = ref;
+  poses.max_frames = max_frames;
   const RigidFitter fitter(Positions(t, cluster, ref));
   Eigen::Matrix3Xd p;
   ForSampledValidFrames(t, cluster, max_frames, [&](int f) {

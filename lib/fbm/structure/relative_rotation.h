@@ -74,9 +74,18 @@ double ComputeJointResidual(const Trajectories& trajectories, const std::vector<
 struct ClusterPoses {
   std::vector<int> frames;
   std::vector<Eigen::Isometry3d> reference_from_world;
+  int reference_frame = -1;  // the frame whose shape the fits start from; -1: none
+  int max_frames = 0;
 };
 ClusterPoses ComputeClusterPoses(const Trajectories& trajectories, const std::vector<int>& cluster, int reference_frame = 0,
                                  int max_frames = 1000);
+// ComputeRelativeSpread with the cluster's poses given (ComputeClusterPoses of the same cluster, reference
+// frame and max_frames): the same value, without a fit per frame, when the marker is valid in the
+// poses' reference frame (then that is the frame the direct computation starts from); otherwise
+// computed directly.
+double ComputeRelativeSpread(const Trajectories& trajectories, const ClusterPoses& posed, const std::vector<int>& cluster,
+                             int marker, int reference_frame = 0, int max_frames = 1000);
+
 // The joint residual above with the posed cluster's poses given (the frames where every marker
 // of `other` is valid count).
 double ComputeJointResidual(const Trajectories& trajectories, const ClusterPoses& posed, const std::vector<int>& other);
