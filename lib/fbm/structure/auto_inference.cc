@@ -488,7 +488,6 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     std::vector<std::optional<ClusterPoses>> large_poses(C);
     auto slides = [&](const std::vector<int>& a, int r) {
       const std::vector<int>& c = large[r];
-      if (a.size() != 2 || !(options.slide_min_noise > 0)) return false;
       if (!large_poses[r]) large_poses[r] = ComputeClusterPoses(t, c, tdcb.static_frame);
       double moved = 0, sigma_ac = 0;
       for (int x : a) {

@@ -79,10 +79,10 @@ struct ClusterPoses {
 };
 ClusterPoses ComputeClusterPoses(const Trajectories& trajectories, const std::vector<int>& cluster, int reference_frame = 0,
                                  int max_frames = 1000);
-// ComputeRelativeSpread with the cluster's poses given (ComputeClusterPoses of the same cluster, reference
-// frame and max_frames): the same value, without a fit per frame, when the marker is valid in the
-// poses' reference frame (then that is the frame the direct computation starts from); otherwise
-// computed directly.
+// ComputeRelativeSpread with the cluster's poses given (ComputeClusterPoses of the same cluster,
+// reference frame and max_frames): the same value, without a fit per frame, when the marker is
+// valid in the poses' reference frame (then that is the frame the direct computation starts
+// from); otherwise computed directly.
 double ComputeRelativeSpread(const Trajectories& trajectories, const ClusterPoses& posed, const std::vector<int>& cluster,
                              int marker, int reference_frame = 0, int max_frames = 1000);
 
