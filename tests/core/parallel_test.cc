@@ -3,6 +3,8 @@
 #include "fbm/core/internal/parallel.h"
 
 #include <atomic>
+#include <cstdint>
+#include <numeric>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -42,6 +44,29 @@ TEST(Parallel, AnExceptionOnTheCallingThreadWaitsForTheOthers) {
                  if (b > 0) throw std::runtime_error("a later chunk");
                }, 1, 2),
                std::runtime_error);
+}
+
+// Buffers from kHugePageFrom bytes on start on a huge page's boundary (what the kernel needs to
+// back them with huge pages), smaller ones come from std::allocator; both hold what is written,
+// through growth across the size and back (each freed by the path that made it: ASan checks).
+TEST(DefaultInitAllocator, LargeBuffersStartOnHugePageBoundaries) {
+  std::vector<float, DefaultInitAllocator<float>> v(1000);
+  std::iota(v.begin(), v.end(), 0.0f);
+  const std::size_t large = kHugePageFrom / sizeof(float) + 3;
+  v.resize(large);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data()) % kHugePage, 0u);
+  for (std::size_t i = 0; i < 1000; ++i) ASSERT_EQ(v[i], static_cast<float>(i));
+  v[large - 1] = 7.0f;
+  EXPECT_EQ(v.back(), 7.0f);
+  v.resize(10);
+  v.shrink_to_fit();
+  EXPECT_EQ(v[9], 9.0f);
+  std::vector<std::uint8_t, DefaultInitAllocator<std::uint8_t>> bytes(kHugePageFrom - 1, 1);
+  EXPECT_EQ(bytes.back(), 1);
+  bytes.push_back(2);  // reallocates past the size: the large path
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(bytes.data()) % kHugePage, 0u);
+  EXPECT_EQ(bytes[kHugePageFrom - 2], 1);
+  EXPECT_EQ(bytes.back(), 2);
 }
 
 }  // namespace

@@ -433,11 +433,15 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   cap.c3d_point_scale = abs_scale * unit_scale;
   const double coord_scale = (is_float ? 1.0 : scale) * unit_scale;
   const std::uint8_t* data = &b[(data_start_block - 1) * kBlock];
-  // Frames are stored frame-major and held marker-major: decode in tiles of frames so that the
-  // reads of a tile stay in cache while each marker's samples are written contiguously. Chunks
+  // Frames are stored frame-major and held marker-major: decode in tiles of frames and, within a
+  // tile, kMarkers markers at a time frame by frame, so that each cache line of a frame that is
+  // read (4 float samples) serves all its markers at once while each marker's samples are
+  // written contiguously (marker by marker over the tile, every line was read again for each of
+  // its markers: at 1 000 x 100 000 the decoding took 1.3 s more). Chunks
   // of frames are decoded in turn (markers shared out over threads within a chunk, each thread
   // writing only its own markers' samples), and a mapped file's pages are released behind them.
   constexpr int kTile = 256;
+  constexpr int kMarkers = 8;
   constexpr int kChunk = 16384;
   std::atomic<long> beyond_float{0};
   for (int c0 = 0; c0 < nf; c0 += kChunk) {
@@ -445,9 +449,11 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
     internal::ParallelFor(static_cast<std::size_t>(nm), [&](std::size_t k_begin, std::size_t k_end) {
     for (int f0 = c0; f0 < c1; f0 += kTile) {
       const int f1 = std::min(c1, f0 + kTile);
-      for (int k = static_cast<int>(k_begin); k < static_cast<int>(k_end); ++k) {
-        const std::size_t point_offset = static_cast<std::size_t>(kept[k]) * 4 * word_size;
-        for (int f = f0; f < f1; ++f) {
+      for (int kb = static_cast<int>(k_begin); kb < static_cast<int>(k_end); kb += kMarkers) {
+      const int ke = std::min(static_cast<int>(k_end), kb + kMarkers);
+      for (int f = f0; f < f1; ++f) {
+        for (int k = kb; k < ke; ++k) {
+          const std::size_t point_offset = static_cast<std::size_t>(kept[k]) * 4 * word_size;
           const std::uint8_t* w = data + static_cast<std::size_t>(f) * frame_bytes + point_offset;
           double x, y, z;
           long residual_word;
@@ -478,6 +484,7 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
           cap.residual_steps[i] = static_cast<std::uint8_t>(residual_word & 0xFF);
           cap.camera_masks[i] = static_cast<std::uint8_t>((residual_word >> 8) & 0x7F);
         }
+      }
       }
     }
     }, static_cast<std::size_t>(std::max(1, (1 << 20) / std::max(1, c1 - c0))));

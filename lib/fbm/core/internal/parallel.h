@@ -61,8 +61,17 @@ void ParallelFor(std::size_t n, Fn fn, std::size_t min_per_thread = 1, unsigned 
   });
 }
 
+// Buffers of at least kHugePageFrom bytes are placed on 2 MiB boundaries and offered to the
+// kernel's transparent huge pages (madvise): a capture's 1.3 GB then costs some 650 page faults
+// instead of 330 000, which on a virtual machine are most of the time its first touch takes.
+// Where the kernel has no such pages (or they are off) the advice is ignored.
+inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
+inline constexpr std::size_t kHugePageFrom = std::size_t{32} << 20;
+void* AllocateLarge(std::size_t bytes);  // aligned to kHugePage, huge pages advised; throws std::bad_alloc
+void FreeLarge(void* p) noexcept;
+
 // std::allocator that leaves trivially constructible elements uninitialised on resize, so a
-// buffer can be filled once (in parallel) instead of zeroed first.
+// buffer can be filled once (in parallel) instead of zeroed first; large buffers as above.
 template <typename T>
 struct DefaultInitAllocator : std::allocator<T> {
   template <typename U>
@@ -70,6 +79,14 @@ struct DefaultInitAllocator : std::allocator<T> {
     using other = DefaultInitAllocator<U>;
   };
   using std::allocator<T>::allocator;
+  T* allocate(std::size_t n) {
+    if (n >= kHugePageFrom / sizeof(T)) return static_cast<T*>(AllocateLarge(n * sizeof(T)));
+    return std::allocator<T>::allocate(n);
+  }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (n >= kHugePageFrom / sizeof(T)) return FreeLarge(p);
+    std::allocator<T>::deallocate(p, n);
+  }
   template <typename U>
   void construct(U* p) noexcept {
     ::new (static_cast<void*>(p)) U;
