@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory_resource>
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "fbm/core/internal/parallel.h"
 #include "fbm/stats/internal/select.h"
 
 namespace fbm {
@@ -111,6 +113,60 @@ TEST(StreamingTails, EqualsThePercentilesOfAllValues) {
       }
     }
   }
+}
+
+// Tails given a memory resource take their buffers from it, Reset takes exactly the doubles
+// ReservedValues says (what the pairwise pass sizes a tile's memory by), and the ranges are those
+// of tails on the heap, through compactions and a buffer that grows past its reserve (an offer
+// of many candidates near the compaction). The huge-page resource the pass uses serves both
+// sizes of request.
+TEST(StreamingTails, BuffersComeFromTheirMemoryResourceAsReserved) {
+  class Counting : public std::pmr::memory_resource {
+   public:
+    std::size_t bytes = 0;
+
+   private:
+    void* do_allocate(std::size_t n, std::size_t a) override {
+      bytes += n;
+      return std::pmr::new_delete_resource()->allocate(n, a);
+    }
+    void do_deallocate(void* p, std::size_t n, std::size_t a) override { std::pmr::new_delete_resource()->deallocate(p, n, a); }
+    bool do_is_equal(const std::pmr::memory_resource& o) const noexcept override { return this == &o; }
+  };
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> z;
+  std::vector<double> values(20000);
+  for (double& v : values) v = z(rng);
+  for (const auto& [n, low, high] : {std::tuple{std::size_t{20000}, 0.5, 99.5}, std::tuple{std::size_t{20000}, 1.0, 99.0},
+                                     std::tuple{std::size_t{37}, 10.0, 90.0}}) {
+    Counting counting;
+    StreamingTails placed(&counting), heap;
+    placed.Reset(n, low, high, QuantileMethod::kLinear);
+    EXPECT_EQ(counting.bytes, StreamingTails::ReservedValues(n, low, high, QuantileMethod::kLinear) * sizeof(double));
+    heap.Reset(n, low, high, QuantileMethod::kLinear);
+    for (StreamingTails* t : {&placed, &heap}) {
+      t->AddCount(n);  // offered in two halves, unseeded: all candidates, past the reserve
+      t->Offer(values.data(), n / 2);
+      t->Offer(values.data() + n / 2, n - n / 2);
+    }
+    if (n > 1000) EXPECT_GT(counting.bytes, StreamingTails::ReservedValues(n, low, high, QuantileMethod::kLinear) * sizeof(double));
+    std::vector<double> first(values.begin(), values.begin() + static_cast<long>(n));
+    const double expected = InterPercentileRange(first, low, high, QuantileMethod::kLinear);
+    EXPECT_EQ(placed.Range(), expected);
+    EXPECT_EQ(heap.Range(), expected);
+  }
+  internal::HugePageResource huge;
+  std::pmr::monotonic_buffer_resource arena(internal::kHugePageFrom, &huge);
+  StreamingTails on_arena(&arena);
+  on_arena.Reset(20000, 0.5, 99.5, QuantileMethod::kLinear);
+  on_arena.Add(values.data(), values.size());
+  std::vector<double> copy = values;
+  EXPECT_EQ(on_arena.Range(), InterPercentileRange(copy, 0.5, 99.5, QuantileMethod::kLinear));
+  void* small = huge.allocate(64, 16);
+  void* large = huge.allocate(internal::kHugePageFrom, 64);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(large) % internal::kHugePage, 0u);
+  huge.deallocate(small, 64, 16);
+  huge.deallocate(large, internal::kHugePageFrom, 64);
 }
 
 }  // namespace

@@ -19,4 +19,14 @@ void* AllocateLarge(std::size_t bytes) {
 
 void FreeLarge(void* p) noexcept { std::free(p); }
 
+void* HugePageResource::do_allocate(std::size_t bytes, std::size_t alignment) {
+  if (bytes >= kHugePageFrom && alignment <= kHugePage) return AllocateLarge(bytes);
+  return ::operator new(bytes, std::align_val_t{alignment});
+}
+
+void HugePageResource::do_deallocate(void* p, std::size_t bytes, std::size_t alignment) {
+  if (bytes >= kHugePageFrom && alignment <= kHugePage) return FreeLarge(p);
+  ::operator delete(p, bytes, std::align_val_t{alignment});
+}
+
 }  // namespace fbm::internal

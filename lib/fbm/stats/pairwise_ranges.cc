@@ -9,6 +9,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <memory_resource>
 
 #include "fbm/core/error.h"
 #include "fbm/core/internal/parallel.h"
@@ -199,7 +200,24 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
     TileBlocks a_sample(sampled, sample_length, TileBlocks::Kind::kExact), b_sample(sampled, sample_length, TileBlocks::Kind::kExact);
     // The sample's exact values; SampleThresholds reorders and shortens them.
     std::vector<double> squared_distance, coherence;
-    std::vector<StreamingTails> distance_tails(kTile * kTile), coherence_tails(o.coherence ? kTile * kTile : 0);
+    // The tails' buffers together on huge pages (about 100 MB per thread at 100 000 frames, each
+    // tail's end touched in turn for every block): at 1 000 x 100 000 (paper) 49.7-50.3 -> 48.9-49.1
+    // s, as glibc's own huge-page arenas (GLIBC_TUNABLES=glibc.malloc.hugetlb=1) did.
+    internal::HugePageResource huge_pages;
+    const std::size_t most = std::max<std::size_t>(N, 1);  // (no frames: no tail is used)
+    std::size_t tail_values = StreamingTails::ReservedValues(most, o.distance_low_percent, o.distance_high_percent, o.quantile);
+    if (o.coherence) tail_values += StreamingTails::ReservedValues(most, o.coherence_low_percent, o.coherence_high_percent, o.quantile);
+    // The reservations of a tile's tails and a few huge pages more for the buffers that grow
+    // (a block offers more than the reserve's margin once a tail is near its compaction).
+    std::pmr::monotonic_buffer_resource tail_memory(kTile * kTile * tail_values * sizeof(double) + 4 * internal::kHugePage,
+                                                    &huge_pages);
+    std::vector<StreamingTails> distance_tails, coherence_tails;
+    distance_tails.reserve(kTile * kTile);
+    for (int k = 0; k < kTile * kTile; ++k) distance_tails.emplace_back(&tail_memory);
+    if (o.coherence) {
+      coherence_tails.reserve(kTile * kTile);
+      for (int k = 0; k < kTile * kTile; ++k) coherence_tails.emplace_back(&tail_memory);
+    }
     // Each pair's frames with both gradients defined: needed without R^c too (a pair needs
     // enough of them either way), and then no coherence tail is allocated.
     std::vector<std::size_t> gradient_count(kTile * kTile);

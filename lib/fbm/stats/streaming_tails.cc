@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <tuple>
 
 #include "fbm/core/error.h"
 #include "fbm/stats/internal/select.h"
@@ -12,6 +13,9 @@ namespace fbm {
 namespace {
 
 constexpr std::size_t kChunk = 32;
+
+// The values a tail's buffer is sized for: compaction at 4 times the kept ones, plus a chunk.
+std::size_t Reserved(std::size_t keep) { return 4 * keep + kChunk; }
 
 // Whether any of v[0..n) is below `low` or above `high` (NaN is neither), and the number of
 // values that are not NaN: one vectorised pass.
@@ -34,21 +38,28 @@ void StreamingTails::Reset(std::size_t max_values, double low, double high, Quan
   high_ = high;
   method_ = method;
   count_ = 0;
-  // At any count n <= max_values the ranks the lower percentile needs are at most those at
-  // max_values, and those the upper one needs lie at most (max_values - n) q + 1 below theirs
-  // from the top: one more than the bound's own need covers every n.
-  const QuantileRanks lo = RanksOfPercentile(max_values, low, method);
-  const QuantileRanks hi = RanksOfPercentile(max_values, high, method);
-  keep_small_ = std::min(max_values, lo.b + 2);
-  keep_large_ = std::min(max_values, max_values - hi.a + 1);
+  std::tie(keep_small_, keep_large_) = Keeps(max_values, low, high, method);
   small_.clear();
   large_.clear();
-  small_.reserve(4 * keep_small_ + kChunk);
-  large_.reserve(4 * keep_large_ + kChunk);
+  small_.reserve(Reserved(keep_small_));
+  large_.reserve(Reserved(keep_large_));
   small_threshold_ = INFINITY;
   large_threshold_ = -INFINITY;
   seeded_ = false;
   small_candidates_ = large_candidates_ = 0;
+}
+
+std::pair<std::size_t, std::size_t> StreamingTails::Keeps(std::size_t max_values, double low, double high, QuantileMethod method) {
+  // At any count n <= max_values the ranks the lower percentile needs are at most those at
+  // max_values, and those the upper one needs lie at most (max_values - n) q + 1 below theirs
+  // from the top: one more than the bound's own need covers every n.
+  const QuantileRanks lo = RanksOfPercentile(max_values, low, method), hi = RanksOfPercentile(max_values, high, method);
+  return {std::min(max_values, lo.b + 2), std::min(max_values, max_values - hi.a + 1)};
+}
+
+std::size_t StreamingTails::ReservedValues(std::size_t max_values, double low, double high, QuantileMethod method) {
+  const auto [small, large] = Keeps(max_values, low, high, method);
+  return Reserved(small) + Reserved(large);
 }
 
 void StreamingTails::Seed(double below, double above) {

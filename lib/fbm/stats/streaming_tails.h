@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <memory_resource>
 #include <utility>
 #include <vector>
 
@@ -24,8 +25,14 @@ namespace fbm {
 
 class StreamingTails {
  public:
+  // The buffers come from `memory` (the heap by default): a caller that keeps many tails can
+  // place them together (internal::HugePageResource). Copies use the default resource.
+  explicit StreamingTails(std::pmr::memory_resource* memory = std::pmr::get_default_resource()) : small_(memory), large_(memory) {}
   // Sizes the heaps for at most `max_values` values and the levels low <= high (percent).
   void Reset(std::size_t max_values, double low, double high, QuantileMethod method);
+  // The doubles Reset reserves for these arguments (both tails), for a caller that sizes the
+  // memory of many tails at once.
+  static std::size_t ReservedValues(std::size_t max_values, double low, double high, QuantileMethod method);
   // Starts the thresholds at `below` and `above` instead of -inf / +inf (an estimate, e.g. from
   // a sample of the series): values between them are never kept. Exact() says afterwards
   // whether the estimate was safe: at least as many values fell beyond each as that tail keeps.
@@ -61,6 +68,8 @@ class StreamingTails {
   // added, by selection within the tail that holds them.
   std::pair<double, double> OrderStatistics(std::size_t a, std::size_t b);
   void Compact();  // both tails back to their kept size
+  // How many values each tail keeps for these arguments of Reset.
+  static std::pair<std::size_t, std::size_t> Keeps(std::size_t max_values, double low, double high, QuantileMethod method);
 
   double low_ = 0, high_ = 100;
   QuantileMethod method_ = QuantileMethod::kLinear;
@@ -69,7 +78,7 @@ class StreamingTails {
   // The kept values and candidates; a candidate beats the threshold. Until the first
   // compaction the thresholds are infinite and every value is a candidate.
   // Default-initialising: Offer grows them by a whole chunk before it knows how many stay.
-  std::vector<double, internal::DefaultInitAllocator<double>> small_, large_;
+  std::vector<double, internal::DefaultInitPmrAllocator<double>> small_, large_;
   double small_threshold_ = INFINITY, large_threshold_ = -INFINITY;
   bool seeded_ = false;
   std::size_t small_candidates_ = 0, large_candidates_ = 0;  // appended since Reset

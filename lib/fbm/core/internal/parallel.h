@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <exception>
 #include <memory>
+#include <memory_resource>
 #include <thread>
 #include <vector>
 
@@ -95,6 +96,41 @@ struct DefaultInitAllocator : std::allocator<T> {
   void construct(U* p, Args&&... args) {
     ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
   }
+};
+
+// The same for std::pmr containers: default-initialising, from a given memory resource (the
+// default resource when none is given, and for copies).
+template <typename T>
+struct DefaultInitPmrAllocator : std::pmr::polymorphic_allocator<T> {
+  using Base = std::pmr::polymorphic_allocator<T>;
+  template <typename U>
+  struct rebind {
+    using other = DefaultInitPmrAllocator<U>;
+  };
+  DefaultInitPmrAllocator() noexcept = default;
+  DefaultInitPmrAllocator(std::pmr::memory_resource* resource) noexcept : Base(resource) {}  // NOLINT: implicit, as the base's
+  template <typename U>
+  DefaultInitPmrAllocator(const DefaultInitPmrAllocator<U>& other) noexcept : Base(other.resource()) {}
+  DefaultInitPmrAllocator select_on_container_copy_construction() const { return {}; }
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+// A memory resource for std::pmr::monotonic_buffer_resource's blocks: from kHugePageFrom bytes on
+// by AllocateLarge (huge pages advised), smaller ones by operator new. Many small buffers used in
+// turn (the pairwise pass's 4 000 tails of a tile pair, 100 MB at 100 000 frames) then sit on a
+// few dozen huge pages instead of 25 000 small ones, each of whose appends missed the TLB.
+class HugePageResource : public std::pmr::memory_resource {
+ private:
+  void* do_allocate(std::size_t bytes, std::size_t alignment) override;
+  void do_deallocate(void* p, std::size_t bytes, std::size_t alignment) override;
+  bool do_is_equal(const std::pmr::memory_resource& other) const noexcept override { return this == &other; }
 };
 
 }  // namespace fbm::internal
