@@ -71,23 +71,11 @@ inline constexpr std::size_t kHugePageFrom = std::size_t{32} << 20;
 void* AllocateLarge(std::size_t bytes);  // aligned to kHugePage, huge pages advised; throws std::bad_alloc
 void FreeLarge(void* p) noexcept;
 
-// std::allocator that leaves trivially constructible elements uninitialised on resize, so a
-// buffer can be filled once (in parallel) instead of zeroed first; large buffers as above.
-template <typename T>
-struct DefaultInitAllocator : std::allocator<T> {
-  template <typename U>
-  struct rebind {
-    using other = DefaultInitAllocator<U>;
-  };
-  using std::allocator<T>::allocator;
-  T* allocate(std::size_t n) {
-    if (n >= kHugePageFrom / sizeof(T)) return static_cast<T*>(AllocateLarge(n * sizeof(T)));
-    return std::allocator<T>::allocate(n);
-  }
-  void deallocate(T* p, std::size_t n) noexcept {
-    if (n >= kHugePageFrom / sizeof(T)) return FreeLarge(p);
-    std::allocator<T>::deallocate(p, n);
-  }
+// An allocator's construct() that leaves trivially constructible elements uninitialised on
+// resize, so a buffer can be filled once (in parallel) instead of zeroed first.
+template <typename Allocator>
+struct DefaultInitConstruct : Allocator {
+  using Allocator::Allocator;
   template <typename U>
   void construct(U* p) noexcept {
     ::new (static_cast<void*>(p)) U;
@@ -98,28 +86,38 @@ struct DefaultInitAllocator : std::allocator<T> {
   }
 };
 
+// std::allocator, default-initialising; large buffers as above.
+template <typename T>
+struct DefaultInitAllocator : DefaultInitConstruct<std::allocator<T>> {
+  template <typename U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  T* allocate(std::size_t n) {
+    if (n >= kHugePageFrom / sizeof(T)) return static_cast<T*>(AllocateLarge(n * sizeof(T)));
+    return std::allocator<T>::allocate(n);
+  }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (n >= kHugePageFrom / sizeof(T)) return FreeLarge(p);
+    std::allocator<T>::deallocate(p, n);
+  }
+};
+
 // The same for std::pmr containers: default-initialising, from a given memory resource (the
 // default resource when none is given, and for copies).
 template <typename T>
-struct DefaultInitPmrAllocator : std::pmr::polymorphic_allocator<T> {
-  using Base = std::pmr::polymorphic_allocator<T>;
+struct DefaultInitPmrAllocator : DefaultInitConstruct<std::pmr::polymorphic_allocator<T>> {
   template <typename U>
   struct rebind {
     using other = DefaultInitPmrAllocator<U>;
   };
   DefaultInitPmrAllocator() noexcept = default;
-  DefaultInitPmrAllocator(std::pmr::memory_resource* resource) noexcept : Base(resource) {}  // NOLINT: implicit, as the base's
+  DefaultInitPmrAllocator(std::pmr::memory_resource* resource) noexcept  // NOLINT: implicit, as the base's
+      : DefaultInitConstruct<std::pmr::polymorphic_allocator<T>>(resource) {}
   template <typename U>
-  DefaultInitPmrAllocator(const DefaultInitPmrAllocator<U>& other) noexcept : Base(other.resource()) {}
+  DefaultInitPmrAllocator(const DefaultInitPmrAllocator<U>& other) noexcept  // NOLINT: as the base's
+      : DefaultInitConstruct<std::pmr::polymorphic_allocator<T>>(other.resource()) {}
   DefaultInitPmrAllocator select_on_container_copy_construction() const { return {}; }
-  template <typename U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <typename U, typename... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
 };
 
 // A memory resource for std::pmr::monotonic_buffer_resource's blocks: from kHugePageFrom bytes on
