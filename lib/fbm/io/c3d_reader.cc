@@ -444,49 +444,50 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   constexpr int kMarkers = 8;
   constexpr int kChunk = 16384;
   std::atomic<long> beyond_float{0};
+  // One sample: kept marker k at frame f into the capture (a gap, a non-finite value or one
+  // beyond float stays missing).
+  auto decode = [&](int k, int f) {
+    const std::uint8_t* w = data + static_cast<std::size_t>(f) * frame_bytes + static_cast<std::size_t>(kept[k]) * 4 * word_size;
+    double x, y, z;
+    long residual_word;
+    if (is_float) {
+      x = dec.Float(w);
+      y = dec.Float(w + 4);
+      z = dec.Float(w + 8);
+      const float r = dec.Float(w + 12);
+      residual_word = (r >= 0.0f && r < 32768.0f) ? static_cast<long>(r) : -1;
+    } else {
+      x = dec.Int16(w);
+      y = dec.Int16(w + 2);
+      z = dec.Int16(w + 4);
+      residual_word = dec.Int16(w + 6);
+    }
+    const bool zero = x == 0.0 && y == 0.0 && z == 0.0;
+    if (residual_word < 0 || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || (zero && options.zero_is_missing)) {
+      return;
+    }
+    const Eigen::Vector3d p = Eigen::Vector3d(x, y, z) * coord_scale;
+    if (!Trajectories::Storable(p)) {
+      beyond_float.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    cap.points.SetPosition(k, f, p);
+    const std::size_t i = static_cast<std::size_t>(k) * nf + f;
+    cap.residual_steps[i] = static_cast<std::uint8_t>(residual_word & 0xFF);
+    cap.camera_masks[i] = static_cast<std::uint8_t>((residual_word >> 8) & 0x7F);
+  };
   for (int c0 = 0; c0 < nf; c0 += kChunk) {
     const int c1 = std::min(nf, c0 + kChunk);
     internal::ParallelFor(static_cast<std::size_t>(nm), [&](std::size_t k_begin, std::size_t k_end) {
-    for (int f0 = c0; f0 < c1; f0 += kTile) {
-      const int f1 = std::min(c1, f0 + kTile);
-      for (int kb = static_cast<int>(k_begin); kb < static_cast<int>(k_end); kb += kMarkers) {
-      const int ke = std::min(static_cast<int>(k_end), kb + kMarkers);
-      for (int f = f0; f < f1; ++f) {
-        for (int k = kb; k < ke; ++k) {
-          const std::size_t point_offset = static_cast<std::size_t>(kept[k]) * 4 * word_size;
-          const std::uint8_t* w = data + static_cast<std::size_t>(f) * frame_bytes + point_offset;
-          double x, y, z;
-          long residual_word;
-          if (is_float) {
-            x = dec.Float(w);
-            y = dec.Float(w + 4);
-            z = dec.Float(w + 8);
-            const float r = dec.Float(w + 12);
-            residual_word = (r >= 0.0f && r < 32768.0f) ? static_cast<long>(r) : -1;
-          } else {
-            x = dec.Int16(w);
-            y = dec.Int16(w + 2);
-            z = dec.Int16(w + 4);
-            residual_word = dec.Int16(w + 6);
+      for (int f0 = c0; f0 < c1; f0 += kTile) {
+        const int f1 = std::min(c1, f0 + kTile);
+        for (int kb = static_cast<int>(k_begin); kb < static_cast<int>(k_end); kb += kMarkers) {
+          const int ke = std::min(static_cast<int>(k_end), kb + kMarkers);
+          for (int f = f0; f < f1; ++f) {
+            for (int k = kb; k < ke; ++k) decode(k, f);
           }
-          const bool zero = x == 0.0 && y == 0.0 && z == 0.0;
-          if (residual_word < 0 || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) ||
-              (zero && options.zero_is_missing)) {
-            continue;  // stays missing
-          }
-          const Eigen::Vector3d p = Eigen::Vector3d(x, y, z) * coord_scale;
-          if (!Trajectories::Storable(p)) {
-            beyond_float.fetch_add(1, std::memory_order_relaxed);
-            continue;  // stays missing
-          }
-          cap.points.SetPosition(k, f, p);
-          const std::size_t i = static_cast<std::size_t>(k) * nf + f;
-          cap.residual_steps[i] = static_cast<std::uint8_t>(residual_word & 0xFF);
-          cap.camera_masks[i] = static_cast<std::uint8_t>((residual_word >> 8) & 0x7F);
         }
       }
-      }
-    }
     }, static_cast<std::size_t>(std::max(1, (1 << 20) / std::max(1, c1 - c0))));
     if (source != nullptr) {
       const std::size_t from = static_cast<std::size_t>(data - b.data()) + static_cast<std::size_t>(c0) * frame_bytes;
