@@ -26,7 +26,7 @@ void* HugePageResource::do_allocate(std::size_t bytes, std::size_t alignment) {
 
 void HugePageResource::do_deallocate(void* p, std::size_t bytes, std::size_t alignment) {
   if (bytes >= kHugePageFrom && alignment <= kHugePage) return FreeLarge(p);
-  ::operator delete(p, bytes, std::align_val_t{alignment});
+  ::operator delete(p, std::align_val_t{alignment});
 }
 
 }  // namespace fbm::internal
