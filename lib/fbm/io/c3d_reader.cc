@@ -437,7 +437,7 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   // tile, kMarkers markers at a time frame by frame, so that each cache line of a frame that is
   // read (4 float samples) serves all its markers at once while each marker's samples are
   // written contiguously (marker by marker over the tile, every line was read again for each of
-  // its markers: at 1 000 x 100 000 the decoding took 1.3 s more). Chunks
+  // its markers: at 1 000 x 100 000 the read took about 1 s more). Chunks
   // of frames are decoded in turn (markers shared out over threads within a chunk, each thread
   // writing only its own markers' samples), and a mapped file's pages are released behind them.
   constexpr int kTile = 256;

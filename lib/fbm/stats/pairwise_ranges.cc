@@ -201,8 +201,8 @@ PairwiseRanges ComputePairwiseRanges(const PairwiseRangeOptions& o, const Trajec
     // The sample's exact values; SampleThresholds reorders and shortens them.
     std::vector<double> squared_distance, coherence;
     // The tails' buffers together on huge pages (about 100 MB per thread at 100 000 frames, each
-    // tail's end touched in turn for every block): at 1 000 x 100 000 (paper) 49.7-50.3 -> 48.9-49.1
-    // s, as glibc's own huge-page arenas (GLIBC_TUNABLES=glibc.malloc.hugetlb=1) did.
+    // tail's end touched in turn for every block): at 1 000 x 100 000 (paper) 50.4 / 51.2 -> 48.3 /
+    // 50.5 s alternating, about what glibc's own huge-page arenas (GLIBC_TUNABLES=glibc.malloc.hugetlb=1) gave.
     internal::HugePageResource huge_pages;
     const std::size_t most = std::max<std::size_t>(N, 1);  // (no frames: no tail is used)
     std::size_t tail_values = StreamingTails::ReservedValues(most, o.distance_low_percent, o.distance_high_percent, o.quantile);
