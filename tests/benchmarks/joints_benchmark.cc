@@ -3,9 +3,13 @@
 // generated once from a fixed seed.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <map>
+#include <random>
+#include <vector>
 
 #include "fbm/joints/model_joints.h"
+#include "fbm/stats/rigid_fit.h"
 #include "fbm/synth/rigid_chain.h"
 
 namespace {
@@ -76,6 +80,46 @@ void BM_FitModelJoints(benchmark::State& state) {
   state.counters["threads"] = static_cast<double>(state.range(1));
 }
 BENCHMARK(BM_FitModelJoints)->Args({6000, 2})->Args({6000, 1})->Unit(benchmark::kMillisecond);
+
+// The nearest rotation to 4096 cross-covariances of noisy fits (3 to 8 markers, 2 mm noise on
+// a 200 mm cube; every tenth mirrored), by Arg 0: NearestRotationBySvd, 1: NearestRotation.
+// "ratio" is the SVD's time over this one's, both timed in each run.
+void BM_NearestRotation(benchmark::State& state) {
+  static const std::vector<Eigen::Matrix3d> m = [] {
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> u(-100.0, 100.0);
+    std::normal_distribution<double> g(0.0, 1.0), noise(0.0, 2.0);
+    std::vector<Eigen::Matrix3d> out;
+    for (int k = 0; k < 4096; ++k) {
+      Eigen::Matrix3Xd a(3, 3 + k % 6);
+      for (Eigen::Index i = 0; i < a.cols(); ++i) a.col(i) = Eigen::Vector3d(u(rng), u(rng), u(rng));
+      const Eigen::Matrix3d r = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+      Eigen::Matrix3Xd b = r * a;
+      for (Eigen::Index i = 0; i < b.cols(); ++i) b.col(i) += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+      if (k % 10 == 0) b.row(0) *= -1.0;
+      const Eigen::Matrix3Xd a0 = a.colwise() - a.rowwise().mean(), b0 = b.colwise() - b.rowwise().mean();
+      out.push_back(b0 * a0.transpose());
+    }
+    return out;
+  }();
+  const auto time = [&](auto&& f) {
+    const auto start = std::chrono::steady_clock::now();
+    double sum = 0;
+    for (const Eigen::Matrix3d& x : m) sum += f(x)(0, 0);
+    benchmark::DoNotOptimize(sum);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  double svd_s = 0, polar_s = 0;
+  for (auto _ : state) {
+    const double svd = time(fbm::NearestRotationBySvd), polar = time(fbm::NearestRotation);
+    svd_s += svd;
+    polar_s += polar;
+    state.SetIterationTime(state.range(0) == 0 ? svd : polar);
+  }
+  state.counters["ns_per_matrix"] = 1e9 * (state.range(0) == 0 ? svd_s : polar_s) / (static_cast<double>(state.iterations()) * 4096.0);
+  state.counters["ratio"] = svd_s / polar_s;
+}
+BENCHMARK(BM_NearestRotation)->ArgName("polar")->Arg(0)->Arg(1)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -2,6 +2,8 @@
 
 #include <random>
 
+#include <Eigen/SVD>
+
 #include <gtest/gtest.h>
 
 namespace fbm {
@@ -85,6 +87,71 @@ TEST(RigidFit, RmsMatchesBruteForce) {
     p.translation() += 0.01 * Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
     EXPECT_GT(((p * a) - b).squaredNorm(), d.squaredNorm());
   }
+}
+
+// m = U diag(s) V^T with random U, V (each a rotation, times -1 when `flip_u`).
+Eigen::Matrix3d WithSingularValues(const Eigen::Vector3d& s, bool flip_u, std::mt19937_64& rng) {
+  const Eigen::Matrix3d u = (flip_u ? -1.0 : 1.0) * RandomIsometry(rng).linear();
+  return u * s.asDiagonal() * RandomIsometry(rng).linear().transpose();
+}
+
+// Both ways are backward stable, so they agree to round-off times the nearest rotation's
+// condition number, s1 / (s2 + e s3) with e = sign(det m) (Higham, Functions of Matrices, 8.1).
+void ExpectSameRotation(const Eigen::Matrix3d& m, const char* what) {
+  const Eigen::Matrix3d fast = NearestRotation(m), svd = NearestRotationBySvd(m);
+  const Eigen::Vector3d s = Eigen::JacobiSVD<Eigen::Matrix3d>(m).singularValues();
+  const double condition = s(0) / (s(1) + (m.determinant() < 0 ? -s(2) : s(2)));
+  EXPECT_LT((fast - svd).cwiseAbs().maxCoeff(), 1e-13 + 1e-15 * condition) << what << " (condition " << condition << ")\n" << m;
+  EXPECT_NEAR(fast.determinant(), 1.0, 1e-12) << what;
+  EXPECT_LT((fast.transpose() * fast - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 1e-14) << what;
+}
+
+TEST(NearestRotation, AgreesWithTheSvdOnEveryKindOfMatrix) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double scale = std::pow(10.0, 8.0 * u(rng) - 2.0);  // 0.01 .. 1e6, as mm^2 sums are
+    // Full rank, conditioned from 1 to 1e8 (log-uniform), both signs of det(U V^T).
+    const double s2 = std::pow(10.0, -4.0 * u(rng)), s3 = s2 * std::pow(10.0, -4.0 * u(rng));
+    ExpectSameRotation(scale * WithSingularValues({1.0, s2, s3}, false, rng), "full rank");
+    ExpectSameRotation(scale * WithSingularValues({1.0, s2, s3}, true, rng), "full rank, det < 0");
+    // Rank 2 (three markers, or a planar set), either sign of det(U V^T).
+    ExpectSameRotation(scale * WithSingularValues({1.0, s2, 0.0}, trial % 2 == 0, rng), "rank 2");
+    // Reflections about the point where the iteration hands over to the SVD: s3 = s1 s2 / |m|^2,
+    // that is y = s3^2 solving y^2 + (1 + t^2) y - t^2 = 0 for singular values (1, t, s3).
+    const double t = 0.5 + 0.5 * u(rng), p = 1.0 + t * t;
+    const double edge = std::sqrt(0.5 * (std::sqrt(p * p + 4.0 * t * t) - p));
+    ExpectSameRotation(WithSingularValues({1.0, t, edge * (0.9 + 0.2 * u(rng))}, true, rng), "near s3 = s1 s2");
+  }
+  // A rotation is its own nearest rotation (by pi included), and so is a positive multiple.
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Matrix3d r = RandomIsometry(rng).linear();
+    EXPECT_LT((NearestRotation(3.0 * r) - r).cwiseAbs().maxCoeff(), 1e-14);
+  }
+  const Eigen::Matrix3d pi = Eigen::AngleAxisd(M_PI, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  EXPECT_LT((NearestRotation(pi) - pi).cwiseAbs().maxCoeff(), 1e-14);
+  // The cross-covariances of real fits: noisy 3- to 8-marker clusters, and mirrored ones.
+  std::normal_distribution<double> noise(0.0, 2.0);
+  for (int trial = 0; trial < 500; ++trial) {
+    const Eigen::Matrix3Xd a = RandomPoints(3 + trial % 6, rng);
+    Eigen::Matrix3Xd b = RandomIsometry(rng).linear() * a;
+    for (int i = 0; i < b.cols(); ++i) b.col(i) += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    if (trial % 5 == 0) b.row(trial % 3) *= -1.0;
+    const Eigen::Matrix3Xd a0 = a.colwise() - a.rowwise().mean(), b0 = b.colwise() - b.rowwise().mean();
+    ExpectSameRotation(b0 * a0.transpose(), "fit");
+  }
+}
+
+TEST(NearestRotation, DegenerateMatricesGoToTheSvd) {
+  // Rank 1 (collinear points), zero, and non-finite matrices: the same answer as the SVD's,
+  // whatever it is (the fits refuse these before asking).
+  std::mt19937_64 rng(8);
+  const Eigen::Matrix3d rank1 = WithSingularValues({5.0, 0.0, 0.0}, false, rng);
+  EXPECT_TRUE(NearestRotation(rank1).isApprox(NearestRotationBySvd(rank1)));
+  EXPECT_TRUE(NearestRotation(Eigen::Matrix3d::Zero()).isApprox(NearestRotationBySvd(Eigen::Matrix3d::Zero())));
+  Eigen::Matrix3d nan = Eigen::Matrix3d::Identity();
+  nan(1, 2) = NAN;
+  EXPECT_EQ(NearestRotation(nan).allFinite(), NearestRotationBySvd(nan).allFinite());
 }
 
 }  // namespace

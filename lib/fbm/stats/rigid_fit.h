@@ -22,7 +22,19 @@ struct RigidFit {
 // The rotation nearest to m in the Frobenius norm (det +1; U diag(1, 1, det(U V^T)) V^T of m's
 // SVD): the Kabsch solution for m = sum b_i a_i^T, and the chordal mean of rotations for their
 // average.
+//
+// Computed as the orthogonal polar factor of x = m / |m| + cof(m / |m|) by Higham's scaled
+// Newton iteration, X <- (g X + X^-T / g) / 2, about a fifth of the SVD's cost. With
+// m = U S V^T, cof(x) = det(U V^T) U diag(s2 s3, s1 s3, s1 s2) V^T, so x's polar factor is
+// U diag(1, 1, det(U V^T)) V^T unless det(U V^T) = -1 and s3 > s1 s2 (m / |m|'s singular values),
+// rank 2 included (three markers, or any planar set, give a rank-2 m). Falls back to
+// NearestRotationBySvd in that case (a clear reflection), when m has rank below 2 (or is not
+// finite), or when the iteration does not end on a rotation; either way the result agrees with
+// NearestRotationBySvd to round-off (tests/stats/rigid_fit_test.cc).
 Eigen::Matrix3d NearestRotation(const Eigen::Matrix3d& m);
+
+// The same rotation from m's SVD (Eigen::JacobiSVD): the reference, and the fallback.
+Eigen::Matrix3d NearestRotationBySvd(const Eigen::Matrix3d& m);
 
 // a, b: 3 x n, n >= 0, same n. min_spread_mm >= 0.
 RigidFit FitRigidTransform(const Eigen::Ref<const Eigen::Matrix3Xd>& a, const Eigen::Ref<const Eigen::Matrix3Xd>& b,

@@ -83,8 +83,10 @@ std::vector<Eigen::Vector3d> ContactPoints(const std::vector<std::vector<Eigen::
   out.reserve(frames.size());
   for (const auto& f : frames) {
     std::size_t lo = 0;
+    double lowest = n.dot(f[0]);
     for (std::size_t i = 1; i < f.size(); ++i) {
-      if (n.dot(f[i]) < n.dot(f[lo])) lo = i;
+      const double h = n.dot(f[i]);
+      if (h < lowest) lo = i, lowest = h;
     }
     out.push_back(f[lo]);
   }
