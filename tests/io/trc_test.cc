@@ -47,7 +47,9 @@ TEST(Trc, RoundTripKeepsGapsAndNeverWritesNan) {
   for (int m = 0; m < cap.NumMarkers(); ++m) {
     for (int f = 0; f < cap.NumFrames(); ++f) {
       ASSERT_EQ(back.points.IsValid(m, f), cap.points.IsValid(m, f));
-      if (cap.points.IsValid(m, f)) ASSERT_EQ(back.points.Position(m, f), cap.points.Position(m, f));
+      if (cap.points.IsValid(m, f)) {
+        ASSERT_EQ(back.points.Position(m, f), cap.points.Position(m, f));
+      }
     }
   }
 }
@@ -59,7 +61,9 @@ TEST(Trc, RoundTripKeepsEveryFloat) {
   for (int m = 0; m < cap.NumMarkers(); ++m) {
     for (int f = 0; f < cap.NumFrames(); ++f) {
       ASSERT_EQ(back.points.IsValid(m, f), cap.points.IsValid(m, f));
-      if (cap.points.IsValid(m, f)) ASSERT_EQ(back.points.Position(m, f), cap.points.Position(m, f)) << m << " " << f;
+      if (cap.points.IsValid(m, f)) {
+        ASSERT_EQ(back.points.Position(m, f), cap.points.Position(m, f)) << m << " " << f;
+      }
     }
   }
 }

@@ -42,7 +42,9 @@ TEST(Tsv, RoundTripKeepsEveryFloat) {
   for (int m = 0; m < cap.NumMarkers(); ++m) {
     for (int f = 0; f < cap.NumFrames(); ++f) {
       ASSERT_EQ(back.points.IsValid(m, f), cap.points.IsValid(m, f));
-      if (cap.points.IsValid(m, f)) ASSERT_EQ(back.points.Position(m, f), cap.points.Position(m, f)) << m << " " << f;
+      if (cap.points.IsValid(m, f)) {
+        ASSERT_EQ(back.points.Position(m, f), cap.points.Position(m, f)) << m << " " << f;
+      }
     }
   }
   cap.labels[0] = "a\tb";

@@ -149,7 +149,9 @@ TEST(StreamingTails, BuffersComeFromTheirMemoryResourceAsReserved) {
       t->Offer(values.data(), n / 2);
       t->Offer(values.data() + n / 2, n - n / 2);
     }
-    if (n > 1000) EXPECT_GT(counting.bytes, StreamingTails::ReservedValues(n, low, high, QuantileMethod::kLinear) * sizeof(double));
+    if (n > 1000) {
+      EXPECT_GT(counting.bytes, StreamingTails::ReservedValues(n, low, high, QuantileMethod::kLinear) * sizeof(double));
+    }
     std::vector<double> first(values.begin(), values.begin() + static_cast<long>(n));
     const double expected = InterPercentileRange(first, low, high, QuantileMethod::kLinear);
     EXPECT_EQ(placed.Range(), expected);

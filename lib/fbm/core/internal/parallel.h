@@ -65,9 +65,13 @@ void ParallelFor(std::size_t n, Fn fn, std::size_t min_per_thread = 1, unsigned 
 // Buffers of at least kHugePageFrom bytes are placed on 2 MiB boundaries and offered to the
 // kernel's transparent huge pages (madvise): a capture's 1.3 GB then costs some 650 page faults
 // instead of 330 000, which on a virtual machine are most of the time its first touch takes.
-// Where the kernel has no such pages (or they are off) the advice is ignored.
+// Where the kernel has no such pages (or they are off) the advice is ignored. From 4 MiB on (32
+// until the thirteenth session of issue 11): rounding to whole huge pages then adds at most half
+// a buffer's size, and the dense human's 120 x 4 000 (a 5.8 MB capture) took 0.15-0.16 s instead of
+// 0.17 s (2 529 page faults instead of 5 505), peak 33 MB instead of 26 (whole huge pages of the
+// tails' reserves are resident); the 1 000 x 100 000 chain's peak stayed 2.07 GB.
 inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
-inline constexpr std::size_t kHugePageFrom = std::size_t{32} << 20;
+inline constexpr std::size_t kHugePageFrom = std::size_t{4} << 20;
 void* AllocateLarge(std::size_t bytes);  // aligned to kHugePage, huge pages advised; throws std::bad_alloc
 void FreeLarge(void* p) noexcept;
 
