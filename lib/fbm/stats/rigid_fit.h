@@ -25,8 +25,8 @@ struct RigidFit {
 //
 // Computed as the orthogonal polar factor of x = m / |m| + cof(m / |m|) by Higham's scaled
 // Newton iteration, X <- (g X + X^-T / g) / 2, in 4-6 steps: 2.6x faster than the SVD
-// (`BM_NearestRotation`). With
-// m = U S V^T, cof(x) = det(U V^T) U diag(s2 s3, s1 s3, s1 s2) V^T, so x's polar factor is
+// (`BM_NearestRotation`). With m = U S V^T, cof(x) = det(U V^T) U diag(s2 s3, s1 s3, s1 s2) V^T,
+// so x's polar factor is
 // U diag(1, 1, det(U V^T)) V^T unless det(U V^T) = -1 and s3 > s1 s2 (m / |m|'s singular values),
 // rank 2 included (three markers, or any planar set, give a rank-2 m). Falls back to
 // NearestRotationBySvd in that case (a clear reflection), when m has rank below 2 (or is not
