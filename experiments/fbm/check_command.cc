@@ -16,7 +16,7 @@ void AddCheckCommand(CLI::App& app) {
     std::string capture, model, out;
     bool json = false;
     ArtefactCheckOptions check;
-    ReadOptions read;
+    ReadOptions read{.keep_quality = false};  // no capture is written back
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("check", "find label swaps, jumps, slides and spikes from the FBM (markers leaving their group)");

@@ -17,7 +17,7 @@ namespace {
 struct InferCommandArgs {
   std::string file, model_out, dot_out, matrices_prefix;
   bool drop_unseen = false, strict = false;
-  ReadOptions read;
+  ReadOptions read{.keep_quality = false};  // no capture is written back
   InferArgs infer;
 };
 

@@ -16,7 +16,7 @@ namespace {
 struct InfoArgs {
   std::string file;
   bool json = false;
-  ReadOptions read;
+  ReadOptions read{.keep_quality = false};  // no capture is written back
 };
 
 nlohmann::json InfoJson(const Capture& cap) {

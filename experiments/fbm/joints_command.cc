@@ -23,7 +23,7 @@ struct JointsArgs {
   int threads = 0;
   bool relink = false;
   bool no_hinges = false;
-  ReadOptions read;
+  ReadOptions read{.keep_quality = false};  // no capture is written back
 };
 
 std::string Mm(double x) {

@@ -18,7 +18,7 @@ void AddViewCommand(CLI::App& app) {
   struct Args {
     std::string capture, model, joints, truth, out;
     int step = 0;
-    ReadOptions read;
+    ReadOptions read{.keep_quality = false};  // no capture is written back
   };
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("view", "write a self-contained HTML page that shows the FBM in 3-D");

@@ -56,6 +56,25 @@ TEST(C3dRoundTrip, FloatIsExactWithGapsResidualsAndMasks) {
   }
 }
 
+// keep_quality = false (what infer, joints, check, view and info read with): the same samples
+// and metadata to the bit, without the residual and camera-mask arrays; in both storages.
+TEST(C3dRoundTrip, WithoutQualityTheSamplesAreTheSame) {
+  const Capture cap = testing::MakeRandomCapture({.num_markers = 9, .num_frames = 400, .gap_fraction = 0.2, .seed = 6});
+  for (const C3dStorage storage : {C3dStorage::kFloat, C3dStorage::kInt16}) {
+    const std::string bytes = EncodeC3d(cap, {.storage = storage});
+    const Capture with = ParseC3d(Bytes(bytes), "mem.c3d");
+    const Capture without = ParseC3d(Bytes(bytes), "mem.c3d", {.keep_quality = false});
+    ASSERT_TRUE(with.HasQuality());
+    EXPECT_FALSE(without.HasQuality());
+    EXPECT_TRUE(without.camera_masks.empty());
+    ExpectSameSamples(with, without, 0.0);
+    EXPECT_EQ(with.rate_hz, without.rate_hz);
+    EXPECT_EQ(with.c3d_point_scale, without.c3d_point_scale);
+    EXPECT_EQ(with.source.storage, without.source.storage);
+    EXPECT_EQ(with.source.warnings, without.source.warnings);
+  }
+}
+
 TEST(C3dRoundTrip, Int16IsWithinQuantisation) {
   const Capture cap = testing::MakeRandomCapture({.num_markers = 5, .num_frames = 300, .seed = 4});
   const Capture back = ParseC3d(Bytes(EncodeC3d(cap, {.storage = C3dStorage::kInt16})), "mem.c3d");

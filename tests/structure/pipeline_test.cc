@@ -74,6 +74,53 @@ TEST(Pipeline, SameInputSameModel) {
   for (std::size_t g = 0; g < a.groups.size(); ++g) EXPECT_EQ(a.groups[g].markers, b.groups[g].markers);
 }
 
+// Dropping a never-seen marker keeps every other marker's samples, label, description, residuals
+// and camera masks in order, and the capture's metadata.
+TEST(Pipeline, DroppingUnseenMarkersKeepsTheOthersWhole) {
+  Capture c = synth::GenerateRigidChain({.num_segments = 2, .markers_per_segment = 3, .seconds = 2});
+  c.source.path = "x.c3d";
+  c.c3d_point_scale = 0.25;
+  const int M = c.NumMarkers(), N = c.NumFrames();
+  c.descriptions.clear();
+  c.residual_steps.clear();
+  c.camera_masks.clear();
+  for (int m = 0; m < M; ++m) {
+    c.descriptions.push_back("d" + std::to_string(m));
+    for (int f = 0; f < N; ++f) {
+      c.residual_steps.push_back(static_cast<std::uint8_t>((m * 7 + f) % 251));
+      c.camera_masks.push_back(static_cast<std::uint8_t>((m + 3 * f) % 127));
+    }
+  }
+  for (const int unseen : {0, 4, M - 1}) {
+    Capture u = c;
+    for (int f = 0; f < N; ++f) u.points.SetMissing(unseen, f);
+    std::vector<std::string> dropped;
+    const Capture kept = DropNeverSeenMarkers(u, &dropped);
+    EXPECT_EQ(dropped, (std::vector<std::string>{c.labels[unseen]}));
+    ASSERT_EQ(kept.NumMarkers(), M - 1);
+    ASSERT_EQ(kept.NumFrames(), N);
+    EXPECT_EQ(kept.source.path, "x.c3d");
+    EXPECT_EQ(kept.rate_hz, c.rate_hz);
+    EXPECT_EQ(kept.c3d_point_scale, 0.25);
+    ASSERT_EQ(kept.residual_steps.size(), static_cast<std::size_t>((M - 1) * N));
+    ASSERT_EQ(kept.camera_masks.size(), kept.residual_steps.size());
+    for (int k = 0, m = 0; m < M; ++m) {
+      if (m == unseen) continue;
+      EXPECT_EQ(kept.labels[k], c.labels[m]);
+      EXPECT_EQ(kept.descriptions[k], c.descriptions[m]);
+      for (int f = 0; f < N; ++f) {
+        ASSERT_EQ(kept.points.IsValid(k, f), c.points.IsValid(m, f));
+        if (c.points.IsValid(m, f)) {
+          ASSERT_EQ(kept.points.Position(k, f), c.points.Position(m, f));
+        }
+        ASSERT_EQ(kept.residual_steps[static_cast<std::size_t>(k) * N + f], c.residual_steps[static_cast<std::size_t>(m) * N + f]);
+        ASSERT_EQ(kept.camera_masks[static_cast<std::size_t>(k) * N + f], c.camera_masks[static_cast<std::size_t>(m) * N + f]);
+      }
+      ++k;
+    }
+  }
+}
+
 TEST(Pipeline, RefusesInputItCannotUse) {
   Capture c = synth::GenerateRigidChain({.num_segments = 2, .markers_per_segment = 2, .seconds = 5});
   c.source.path = "x.c3d";

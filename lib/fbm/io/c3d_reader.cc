@@ -427,8 +427,11 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   const int nf = static_cast<int>(num_frames);
   cap.points = Trajectories(nm, nf);
   const std::size_t ns = static_cast<std::size_t>(nm) * static_cast<std::size_t>(nf);
-  cap.residual_steps.assign(ns, 0);
-  cap.camera_masks.assign(ns, 0);
+  const bool quality = options.keep_quality;
+  if (quality) {
+    cap.residual_steps.assign(ns, 0);
+    cap.camera_masks.assign(ns, 0);
+  }
   const double abs_scale = std::abs(scale);
   cap.c3d_point_scale = abs_scale * unit_scale;
   const double coord_scale = (is_float ? 1.0 : scale) * unit_scale;
@@ -472,6 +475,7 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
       return;
     }
     cap.points.SetPosition(k, f, p);
+    if (!quality) return;
     const std::size_t i = static_cast<std::size_t>(k) * nf + f;
     cap.residual_steps[i] = static_cast<std::uint8_t>(residual_word & 0xFF);
     cap.camera_masks[i] = static_cast<std::uint8_t>((residual_word >> 8) & 0x7F);

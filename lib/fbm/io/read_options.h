@@ -17,6 +17,10 @@ struct ReadOptions {
   // exports store gaps that way, and a real marker at the lab origin to the last bit is
   // implausible; switch off for synthetic data that may sit at the origin.
   bool zero_is_missing = true;
+  // Keep each C3D sample's residual and camera mask (Capture::residual_steps, camera_masks): one
+  // byte each per sample, 200 MB at 1 000 markers x 100 000 frames. Only writing a capture back
+  // out needs them; the commands that only analyse one (infer, joints, check, view) leave them out.
+  bool keep_quality = true;
 
   bool IsValid(std::string* /*error*/) const { return true; }
 };

@@ -127,21 +127,27 @@ Capture DropNeverSeenMarkers(Capture cap, std::vector<std::string>* dropped) {
     }
   }
   if (static_cast<int>(keep.size()) == cap.NumMarkers()) return cap;  // nothing to drop: no copy
-  Capture out = cap;
-  out.points = cap.points.SelectMarkers(keep);
+  // The per-marker arrays moved out first: the rest of `cap` (its metadata) moves into `out`, so
+  // that only the kept markers' samples are copied (copying `cap` whole held the samples three
+  // times at once).
+  const Trajectories points = std::move(cap.points);
+  const std::vector<std::string> labels = std::move(cap.labels), descriptions = std::move(cap.descriptions);
+  const std::vector<std::uint8_t> residual_steps = std::move(cap.residual_steps), camera_masks = std::move(cap.camera_masks);
+  Capture out = std::move(cap);
+  out.points = points.SelectMarkers(keep);
   out.labels.clear();
   out.descriptions.clear();
   out.residual_steps.clear();
   out.camera_masks.clear();
-  const std::size_t nf = static_cast<std::size_t>(cap.NumFrames());
+  const std::size_t nf = static_cast<std::size_t>(points.NumFrames());
   for (int m : keep) {
-    out.labels.push_back(cap.labels[m]);
-    if (m < static_cast<int>(cap.descriptions.size())) out.descriptions.push_back(cap.descriptions[m]);
-    if (cap.HasQuality()) {
-      out.residual_steps.insert(out.residual_steps.end(), cap.residual_steps.begin() + static_cast<long>(m * nf),
-                                cap.residual_steps.begin() + static_cast<long>((m + 1) * nf));
-      out.camera_masks.insert(out.camera_masks.end(), cap.camera_masks.begin() + static_cast<long>(m * nf),
-                              cap.camera_masks.begin() + static_cast<long>((m + 1) * nf));
+    out.labels.push_back(labels[m]);
+    if (m < static_cast<int>(descriptions.size())) out.descriptions.push_back(descriptions[m]);
+    if (!residual_steps.empty()) {
+      out.residual_steps.insert(out.residual_steps.end(), residual_steps.begin() + static_cast<long>(m * nf),
+                                residual_steps.begin() + static_cast<long>((m + 1) * nf));
+      out.camera_masks.insert(out.camera_masks.end(), camera_masks.begin() + static_cast<long>(m * nf),
+                              camera_masks.begin() + static_cast<long>((m + 1) * nf));
     }
   }
   if (out.descriptions.size() != keep.size()) out.descriptions.clear();
