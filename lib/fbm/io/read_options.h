@@ -19,7 +19,8 @@ struct ReadOptions {
   bool zero_is_missing = true;
   // Keep each C3D sample's residual and camera mask (Capture::residual_steps, camera_masks): one
   // byte each per sample, 200 MB at 1 000 markers x 100 000 frames. Only writing a capture back
-  // out needs them; the commands that only analyse one (infer, joints, check, view) leave them out.
+  // out needs them (convert, fill); the commands that only analyse one (infer, joints, check, view,
+  // info) leave them out.
   bool keep_quality = true;
 
   bool IsValid(std::string* /*error*/) const { return true; }
