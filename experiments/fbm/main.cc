@@ -2,6 +2,10 @@
 #include <cstdio>
 #include <exception>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "experiments/fbm/commands.h"
 #include "fbm/core/error.h"
 
@@ -19,6 +23,16 @@ void AddReadOptions(CLI::App* app, ReadOptions* options) {
 }  // namespace fbm::cli
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // Memory freed by one step is reused by the next instead of going back to the system and being
+  // faulted in again page by page (a page fault costs microseconds, more in a virtual machine):
+  // the heap keeps 16 MB when it shrinks and grows by as much, and blocks below 32 MB come from
+  // it rather than from a fresh mapping each (glibc's default adapts its threshold only after a
+  // freed block). Larger blocks (a long capture's samples) are still mapped, and returned when
+  // freed. `fbm infer` on the dense human: 2 300 -> 1 600 page faults (README, speed).
+  mallopt(M_TOP_PAD, 16 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+#endif
   CLI::App app{"fbm: Functional Body Mesh, kinematic structure from marker trajectories",
                "fbm"};
   app.set_version_flag("--version", FBM_VERSION);

@@ -115,8 +115,34 @@ TEST(RelativeSpread, TheAmplitudeOfASlideWhereverTheReferenceFalls) {
     const double direct = ComputeRelativeSpread(t, cluster, 4, reference);
     EXPECT_FALSE(std::isnan(direct));
     EXPECT_EQ(ComputeRelativeSpread(t, poses, cluster, 4, reference), direct) << reference;
+    const double displacement = ComputeRelativeDisplacement(t, cluster, 4, reference);
+    EXPECT_FALSE(std::isnan(displacement));
+    EXPECT_EQ(ComputeRelativeDisplacement(t, poses, cluster, 4, reference), displacement) << reference;
   }
+  // Fewer than 20 usable frames (the marker at frames 2, 102, ... but 602 and 1302), with the
+  // marker valid at the poses' reference frame (2): NaN both ways, from the poses too.
+  Trajectories few = t;
+  for (int f = 0; f < N; ++f) {
+    if (f % 100 != 2) few.SetMissing(4, f);
+  }
+  const ClusterPoses poses = ComputeClusterPoses(few, cluster, 2);
+  ASSERT_EQ(poses.reference_frame, 2);
+  EXPECT_TRUE(std::isnan(ComputeRelativeDisplacement(few, cluster, 4, 2)));
+  EXPECT_TRUE(std::isnan(ComputeRelativeDisplacement(few, poses, cluster, 4, 2)));
+  EXPECT_TRUE(std::isnan(ComputeRelativeSpread(few, poses, cluster, 4, 2)));
   EXPECT_FALSE(t.IsValid(4, ComputeClusterPoses(t, cluster, 14).reference_frame));  // the fallback was taken
+
+  // The poses do not depend on the threads that fit them.
+  const ClusterPoses one = ComputeClusterPoses(t, cluster, 14, kMotionFrames, 1);
+  for (int threads : {2, 3, 0}) {
+    const ClusterPoses many = ComputeClusterPoses(t, cluster, 14, kMotionFrames, threads);
+    EXPECT_EQ(many.frames, one.frames) << threads;
+    EXPECT_EQ(many.reference_frame, one.reference_frame);
+    ASSERT_EQ(many.reference_from_world.size(), one.reference_from_world.size());
+    for (std::size_t i = 0; i < one.frames.size(); ++i) {
+      EXPECT_TRUE(many.reference_from_world[i].matrix() == one.reference_from_world[i].matrix()) << threads << " " << i;
+    }
+  }
 }
 
 // A chain of three parts: A (4 markers) moves freely; B (3 markers) turns about the joint J_AB,

@@ -1,6 +1,7 @@
 #include "fbm/structure/auto_inference.h"
 
 #include <algorithm>
+#include <atomic>
 #include <optional>
 #include <cmath>
 #include <functional>
@@ -483,15 +484,19 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     for (int i = 0; i < C; ++i) {
       if ((*cs)[i].size() >= 3) large[sets.Find(i)].insert(large[sets.Find(i)].end(), (*cs)[i].begin(), (*cs)[i].end());
     }
-    // Whether piece a (two markers) slides in the frame of large cluster r without turning; the
-    // cluster's poses are fitted once for all the pieces tried against it.
+    // Each large cluster's poses, fitted once for all the pieces tried against it (the same
+    // displacements and spreads as fitted for each).
     std::vector<std::optional<ClusterPoses>> large_poses(C);
+    auto poses_of = [&](int r) -> const ClusterPoses& {
+      if (!large_poses[r]) large_poses[r] = ComputeClusterPoses(t, large[r], tdcb.static_frame, kMotionFrames, range_options.num_threads);
+      return *large_poses[r];
+    };
+    // Whether piece a (two markers) slides in the frame of large cluster r without turning.
     auto slides = [&](const std::vector<int>& a, int r) {
       const std::vector<int>& c = large[r];
-      if (!large_poses[r]) large_poses[r] = ComputeClusterPoses(t, c, tdcb.static_frame);
       double moved = 0, sigma_ac = 0;
       for (int x : a) {
-        const double d = ComputeRelativeSpread(t, *large_poses[r], c, x, tdcb.static_frame);
+        const double d = ComputeRelativeSpread(t, poses_of(r), c, x, tdcb.static_frame);
         if (!(d <= allowance)) return false;  // NaN: no
         moved = std::max(moved, d);
       }
@@ -510,7 +515,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
         const double mean = large[r].empty() || cores_differ(r, i) ? NAN : MeanBetween(z, a, large[r]);
         if (!(mean <= best_mean)) continue;
         bool rides = true;
-        for (int x : a) rides = rides && ComputeRelativeDisplacement(t, large[r], x, tdcb.static_frame) <= allowance;  // NaN: no
+        for (int x : a) rides = rides && ComputeRelativeDisplacement(t, poses_of(r), large[r], x, tdcb.static_frame) <= allowance;  // NaN: no
         if (rides) best = r, best_mean = mean;
       }
       if (best < 0 && a.size() == 2 && options.slide_min_noise > 0) {  // a sliding piece, whatever its ratios
@@ -567,11 +572,24 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       for (int m = 0; m < M; ++m) {
         if (core[m] >= 0) members[core[m]].push_back(m);
       }
-      DisjointSets sets(num_cores);
+      // Each test compares two cores' own markers, whatever was joined before it: all of them
+      // first, on all threads, then the joins in the order of the pairs.
+      std::vector<std::pair<int, int>> pairs;
       for (int i = 0; i < num_cores; ++i) {
-        for (int j = i + 1; j < num_cores; ++j) {
-          if (sets.Find(i) != sets.Find(j) && turn_together(members[i], members[j], false)) sets.Join(i, j), ++unified;
+        for (int j = i + 1; j < num_cores; ++j) pairs.emplace_back(i, j);
+      }
+      std::vector<char> turns(pairs.size(), 0);
+      std::atomic<std::size_t> next{0};
+      const int threads = range_options.num_threads > 0 ? range_options.num_threads : internal::HardwareThreads();
+      internal::RunOnThreads(std::max(1, std::min<int>(threads, static_cast<int>(pairs.size()))), [&](int) {
+        for (std::size_t k; (k = next.fetch_add(1)) < pairs.size();) {
+          turns[k] = turn_together(members[pairs[k].first], members[pairs[k].second], false);
         }
+      });
+      DisjointSets sets(num_cores);
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const auto [i, j] = pairs[k];
+        if (sets.Find(i) != sets.Find(j) && turns[k]) sets.Join(i, j), ++unified;
       }
       for (int m = 0; m < M; ++m) {
         if (core[m] >= 0) core[m] = sets.Find(core[m]);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fbm/core/internal/parallel.h"
 #include "fbm/stats/quantile.h"
 #include "fbm/stats/rigid_fit.h"
 #include "fbm/stats/sphere_fit.h"
@@ -132,17 +133,22 @@ std::vector<Eigen::Vector3d> MarkerInClusterFrame(const Trajectories& t, const s
   return mapped;
 }
 
+// The 99th percentile of the distances of `mapped` from `reference`; NaN when empty.
+double DisplacementFromReference(const std::vector<Eigen::Vector3d>& mapped, const Eigen::Vector3d& reference) {
+  if (mapped.empty()) return NAN;
+  std::vector<double> moved;
+  moved.reserve(mapped.size());
+  for (const Eigen::Vector3d& q : mapped) moved.push_back((q - reference).norm());
+  return Percentile(moved, 99.0);
+}
+
 }  // namespace
 
 double ComputeRelativeDisplacement(const Trajectories& t, const std::vector<int>& cluster, int marker, int reference_frame,
                                    int max_frames) {
   Eigen::Vector3d m_ref;
   const std::vector<Eigen::Vector3d> mapped = MarkerInClusterFrame(t, cluster, marker, reference_frame, max_frames, &m_ref);
-  if (mapped.empty()) return NAN;
-  std::vector<double> moved;
-  moved.reserve(mapped.size());
-  for (const Eigen::Vector3d& q : mapped) moved.push_back((q - m_ref).norm());
-  return Percentile(moved, 99.0);
+  return DisplacementFromReference(mapped, m_ref);
 }
 
 namespace {
@@ -169,27 +175,56 @@ double ComputeRelativeSpread(const Trajectories& t, const std::vector<int>& clus
   return SpreadAboutMedian(MarkerInClusterFrame(t, cluster, marker, reference_frame, max_frames, &m_ref));
 }
 
+namespace {
+
+// The marker mapped into the cluster's reference frame at the poses' frames where it is valid
+// (the frames and transforms MarkerInClusterFrame would fit, in the same order), and its position
+// at the reference frame; false when the direct computation would start from another reference
+// frame (the marker is not valid at the poses' own, or the poses are of other settings): then
+// nothing is mapped.
+bool MarkerFromPoses(const Trajectories& t, const ClusterPoses& posed, const std::vector<int>& cluster, int marker,
+                     int reference_frame, int max_frames, std::vector<Eigen::Vector3d>* mapped, Eigen::Vector3d* at_reference) {
+  if (posed.reference_frame < 0 || posed.max_frames != max_frames || !t.IsValid(marker, posed.reference_frame) ||
+      ReferenceFrame(t, cluster, reference_frame) != posed.reference_frame) {
+    return false;
+  }
+  *at_reference = t.Position(marker, posed.reference_frame);
+  for (std::size_t i = 0; i < posed.frames.size(); ++i) {
+    const int f = posed.frames[i];
+    if (t.IsValid(marker, f)) mapped->push_back(posed.reference_from_world[i] * Eigen::Vector3d(t.Position(marker, f)));
+  }
+  if (mapped->size() < 20) mapped->clear();
+  return true;
+}
+
+}  // namespace
+
 double ComputeRelativeSpread(const Trajectories& t, const ClusterPoses& posed, const std::vector<int>& cluster, int marker,
                              int reference_frame, int max_frames) {
   // The direct computation starts from the first frame (from reference_frame on) where the
   // cluster and the marker are valid, and maps the marker at the sampled frames where all are
   // valid and the fit succeeds: the poses' frames where the marker is valid, when the poses
   // start from that same frame.
-  if (posed.reference_frame < 0 || posed.max_frames != max_frames || !t.IsValid(marker, posed.reference_frame) ||
-      ReferenceFrame(t, cluster, reference_frame) != posed.reference_frame) {
+  std::vector<Eigen::Vector3d> mapped;
+  Eigen::Vector3d m_ref;
+  if (!MarkerFromPoses(t, posed, cluster, marker, reference_frame, max_frames, &mapped, &m_ref)) {
     return ComputeRelativeSpread(t, cluster, marker, reference_frame, max_frames);
   }
-  std::vector<Eigen::Vector3d> mapped;
-  for (std::size_t i = 0; i < posed.frames.size(); ++i) {
-    const int f = posed.frames[i];
-    if (t.IsValid(marker, f)) mapped.push_back(posed.reference_from_world[i] * Eigen::Vector3d(t.Position(marker, f)));
-  }
-  if (mapped.size() < 20) return NAN;
   return SpreadAboutMedian(mapped);
 }
 
+double ComputeRelativeDisplacement(const Trajectories& t, const ClusterPoses& posed, const std::vector<int>& cluster,
+                                   int marker, int reference_frame, int max_frames) {
+  std::vector<Eigen::Vector3d> mapped;
+  Eigen::Vector3d m_ref;
+  if (!MarkerFromPoses(t, posed, cluster, marker, reference_frame, max_frames, &mapped, &m_ref)) {
+    return ComputeRelativeDisplacement(t, cluster, marker, reference_frame, max_frames);
+  }
+  return DisplacementFromReference(mapped, m_ref);
+}
+
 ClusterPoses ComputeClusterPoses(const Trajectories& t, const std::vector<int>& cluster, int reference_frame,
-                                 int max_frames) {
+                                 int max_frames, int num_threads) {
   ClusterPoses poses;
   if (cluster.size() < 3) return poses;
   const int ref = ReferenceFrame(t, cluster, reference_frame);
@@ -197,14 +232,22 @@ ClusterPoses ComputeClusterPoses(const Trajectories& t, const std::vector<int>& 
   poses.reference_frame = ref;
   poses.max_frames = max_frames;
   const RigidFitter fitter(Positions(t, cluster, ref));
-  Eigen::Matrix3Xd p;
-  ForSampledValidFrames(t, cluster, max_frames, [&](int f) {
-    PositionsInto(t, cluster, f, &p);
-    const RigidFit fit = fitter.Fit(p);
-    if (!fit.ok) return;
-    poses.frames.push_back(f);
-    poses.reference_from_world.push_back(fit.b_from_a.inverse());
-  });
+  std::vector<int> frames;
+  ForSampledValidFrames(t, cluster, max_frames, [&](int f) { frames.push_back(f); });
+  // Each frame's fit on its own (on all threads when asked), kept in the frames' order.
+  std::vector<RigidFit> fits(frames.size());
+  internal::ParallelFor(frames.size(), [&](std::size_t begin, std::size_t end) {
+    Eigen::Matrix3Xd p;
+    for (std::size_t i = begin; i < end; ++i) {
+      PositionsInto(t, cluster, frames[i], &p);
+      fits[i] = fitter.Fit(p);
+    }
+  }, 128, static_cast<unsigned>(std::max(0, num_threads)));
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (!fits[i].ok) continue;
+    poses.frames.push_back(frames[i]);
+    poses.reference_from_world.push_back(fits[i].b_from_a.inverse());
+  }
   return poses;
 }
 

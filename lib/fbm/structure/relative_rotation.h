@@ -22,6 +22,9 @@
 
 namespace fbm {
 
+// The frames the functions below use by default: at most this many, evenly spaced.
+inline constexpr int kMotionFrames = 1000;
+
 struct RelativeRotation {
   bool ok = false;             // false: neither cluster has 3 markers, or fewer than 20 usable frames
   double p99_deg = 0.0;        // 99th percentile of the relative rotation angle
@@ -32,7 +35,7 @@ struct RelativeRotation {
 
 RelativeRotation ComputeRelativeRotation(const Trajectories& trajectories, const std::vector<int>& a,
                                          const std::vector<int>& b, double noise_sigma_mm, int reference_frame = 0,
-                                         int max_frames = 1000);
+                                         int max_frames = kMotionFrames);
 
 // How far a single `marker` moves in the frame of `cluster` (three or more markers): in the
 // reference frame (the first from `reference_frame` on with all of them valid) the marker has a
@@ -43,14 +46,14 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& trajectories, const
 // marker on the cluster's body part moves by its soft-tissue artefact; one across a joint by its
 // distance from the joint times the joint's rotation.
 double ComputeRelativeDisplacement(const Trajectories& trajectories, const std::vector<int>& cluster, int marker,
-                                   int reference_frame = 0, int max_frames = 1000);
+                                   int reference_frame = 0, int max_frames = kMotionFrames);
 
 // The same mapping, measured about the marker's median position there (per coordinate) instead of
 // its reference position: the 99th percentile of its distance from it (mm). Unlike the
 // displacement it does not depend on where in a back-and-forth motion (breathing) the reference
 // frame falls: a marker that slides by +-A about its place gives about A.
 double ComputeRelativeSpread(const Trajectories& trajectories, const std::vector<int>& cluster, int marker,
-                             int reference_frame = 0, int max_frames = 1000);
+                             int reference_frame = 0, int max_frames = kMotionFrames);
 
 // How well one joint explains how two clusters move against each other: the markers of one are
 // mapped into the reference frame of the other (`a` when it has three or more markers, else `b`;
@@ -65,12 +68,13 @@ double ComputeRelativeSpread(const Trajectories& trajectories, const std::vector
 // The residual does not depend on which frame is the reference (a fixed rigid motion of all
 // mapped points), so the poses of a cluster can be computed once for all its pairs.
 double ComputeJointResidual(const Trajectories& trajectories, const std::vector<int>& a, const std::vector<int>& b,
-                            int reference_frame = 0, int max_frames = 1000);
+                            int reference_frame = 0, int max_frames = kMotionFrames);
 
 // The poses of a cluster of three or more markers: the frames of the evenly spaced grid of about
 // `max_frames` (every N / max_frames-th frame from 0) where all its markers are valid, and in
 // each the transform from world to its reference frame (the first frame from `reference_frame`
-// on with all of them valid). Empty for fewer than three markers.
+// on with all of them valid). Empty for fewer than three markers. The frames are fitted on
+// `num_threads` threads (0: all cores), each on its own: the poses do not depend on it.
 struct ClusterPoses {
   std::vector<int> frames;
   std::vector<Eigen::Isometry3d> reference_from_world;
@@ -78,13 +82,18 @@ struct ClusterPoses {
   int max_frames = 0;
 };
 ClusterPoses ComputeClusterPoses(const Trajectories& trajectories, const std::vector<int>& cluster, int reference_frame = 0,
-                                 int max_frames = 1000);
+                                 int max_frames = kMotionFrames, int num_threads = 1);
 // ComputeRelativeSpread with the cluster's poses given (ComputeClusterPoses of the same cluster,
 // reference frame and max_frames): the same value, without a fit per frame, when the marker is
 // valid in the poses' reference frame (then that is the frame the direct computation starts
 // from); otherwise computed directly.
 double ComputeRelativeSpread(const Trajectories& trajectories, const ClusterPoses& posed, const std::vector<int>& cluster,
-                             int marker, int reference_frame = 0, int max_frames = 1000);
+                             int marker, int reference_frame = 0, int max_frames = kMotionFrames);
+
+// ComputeRelativeDisplacement with the cluster's poses given, in the same way: the same value.
+double ComputeRelativeDisplacement(const Trajectories& trajectories, const ClusterPoses& posed,
+                                   const std::vector<int>& cluster, int marker, int reference_frame = 0,
+                                   int max_frames = kMotionFrames);
 
 // The joint residual above with the posed cluster's poses given (the frames where every marker
 // of `other` is valid count).

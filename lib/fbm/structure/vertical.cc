@@ -19,18 +19,46 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The sampled frames' points, coordinate by coordinate (frame f's points are
-// [offset[f], offset[f + 1])), for the vectorised lowest-point search of FloorSpread.
+// The sampled frames' points, coordinate by coordinate (frame k's points are
+// [offset[k], offset[k + 1]), in marker order), for the vectorised lowest-point search of
+// FloorSpread: every `step`-th frame from 0 where at least half of the markers (and one) are
+// valid. Filled marker by marker, each marker's samples read in the order they are stored.
 struct FramePoints {
   std::vector<double> x, y, z;
   std::vector<std::size_t> offset{0};
 
-  explicit FramePoints(const std::vector<std::vector<Eigen::Vector3d>>& frames) {
-    for (const auto& f : frames) {
-      for (const auto& p : f) x.push_back(p.x()), y.push_back(p.y()), z.push_back(p.z());
-      offset.push_back(x.size());
+  FramePoints(const Trajectories& t, int step) {
+    const int M = t.NumMarkers(), N = t.NumFrames();
+    std::vector<int> sampled, valid;
+    for (int f = 0; f < N; f += step) sampled.push_back(f);
+    valid.assign(sampled.size(), 0);
+    for (int m = 0; m < M; ++m) {
+      const std::uint8_t* ok = t.MarkerValidity(m);
+      for (std::size_t k = 0; k < sampled.size(); ++k) valid[k] += ok[sampled[k]];
+    }
+    std::vector<int> kept;  // the sampled frames' indices that are used
+    for (std::size_t k = 0; k < sampled.size(); ++k) {
+      if (2 * valid[k] >= M && valid[k] > 0) {
+        kept.push_back(sampled[k]);
+        offset.push_back(offset.back() + static_cast<std::size_t>(valid[k]));
+      }
+    }
+    x.resize(offset.back()), y.resize(offset.back()), z.resize(offset.back());
+    std::vector<std::size_t> next(offset.begin(), offset.end() - 1);
+    for (int m = 0; m < M; ++m) {
+      const std::uint8_t* ok = t.MarkerValidity(m);
+      const float* xyz = t.MarkerData(m);
+      for (std::size_t k = 0; k < kept.size(); ++k) {
+        const auto f = static_cast<std::size_t>(kept[k]);
+        if (!ok[f]) continue;
+        const std::size_t i = next[k]++;
+        x[i] = xyz[3 * f], y[i] = xyz[3 * f + 1], z[i] = xyz[3 * f + 2];
+      }
     }
   }
+
+  std::size_t NumFrames() const { return offset.size() - 1; }
+  Eigen::Vector3d Point(std::size_t i) const { return {x[i], y[i], z[i]}; }
 };
 
 // Each frame's lowest height (nx x + ny y) + nz z of its points (frame f's are [offset[f],
@@ -70,25 +98,25 @@ struct FramePoints {
 
 // P90 - P10 over the frames of the lowest marker's height along n.
 double FloorSpread(const FramePoints& frames, const Eigen::Vector3d& n, std::vector<double>* scratch) {
-  const std::size_t count = frames.offset.size() - 1;
+  const std::size_t count = frames.NumFrames();
   scratch->resize(count);
   LowestHeights(frames.x.data(), frames.y.data(), frames.z.data(), frames.offset.data(), count, n.x(), n.y(), n.z(),
                 scratch->data());
   return InterPercentileRange(*scratch, 10.0, 90.0);
 }
 
-// The lowest point along n of every frame.
-std::vector<Eigen::Vector3d> ContactPoints(const std::vector<std::vector<Eigen::Vector3d>>& frames, const Eigen::Vector3d& n) {
+// The lowest point along n of every frame (the first of equals).
+std::vector<Eigen::Vector3d> ContactPoints(const FramePoints& frames, const Eigen::Vector3d& n) {
   std::vector<Eigen::Vector3d> out;
-  out.reserve(frames.size());
-  for (const auto& f : frames) {
-    std::size_t lo = 0;
-    double lowest = n.dot(f[0]);
-    for (std::size_t i = 1; i < f.size(); ++i) {
-      const double h = n.dot(f[i]);
+  out.reserve(frames.NumFrames());
+  for (std::size_t k = 0; k < frames.NumFrames(); ++k) {
+    std::size_t lo = frames.offset[k];
+    double lowest = n.dot(frames.Point(lo));
+    for (std::size_t i = lo + 1; i < frames.offset[k + 1]; ++i) {
+      const double h = n.dot(frames.Point(i));
       if (h < lowest) lo = i, lowest = h;
     }
-    out.push_back(f[lo]);
+    out.push_back(frames.Point(lo));
   }
   return out;
 }
@@ -159,14 +187,13 @@ bool FitPlane(const std::vector<Eigen::Vector3d>& q, const Eigen::Vector3d& towa
 
 // From a seed direction: the plane fitted to its contact points (FitPlane), iterated while that
 // lowers the spread, then a pattern search on the spread itself.
-Candidate Refine(const std::vector<std::vector<Eigen::Vector3d>>& frames, const FramePoints& points, Eigen::Vector3d n,
-                 std::vector<double>* scratch) {
+Candidate Refine(const FramePoints& points, Eigen::Vector3d n, std::vector<double>* scratch) {
   Candidate c;
   double s = FloorSpread(points, n, scratch);
   for (int iteration = 0; iteration < 20; ++iteration) {
     Eigen::Vector3d normal;
     double extent = 0.0;
-    if (!FitPlane(ContactPoints(frames, n), n, &normal, &extent) || extent < kMinContactExtentMm) break;
+    if (!FitPlane(ContactPoints(points, n), n, &normal, &extent) || extent < kMinContactExtentMm) break;
     const double sn = FloorSpread(points, normal, scratch);
     if (sn >= s) break;
     const bool settled = normal.dot(n) > std::cos(1e-7);
@@ -192,7 +219,7 @@ Candidate Refine(const std::vector<std::vector<Eigen::Vector3d>>& frames, const 
   c.spread = s;
   // The extent of the final contacts across the plane: the covariance with n projected out.
   const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - n * n.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(across * Covariance(ContactPoints(frames, n)) * across);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(across * Covariance(ContactPoints(points, n)) * across);
   c.extent_mm = std::sqrt(std::max(0.0, eig.eigenvalues()[1]));  // [0] is ~0: along n
   c.spans_floor = SpansFloor(c.extent_mm, s);
   return c;
@@ -211,24 +238,14 @@ std::string NearestAxisName(const Eigen::Vector3d& d, double* angle_deg) {
 
 VerticalEstimate EstimateVertical(const Trajectories& t, int num_threads) {
   VerticalEstimate r;
-  const int M = t.NumMarkers(), N = t.NumFrames();
-  std::vector<std::vector<Eigen::Vector3d>> frames;
   constexpr int kMaxFrames = 300;
-  const int step = std::max(1, N / kMaxFrames);
-  for (int f = 0; f < N; f += step) {
-    std::vector<Eigen::Vector3d> pts;
-    for (int m = 0; m < M; ++m) {
-      if (t.IsValid(m, f)) pts.push_back(t.Position(m, f));
-    }
-    if (2 * static_cast<int>(pts.size()) >= M && !pts.empty()) frames.push_back(std::move(pts));
-  }
-  r.frames_used = static_cast<int>(frames.size());
-  if (frames.size() < 3) {
+  const FramePoints points(t, std::max(1, t.NumFrames() / kMaxFrames));
+  r.frames_used = static_cast<int>(points.NumFrames());
+  if (points.NumFrames() < 3) {
     r.nearest_axis = NearestAxisName(r.up, &r.angle_to_axis_deg);
     return r;
   }
   std::vector<double> scratch;
-  const FramePoints points(frames);
   // 1. The lattice.
   constexpr int kDirections = 4000;
   const double golden = kPi * (3.0 - std::sqrt(5.0));
@@ -250,10 +267,10 @@ VerticalEstimate EstimateVertical(const Trajectories& t, int num_threads) {
   //     plane when the path turns.
   {
     std::vector<Eigen::Vector3d> path;
-    for (const auto& f : frames) {
+    for (std::size_t k = 0; k < points.NumFrames(); ++k) {
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (const auto& p : f) c += p;
-      path.push_back(c / static_cast<double>(f.size()));
+      for (std::size_t i = points.offset[k]; i < points.offset[k + 1]; ++i) c += points.Point(i);
+      path.push_back(c / static_cast<double>(points.offset[k + 1] - points.offset[k]));
     }
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Covariance(path));
     constexpr double kTravelMm = 100.0;
@@ -292,7 +309,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t, int num_threads) {
   const int refine_threads = std::min(static_cast<int>(seeds.size()), num_threads > 0 ? num_threads : internal::HardwareThreads());
   internal::RunOnThreads(refine_threads, [&](int) {
     std::vector<double> own;
-    for (std::size_t c; (c = next_seed.fetch_add(1)) < seeds.size();) candidates[c] = Refine(frames, points, seeds[c], &own);
+    for (std::size_t c; (c = next_seed.fetch_add(1)) < seeds.size();) candidates[c] = Refine(points, seeds[c], &own);
   });
   // 4. The best candidate whose contact points span a floor; if none does, the best of all.
   int best = -1;
