@@ -2,6 +2,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <random>
 #include <set>
 #include <string>
 
@@ -9,6 +10,8 @@
 #include <Eigen/Geometry>
 
 #include "fbm/core/error.h"
+#include "fbm/gmm/mixture_fit.h"
+#include "fbm/gmm/threshold.h"
 #include "fbm/structure/auto_inference.h"
 #include "fbm/structure/pipeline.h"
 #include "fbm/structure/score.h"
@@ -22,6 +25,52 @@ FbmOptions AutoMethod() {
   FbmOptions o;
   o.method = FbmMethod::kAuto;
   return o;
+}
+
+// auto's threshold mixture runs on AutoOptions::kFastEmBins (1 000) equal-count bins above as
+// many values: about 7 values per bin for the dense human's 7 140 pairs. Checked against the same
+// fit on the raw values, on 7 000 values (log R^E) of five mixtures: well separated, overlapping,
+// unequal weights, a lognormal rigid population with a heavy tail, and the dense human's own (a
+// narrow rigid population of 4 %, jointed pairs in three broad ones). The same BIC selection; the
+// lowest component within 0.05 of its sd in mean and 5 % in sd and weight; the crossing of the
+// two lowest (auto's threshold) within 0.2 of the lowest's sd. Measured: at most 0.13 sd (it lies
+// in the gap between the components, where bins are widest); 500 bins give 0.31 and 0.27 sd and
+// 7.7 % in sd, which this test refuses (issue 11, fifteenth session: not kept).
+TEST(AutoInference, BinnedThresholdMixtureMatchesTheRawFit) {
+  const std::vector<std::vector<GaussianComponent>> cases = {
+      {{0.3, 2.0, 0.5}, {0.4, 10.0, 1.0}, {0.3, 25.0, 3.0}},
+      {{0.5, 5.0, 1.0}, {0.5, 8.0, 1.5}},
+      {{0.05, 3.0, 0.4}, {0.95, 60.0, 20.0}},
+      {{0.1, std::log(2.0), 0.4}, {0.9, std::log(80.0), 0.8}},
+      {{0.04, 1.29, 0.02}, {0.07, 2.95, 0.9}, {0.3, 5.03, 0.57}, {0.59, 5.9, 0.4}}};
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    std::mt19937_64 rng(31 + c);
+    std::vector<double> w;
+    for (const auto& g : cases[c]) w.push_back(g.weight);
+    std::discrete_distribution<int> pick(w.begin(), w.end());
+    std::normal_distribution<double> z;
+    std::vector<double> x(7000);
+    for (double& v : x) {
+      const auto& g = cases[c][pick(rng)];
+      v = g.mean + g.sd * z(rng);
+    }
+    const MixtureFitOptions binned = AutoOptions{}.gmm;
+    ASSERT_EQ(binned.em.max_support_points, AutoOptions::kFastEmBins);
+    MixtureFitOptions raw = binned;
+    raw.em.max_support_points = 0;
+    const MixtureFit a = FitMixture(raw, x), b = FitMixture(binned, x);
+    SCOPED_TRACE("case " + std::to_string(c));
+    ASSERT_EQ(b.mixture.NumComponents(), a.mixture.NumComponents());
+    const auto &g = a.mixture.components, &h = b.mixture.components;
+    EXPECT_NEAR(h[0].mean, g[0].mean, 0.05 * g[0].sd);
+    EXPECT_NEAR(h[0].sd, g[0].sd, 0.05 * g[0].sd);
+    EXPECT_NEAR(h[0].weight, g[0].weight, 0.05 * g[0].weight);
+    if (g.size() >= 2) {
+      bool found_g = false, found_h = false;
+      EXPECT_NEAR(WeightedDensityCrossing(h[0], h[1], &found_h), WeightedDensityCrossing(g[0], g[1], &found_g), 0.2 * g[0].sd);
+      EXPECT_EQ(found_h, found_g);
+    }
+  }
 }
 
 // Rigid chains (the generator's truth): auto recovers every segment and the tree exactly,
