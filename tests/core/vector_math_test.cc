@@ -46,6 +46,13 @@ TEST(VectorMath, ExpMatchesStdExp) {
   ExpDifferenceArray(x.data(), shift.data(), z.data(), x.size());
   ExpArray(diff.data(), diff.data(), diff.size());  // in place
   EXPECT_EQ(z, diff);
+  // The same doubles however many lanes compute them (the AVX-512, AVX2 and baseline clones run
+  // the same operations, without FMA): each value alone equals its value within the array.
+  for (std::size_t i = 0; i < 20001; i += 7) {
+    double alone = 0;
+    ExpArray(&x[i], &alone, 1);
+    ASSERT_EQ(alone, y[i]) << x[i];
+  }
 }
 
 }  // namespace

@@ -48,11 +48,11 @@ namespace {
 
 }  // namespace
 
-[[gnu::target_clones("avx2", "default")]] void ExpArray(const double* in, double* out, std::size_t n) {
+[[gnu::target_clones("avx512f", "avx2", "default")]] void ExpArray(const double* in, double* out, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) out[i] = Exp(in[i]);
 }
 
-[[gnu::target_clones("avx2", "default")]] void ExpDifferenceArray(const double* in, const double* shift, double* out,
+[[gnu::target_clones("avx512f", "avx2", "default")]] void ExpDifferenceArray(const double* in, const double* shift, double* out,
                                                                               std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) out[i] = Exp(in[i] - shift[i]);
 }
