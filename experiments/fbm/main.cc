@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   // the heap keeps 16 MB when it shrinks and grows by as much, and blocks below 32 MB come from
   // it rather than from a fresh mapping each (glibc's default adapts its threshold only after a
   // freed block). Larger blocks (a long capture's samples) are still mapped, and returned when
-  // freed. `fbm infer` on the dense human: 2 300 -> 1 600 page faults (README, speed).
+  // freed. `fbm infer` on the dense human: 2 300 -> 1 700 page faults (results/speed/HISTORY.md).
   mallopt(M_TOP_PAD, 16 << 20);
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
 #endif
