@@ -22,6 +22,22 @@ TEST(Parallel, EveryPartRunsOnce) {
   for (const auto& h : hits) EXPECT_EQ(h.load(), 1);
 }
 
+// Jobs handed out one at a time: each runs once, whatever the number of jobs and of threads; a
+// job's exception reaches the caller.
+TEST(Parallel, EveryJobRunsOnce) {
+  for (std::size_t n : {0, 1, 5, 1000}) {
+    for (unsigned threads : {0u, 1u, 3u}) {
+      std::vector<std::atomic<int>> hits(n);
+      ParallelForEachJob(n, [&](std::size_t job) { ++hits[job]; }, threads);
+      for (const auto& h : hits) EXPECT_EQ(h.load(), 1) << n << " jobs, " << threads << " threads";
+    }
+  }
+  EXPECT_THROW(ParallelForEachJob(50, [](std::size_t job) {
+                 if (job == 17) throw Error("job 17 failed");
+               }, 2),
+               Error);
+}
+
 TEST(Parallel, AnExceptionOnAWorkerThreadReachesTheCaller) {
   std::atomic<int> finished{0};
   EXPECT_THROW(RunOnThreads(4, [&](int t) {

@@ -1,7 +1,6 @@
 #include "fbm/gmm/mixture_fit.h"
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <cmath>
 
@@ -135,15 +134,10 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
   }
   // The fits of k = 1..kmax are independent: share them out, the largest k (the slowest) first.
   std::vector<EmResult> fits(static_cast<std::size_t>(kmax));
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int job; (job = next.fetch_add(1)) < kmax;) {
-      const int k = kmax - job;
-      fits[static_cast<std::size_t>(k - 1)] = FitGaussianMixtureEm(options.em, values, sorted, k);  // one sort for all k
-    }
-  };
-  const int threads = std::min(kmax, options.num_threads > 0 ? options.num_threads : internal::HardwareThreads());
-  internal::RunOnThreads(threads, [&](int) { worker(); });
+  internal::ParallelForEachJob(static_cast<std::size_t>(kmax), [&](std::size_t job) {
+    const int k = kmax - static_cast<int>(job);
+    fits[static_cast<std::size_t>(k - 1)] = FitGaussianMixtureEm(options.em, values, sorted, k);  // one sort for all k
+  }, static_cast<unsigned>(options.num_threads));
   double best = INFINITY;
   for (int k = 1; k <= kmax; ++k) {
     EmResult& r = fits[static_cast<std::size_t>(k - 1)];

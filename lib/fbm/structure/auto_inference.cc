@@ -1,7 +1,6 @@
 #include "fbm/structure/auto_inference.h"
 
 #include <algorithm>
-#include <atomic>
 #include <optional>
 #include <cmath>
 #include <functional>
@@ -579,13 +578,9 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
         for (int j = i + 1; j < num_cores; ++j) pairs.emplace_back(i, j);
       }
       std::vector<char> turns(pairs.size(), 0);
-      std::atomic<std::size_t> next{0};
-      const int threads = range_options.num_threads > 0 ? range_options.num_threads : internal::HardwareThreads();
-      internal::RunOnThreads(std::max(1, std::min<int>(threads, static_cast<int>(pairs.size()))), [&](int) {
-        for (std::size_t k; (k = next.fetch_add(1)) < pairs.size();) {
-          turns[k] = turn_together(members[pairs[k].first], members[pairs[k].second], false);
-        }
-      });
+      internal::ParallelForEachJob(pairs.size(), [&](std::size_t k) {
+        turns[k] = turn_together(members[pairs[k].first], members[pairs[k].second], false);
+      }, static_cast<unsigned>(std::max(0, range_options.num_threads)));
       DisjointSets sets(num_cores);
       for (std::size_t k = 0; k < pairs.size(); ++k) {
         const auto [i, j] = pairs[k];

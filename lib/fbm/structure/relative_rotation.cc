@@ -142,17 +142,6 @@ double DisplacementFromReference(const std::vector<Eigen::Vector3d>& mapped, con
   return Percentile(moved, 99.0);
 }
 
-}  // namespace
-
-double ComputeRelativeDisplacement(const Trajectories& t, const std::vector<int>& cluster, int marker, int reference_frame,
-                                   int max_frames) {
-  Eigen::Vector3d m_ref;
-  const std::vector<Eigen::Vector3d> mapped = MarkerInClusterFrame(t, cluster, marker, reference_frame, max_frames, &m_ref);
-  return DisplacementFromReference(mapped, m_ref);
-}
-
-namespace {
-
 // The 99th percentile of the distances of `mapped` from their per-coordinate median; NaN when
 // empty.
 double SpreadAboutMedian(const std::vector<Eigen::Vector3d>& mapped) {
@@ -167,21 +156,13 @@ double SpreadAboutMedian(const std::vector<Eigen::Vector3d>& mapped) {
   return Percentile(values, 99.0);
 }
 
-}  // namespace
-
-double ComputeRelativeSpread(const Trajectories& t, const std::vector<int>& cluster, int marker, int reference_frame,
-                             int max_frames) {
-  Eigen::Vector3d m_ref;
-  return SpreadAboutMedian(MarkerInClusterFrame(t, cluster, marker, reference_frame, max_frames, &m_ref));
-}
-
-namespace {
-
-// The marker mapped into the cluster's reference frame at the poses' frames where it is valid
-// (the frames and transforms MarkerInClusterFrame would fit, in the same order), and its position
-// at the reference frame; false when the direct computation would start from another reference
-// frame (the marker is not valid at the poses' own, or the poses are of other settings): then
-// nothing is mapped.
+// The marker mapped into the cluster's reference frame at the poses' frames where it is valid,
+// and its position at the reference frame: what MarkerInClusterFrame gives. That starts from the
+// first frame (from reference_frame on) where the cluster and the marker are valid and maps the
+// marker at the sampled frames where all are valid and the fit succeeds: the poses' frames where
+// the marker is valid, in the same order, when the poses start from that same frame. False when
+// they do not (the marker is not valid at the poses' reference frame, or the poses are of other
+// settings): then nothing is mapped.
 bool MarkerFromPoses(const Trajectories& t, const ClusterPoses& posed, const std::vector<int>& cluster, int marker,
                      int reference_frame, int max_frames, std::vector<Eigen::Vector3d>* mapped, Eigen::Vector3d* at_reference) {
   if (posed.reference_frame < 0 || posed.max_frames != max_frames || !t.IsValid(marker, posed.reference_frame) ||
@@ -199,12 +180,21 @@ bool MarkerFromPoses(const Trajectories& t, const ClusterPoses& posed, const std
 
 }  // namespace
 
+double ComputeRelativeDisplacement(const Trajectories& t, const std::vector<int>& cluster, int marker, int reference_frame,
+                                   int max_frames) {
+  Eigen::Vector3d m_ref;
+  const std::vector<Eigen::Vector3d> mapped = MarkerInClusterFrame(t, cluster, marker, reference_frame, max_frames, &m_ref);
+  return DisplacementFromReference(mapped, m_ref);
+}
+
+double ComputeRelativeSpread(const Trajectories& t, const std::vector<int>& cluster, int marker, int reference_frame,
+                             int max_frames) {
+  Eigen::Vector3d m_ref;
+  return SpreadAboutMedian(MarkerInClusterFrame(t, cluster, marker, reference_frame, max_frames, &m_ref));
+}
+
 double ComputeRelativeSpread(const Trajectories& t, const ClusterPoses& posed, const std::vector<int>& cluster, int marker,
                              int reference_frame, int max_frames) {
-  // The direct computation starts from the first frame (from reference_frame on) where the
-  // cluster and the marker are valid, and maps the marker at the sampled frames where all are
-  // valid and the fit succeeds: the poses' frames where the marker is valid, when the poses
-  // start from that same frame.
   std::vector<Eigen::Vector3d> mapped;
   Eigen::Vector3d m_ref;
   if (!MarkerFromPoses(t, posed, cluster, marker, reference_frame, max_frames, &mapped, &m_ref)) {

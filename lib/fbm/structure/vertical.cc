@@ -1,7 +1,6 @@
 #include "fbm/structure/vertical.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -305,12 +304,10 @@ VerticalEstimate EstimateVertical(const Trajectories& t, int num_threads) {
   // 3. Each refined: the plane through its contact points, then a local search.
   // The refinements are independent and take unequal times: handed out one at a time.
   std::vector<Candidate> candidates(seeds.size());
-  std::atomic<std::size_t> next_seed{0};
-  const int refine_threads = std::min(static_cast<int>(seeds.size()), num_threads > 0 ? num_threads : internal::HardwareThreads());
-  internal::RunOnThreads(refine_threads, [&](int) {
+  internal::ParallelForEachJob(seeds.size(), [&](std::size_t c) {
     std::vector<double> own;
-    for (std::size_t c; (c = next_seed.fetch_add(1)) < seeds.size();) candidates[c] = Refine(points, seeds[c], &own);
-  });
+    candidates[c] = Refine(points, seeds[c], &own);
+  }, static_cast<unsigned>(std::max(0, num_threads)));
   // 4. The best candidate whose contact points span a floor; if none does, the best of all.
   int best = -1;
   for (int pass = 0; pass < 2 && best < 0; ++pass) {

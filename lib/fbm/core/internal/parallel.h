@@ -4,6 +4,7 @@
 // threads touch it nearly twice as fast.
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <exception>
 #include <memory>
@@ -59,6 +60,23 @@ void ParallelFor(std::size_t n, Fn fn, std::size_t min_per_thread = 1, unsigned 
   RunOnThreads(static_cast<int>(threads), [&](int t) {
     const std::size_t b = std::min(n, static_cast<std::size_t>(t) * chunk), e = std::min(n, b + chunk);
     fn(b, e);
+  });
+}
+
+// Calls fn(job) for every job in [0, n), handed out one at a time to up to `max_threads` threads
+// (0: all hardware threads), for jobs of unequal cost; serially for one thread or one job.
+// Exceptions as RunOnThreads.
+template <typename Fn>
+void ParallelForEachJob(std::size_t n, Fn fn, unsigned max_threads = 0) {
+  const std::size_t wanted = max_threads > 0 ? max_threads : static_cast<unsigned>(HardwareThreads());
+  const int threads = static_cast<int>(std::min(wanted, n));
+  if (threads <= 1) {
+    for (std::size_t job = 0; job < n; ++job) fn(job);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  RunOnThreads(threads, [&](int) {
+    for (std::size_t job; (job = next.fetch_add(1)) < n;) fn(job);
   });
 }
 
