@@ -9,7 +9,7 @@ target_compile_definitions(fbm_core PRIVATE FBM_DEFAULT_DATA_DIR="${FBM_DEFAULT_
 # the branch-free exp loops stay scalar. It changes no value.
 # fp-contract=off: no FMA in the AVX2 builds either, so values are the same on every CPU.
 set_source_files_properties(fbm/core/vector_math.cc fbm/stats/internal/pair_kernels.cc fbm/stats/pairwise_ranges.cc fbm/stats/streaming_tails.cc
-                            fbm/structure/vertical.cc PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
+                            fbm/gmm/internal/em_kernels.cc fbm/structure/vertical.cc PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
 # The sphere fit's square roots are of sums of squares: without errno to set they vectorise.
 set_source_files_properties(fbm/stats/internal/sphere_kernels.cc PROPERTIES COMPILE_OPTIONS
                             "-fno-trapping-math;-ffp-contract=off;-fno-math-errno")
@@ -26,7 +26,7 @@ fbm_add_library(fbm_stats
   DEPS fbm_core Threads::Threads Boost::headers)
 
 fbm_add_library(fbm_gmm
-  SOURCES fbm/gmm/gaussian_mixture.cc fbm/gmm/em.cc fbm/gmm/mixture_fit.cc fbm/gmm/threshold.cc fbm/gmm/figueiredo_jain.cc
+  SOURCES fbm/gmm/gaussian_mixture.cc fbm/gmm/em.cc fbm/gmm/internal/em_kernels.cc fbm/gmm/mixture_fit.cc fbm/gmm/threshold.cc fbm/gmm/figueiredo_jain.cc
           fbm/gmm/equal_count_bins.cc
   DEPS fbm_stats)
 

@@ -19,7 +19,7 @@ if(FBM_BUILD_TESTS)
   target_compile_definitions(stats_test PRIVATE FBM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # The sanitizer tree leaves out the numerical-agreement tests that take 15-110 s each under
   # ASan (the same code runs there in the other tests): 2.5 min of the CI's 30.
-  fbm_add_test(gmm_test SOURCES gmm/em_test.cc gmm/threshold_test.cc gmm/figueiredo_jain_test.cc DEPS fbm_gmm
+  fbm_add_test(gmm_test SOURCES gmm/em_test.cc gmm/em_kernels_test.cc gmm/threshold_test.cc gmm/figueiredo_jain_test.cc DEPS fbm_gmm
                SANITIZE_FILTER "-Em.BinnedFitsMatchRawFits:Em.SquaremReachesPlainEmsFixedPoint:FigueiredoJain.BinnedTwoDimensionalFitsRecoverWellSeparatedComponents:MixtureFit.BicChoosesTheTrueNumberWhenSeparated")
   fbm_add_test(structure_test
     SOURCES structure/tdcb_test.cc structure/sibling_clusters_test.cc structure/parent_votes_test.cc

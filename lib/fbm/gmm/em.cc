@@ -3,14 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <Eigen/Core>
 #include <numeric>
 #include <random>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "fbm/core/error.h"
-#include "fbm/core/internal/vector_math.h"
 #include "fbm/gmm/equal_count_bins.h"
+#include "fbm/gmm/internal/em_kernels.h"
 
 namespace fbm {
 namespace {
@@ -47,49 +48,65 @@ struct EmSupport {
 
 // Scratch arrays of one EM run, allocated once (large temporaries per step cost page faults).
 struct EmScratch {
-  Eigen::ArrayXXd resp;        // B x k
-  Eigen::ArrayXd top, total, w;  // B
+  Eigen::ArrayXXd resp;          // B x k count-weighted responsibilities
+  Eigen::ArrayXd top, total;     // B
+  std::vector<double> pass;      // internal::EmResponsibilityPass's blocks
+  Eigen::ArrayXd offset, scale, weight_sum, moment_sum;  // k
 };
 
 // One plain EM step: the log-likelihood of the support points under `p` (for bins, of the
-// summary; the caller computes the raw one), and the E and M steps from `p` into `next`.
+// summary; the caller computes the raw one), and the E and M steps from `p` into `next`, the
+// E step and the M step's weight and moment sums fused in one pass (em_kernels.h).
 // An empty component (support < 1e-12) keeps its place with a negligible weight.
 double EmStep(const EmSupport& s, const EmParams& p, EmParams* next, EmScratch* scratch) {
   const auto k = p.mean.size();
   const auto B = s.x.size();
-  Eigen::ArrayXXd& r = scratch->resp;
-  Eigen::ArrayXd &top = scratch->top, &total = scratch->total, &w = scratch->w;
-  r.resize(B, k);
-  top.resize(B);
-  total.resize(B);
-  w.resize(B);
+  EmScratch& sc = *scratch;
+  sc.resp.resize(B, k);
+  sc.top.resize(B);
+  sc.total.resize(B);
+  sc.pass.resize(internal::EmPassScratchSize(static_cast<int>(k)));
+  sc.offset.resize(k);
+  sc.scale.resize(k);
+  sc.weight_sum.resize(k);
+  sc.moment_sum.resize(k);
   for (Eigen::Index j = 0; j < k; ++j) {
-    const double offset = std::log(p.weight[j]) - std::log(p.sd[j]) - 0.5 * std::log(2.0 * std::numbers::pi);
-    r.col(j) = offset - ((s.x - p.mean[j]).square() + s.v) * (0.5 / (p.sd[j] * p.sd[j]));
+    sc.offset[j] = std::log(p.weight[j]) - std::log(p.sd[j]) - 0.5 * std::log(2.0 * std::numbers::pi);
+    sc.scale[j] = 0.5 / (p.sd[j] * p.sd[j]);
   }
-  top = r.col(0);
-  for (Eigen::Index j = 1; j < k; ++j) top = top.max(r.col(j));
-  total.setZero();
-  for (Eigen::Index j = 0; j < k; ++j) {
-    internal::ExpDifferenceArray(r.col(j).data(), top.data(), r.col(j).data(), static_cast<std::size_t>(B));
-    total += r.col(j);
-  }
-  const double ll = (s.c * (top + total.log())).sum();
+  internal::EmPassInput in;
+  in.n = static_cast<std::size_t>(B);
+  in.x = s.x.data();
+  in.count = s.c.data();
+  in.within = s.v.data();
+  in.k = static_cast<int>(k);
+  in.offset = sc.offset.data();
+  in.mean = p.mean.data();
+  in.scale = sc.scale.data();
+  internal::EmPassOutput out;
+  out.top = sc.top.data();
+  out.total = sc.total.data();
+  out.resp = sc.resp.data();
+  out.weight_sum = sc.weight_sum.data();
+  out.moment_sum = sc.moment_sum.data();
+  double ll = 0;
+  out.log_likelihood = &ll;
+  internal::EmResponsibilityPass(in, out, sc.pass.data());
   next->weight.resize(k);
   next->mean.resize(k);
   next->sd.resize(k);
   for (Eigen::Index j = 0; j < k; ++j) {
-    w = r.col(j) / total * s.c;  // count-weighted responsibilities
-    const double nk = w.sum();
+    const double nk = sc.weight_sum[j];
     if (nk < 1e-12) {
       next->weight[j] = 1e-300;
       next->mean[j] = p.mean[j];
       next->sd[j] = p.sd[j];
       continue;
     }
-    const double mean = (w * s.x).sum() / nk;
+    const double mean = sc.moment_sum[j] / nk;
     next->mean[j] = mean;
-    next->sd[j] = std::max(std::sqrt((w * ((s.x - mean).square() + s.v)).sum() / nk), s.sd_floor);
+    const double squares = internal::WeightedSquareSum(in.n, sc.resp.col(j).data(), in.x, in.within, mean);
+    next->sd[j] = std::max(std::sqrt(squares / nk), s.sd_floor);
     next->weight[j] = nk / s.n_values;
   }
   return ll;

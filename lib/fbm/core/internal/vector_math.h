@@ -6,7 +6,8 @@
 // k = 1..6 on 8 256 values from 64 to 51 ms with the paper's EM, from 8.1 to 6.1 ms with
 // auto's); plain loops only, so no inline template is shared between the builds. Each value
 // goes through the same operations in every clone (no FMA: -ffp-contract=off), so the values
-// are the same on every CPU.
+// are the same on every CPU. The EM step's fused pass (gmm/internal/em_kernels.h) inlines the
+// same exp (exp_value.h).
 //
 // Accuracy: within 2 ulp of std::exp for inputs in [-708, 709.7] (tested), 0 below -708.39
 // (where std::exp is subnormal or 0; a responsibility that small counts for nothing), +inf above

@@ -1,0 +1,171 @@
+#include "fbm/gmm/internal/em_kernels.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "fbm/core/internal/exp_value.h"
+
+namespace fbm::internal {
+namespace {
+
+// Points per block: the block's log-densities (k x kBlock) stay in L1 between the steps over
+// it. A multiple of 4, so that every block but the last holds whole quads of LaneSum.
+constexpr std::size_t kBlock = 256;
+
+// log(x) with the operations of Eigen 3.4's packet log for double without FMA
+// (plog_impl_double: the cephes rational approximation of log(1 + f) on [sqrt(1/2), sqrt(2)),
+// each multiply-add a product then a sum), so that it returns the same double as Eigen's
+// .log() of a whole packet; special values as Eigen's (0 -> -inf, +inf -> +inf, negative or
+// NaN -> NaN).
+[[gnu::always_inline]] inline double EigenPacketLog(double input) {
+  constexpr double kMinNormal = 2.2250738585072014e-308;
+  double x = input < kMinNormal ? kMinNormal : input;
+  // frexp: the mantissa in [0.5, 1) and the exponent, from the bits (x is normal here).
+  const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
+  double e = static_cast<double>(static_cast<std::int64_t>(bits >> 52)) - 1022.0;
+  x = std::bit_cast<double>((bits & 0x800FFFFFFFFFFFFFull) | 0x3FE0000000000000ull);
+  const bool below = x < 0.70710678118654752440E0;
+  const double tmp = below ? x : 0.0;
+  x = x - 1.0;
+  e = e - (below ? 1.0 : 0.0);
+  x = x + tmp;
+  const double x2 = x * x, x3 = x2 * x;
+  double y = 1.01875663804580931796E-4 * x + 4.97494994976747001425E-1;
+  double y1 = 1.44989225341610930846E1 * x + 1.79368678507819816313E1;
+  y = y * x + 4.70579119878881725854E0;
+  y1 = y1 * x + 7.70838733755885391666E0;
+  double num = y * x3 + y1;
+  y = 1.0 * x + 1.12873587189167450590E1;
+  y1 = 8.29875266912776603211E1 * x + 7.11544750618563894466E1;
+  y = y * x + 4.52279145837532221105E1;
+  y1 = y1 * x + 2.31251620126765340583E1;
+  y = y * x3 + y1;
+  num = num * x3;
+  y = num / y;
+  y = -0.5 * x2 + y;
+  x = x + y;
+  x = e * static_cast<double>(0.693147180559945309417232121458176568075500134360255254120680009493393621L) + x;  // EIGEN_LN2
+  x = input == INFINITY ? INFINITY : x;
+  x = !(input >= 0.0) ? std::numeric_limits<double>::quiet_NaN() : x;
+  return input == 0.0 ? -INFINITY : x;
+}
+
+}  // namespace
+
+double FinishLaneSum(const double lanes[4], const double* rest, std::size_t num_rest) {
+  double a0 = lanes[0] + lanes[2], a1 = lanes[1] + lanes[3];
+  if (num_rest >= 2) a0 += rest[0], a1 += rest[1];
+  double sum = a0 + a1;
+  if (num_rest == 1) sum += rest[0];
+  if (num_rest == 3) sum += rest[2];
+  return sum;
+}
+
+void EigenPacketLogArray(const double* in, double* out, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = EigenPacketLog(in[i]);
+}
+
+std::size_t EmPassScratchSize(int k) { return static_cast<std::size_t>(k) * (kBlock + 8); }
+
+// Lanes start at -0.0, the identity of addition for every double (+0.0 + -0.0 is +0.0), so the
+// first quad's terms enter as themselves, as Eigen's first packets do.
+[[gnu::target_clones("avx512f", "avx2", "default")]] void EmResponsibilityPass(const EmPassInput& in,
+                                                                                const EmPassOutput& out,
+                                                                                double* scratch) {
+  const std::size_t n = in.n, k = static_cast<std::size_t>(in.k);
+  // Eigen computes the whole packets' logs with its packet log and an odd last one with std::log.
+  const std::size_t packet_end = n & ~std::size_t{1};
+  double* const lanes = scratch + k * kBlock;  // k x (4 weight lanes, 4 moment lanes)
+  std::fill(lanes, lanes + 8 * k, -0.0);
+  double ll_lanes[4] = {-0.0, -0.0, -0.0, -0.0};
+  double ll_rest[3];
+  for (std::size_t b = 0; b < n; b += kBlock) {
+    const std::size_t m = std::min(kBlock, n - b), quads = m & ~std::size_t{3};
+    const double* __restrict x = in.x + b;
+    const double* __restrict v = in.within + b;
+    const double* __restrict c = in.count + b;
+    double* __restrict top = out.top + b;
+    double* __restrict total = out.total + b;
+    for (std::size_t j = 0; j < k; ++j) {
+      double* __restrict r = scratch + j * kBlock;
+      const double mean = in.mean[j], offset = in.offset[j], scale = in.scale[j];
+      for (std::size_t i = 0; i < m; ++i) {
+        const double d = x[i] - mean;
+        r[i] = offset - (d * d + v[i]) * scale;
+      }
+    }
+    for (std::size_t i = 0; i < m; ++i) top[i] = scratch[i];
+    for (std::size_t j = 1; j < k; ++j) {
+      const double* __restrict r = scratch + j * kBlock;
+      for (std::size_t i = 0; i < m; ++i) top[i] = r[i] > top[i] ? r[i] : top[i];
+    }
+    for (std::size_t i = 0; i < m; ++i) total[i] = 0.0;
+    for (std::size_t j = 0; j < k; ++j) {
+      double* __restrict r = scratch + j * kBlock;
+      for (std::size_t i = 0; i < m; ++i) {
+        r[i] = ExpValue(r[i] - top[i]);
+        total[i] += r[i];
+      }
+    }
+    // The log-likelihood's terms c (top + log total).
+    {
+      double l[4] = {ll_lanes[0], ll_lanes[1], ll_lanes[2], ll_lanes[3]};
+      for (std::size_t i = 0; i < quads; i += 4) {
+        for (std::size_t q = 0; q < 4; ++q) l[q] += c[i + q] * (top[i + q] + EigenPacketLog(total[i + q]));
+      }
+      for (std::size_t q = 0; q < 4; ++q) ll_lanes[q] = l[q];
+      for (std::size_t i = quads; i < m; ++i) {
+        const double log_total = b + i < packet_end ? EigenPacketLog(total[i]) : std::log(total[i]);
+        ll_rest[i - quads] = c[i] * (top[i] + log_total);
+      }
+    }
+    for (std::size_t j = 0; j < k; ++j) {
+      const double* __restrict e = scratch + j * kBlock;
+      double* __restrict w = out.resp + j * n + b;
+      for (std::size_t i = 0; i < m; ++i) w[i] = e[i] / total[i] * c[i];
+      double lw[4], lx[4];
+      for (std::size_t q = 0; q < 4; ++q) lw[q] = lanes[8 * j + q], lx[q] = lanes[8 * j + 4 + q];
+      for (std::size_t i = 0; i < quads; i += 4) {
+        for (std::size_t q = 0; q < 4; ++q) {
+          lw[q] += w[i + q];
+          lx[q] += w[i + q] * x[i + q];
+        }
+      }
+      for (std::size_t q = 0; q < 4; ++q) lanes[8 * j + q] = lw[q], lanes[8 * j + 4 + q] = lx[q];
+    }
+  }
+  const std::size_t quads = n & ~std::size_t{3}, rest = n - quads;
+  *out.log_likelihood = FinishLaneSum(ll_lanes, ll_rest, rest);
+  for (std::size_t j = 0; j < k; ++j) {
+    const double* w = out.resp + j * n + quads;
+    double moments[3];
+    for (std::size_t t = 0; t < rest; ++t) moments[t] = w[t] * in.x[quads + t];
+    out.weight_sum[j] = FinishLaneSum(lanes + 8 * j, w, rest);
+    out.moment_sum[j] = FinishLaneSum(lanes + 8 * j + 4, moments, rest);
+  }
+}
+
+[[gnu::target_clones("avx512f", "avx2", "default")]] double WeightedSquareSum(std::size_t n, const double* __restrict resp,
+                                                                               const double* __restrict x,
+                                                                               const double* __restrict within,
+                                                                               double mean) {
+  double lanes[4] = {-0.0, -0.0, -0.0, -0.0};
+  const std::size_t quads = n & ~std::size_t{3};
+  for (std::size_t i = 0; i < quads; i += 4) {
+    for (std::size_t l = 0; l < 4; ++l) {
+      const double d = x[i + l] - mean;
+      lanes[l] += resp[i + l] * (d * d + within[i + l]);
+    }
+  }
+  double rest[3];
+  for (std::size_t t = 0; quads + t < n; ++t) {
+    const double d = x[quads + t] - mean;
+    rest[t] = resp[quads + t] * (d * d + within[quads + t]);
+  }
+  return FinishLaneSum(lanes, rest, n - quads);
+}
+
+}  // namespace fbm::internal
