@@ -144,7 +144,7 @@ void AddInferOptions(CLI::App* cmd, InferArgs* args) {
   cmd->add_option("--min-motion", args->min_motion_mm, "refuse captures where no marker moves this far (mm); 0: off")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed of the mixture fits")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "threads for the pairwise statistics and the mixture fits (0: all cores); the result does not depend on it")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "threads for the pairwise statistics, the floor search, the static-frame search, the mixture fits and auto's rigid-body tests (0: all cores); the result does not depend on it")->capture_default_str();
 }
 
 FbmOptions InferOptionsFromArgs(const InferArgs& args) {
@@ -181,6 +181,7 @@ FbmOptions InferOptionsFromArgs(const InferArgs& args) {
   o.ranges.min_common_frames = a->min_common_frames;
   o.ranges.gradient_lag_frames = a->gradient_lag;
   o.ranges.num_threads = a->threads;
+  o.tdcb.num_threads = a->threads;
   o.gmm.num_threads = a->threads;
   o.automatic.gmm.num_threads = a->threads;
   o.min_motion_mm = a->min_motion_mm;

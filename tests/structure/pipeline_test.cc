@@ -1,5 +1,7 @@
 #include "fbm/structure/pipeline.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "fbm/core/error.h"
@@ -72,6 +74,47 @@ TEST(Pipeline, SameInputSameModel) {
   EXPECT_EQ(a.distance_threshold.value, b.distance_threshold.value);
   ASSERT_EQ(a.groups.size(), b.groups.size());
   for (std::size_t g = 0; g < a.groups.size(); ++g) EXPECT_EQ(a.groups[g].markers, b.groups[g].markers);
+}
+
+// --threads: every step that shares work out (the ranges, the TDCB frame search, the mixtures'
+// fits, auto's poses and rotation tests) gives the same model on 1, 2 and 3 threads. 9 000 frames,
+// so that the frame search splits too.
+TEST(Pipeline, ThreadsDoNotChangeTheModel) {
+  const Capture c = synth::GenerateRigidChain(
+      {.num_segments = 5, .markers_per_segment = 3, .amplitude_deg = 30, .noise_mm = 0.5, .seconds = 90, .seed = 6});
+  for (const FbmMethod method : {FbmMethod::kPaper, FbmMethod::kAuto}) {
+    std::vector<FbmResult> results;
+    for (const int threads : {1, 2, 3}) {
+      FbmOptions o;
+      o.method = method;
+      o.vertical = VerticalRule::kGiven;
+      o.ranges.num_threads = o.tdcb.num_threads = o.gmm.num_threads = o.automatic.gmm.num_threads = threads;
+      results.push_back(InferFbm(o, c));
+    }
+    for (std::size_t i = 1; i < results.size(); ++i) {
+      SCOPED_TRACE((method == FbmMethod::kPaper ? "paper, " : "auto, ") + std::to_string(i + 1) + " threads");
+      const FbmModel &a = results[0].model, &b = results[i].model;
+      const Eigen::MatrixXd &ra = results[0].ranges.distance_range, &rb = results[i].ranges.distance_range;
+      ASSERT_EQ(ra.size(), rb.size());
+      for (Eigen::Index e = 0; e < ra.size(); ++e) {
+        EXPECT_TRUE(ra(e) == rb(e) || (std::isnan(ra(e)) && std::isnan(rb(e)))) << "R^E entry " << e;
+      }
+      EXPECT_EQ(a.distance_threshold.value, b.distance_threshold.value);
+      EXPECT_EQ(a.coherence_threshold.value, b.coherence_threshold.value);
+      EXPECT_EQ(a.root_group, b.root_group);
+      EXPECT_EQ(a.static_frame, b.static_frame);
+      ASSERT_EQ(a.groups.size(), b.groups.size());
+      for (std::size_t g = 0; g < a.groups.size(); ++g) {
+        EXPECT_EQ(a.groups[g].markers, b.groups[g].markers);
+        EXPECT_EQ(a.groups[g].parent, b.groups[g].parent);
+      }
+      ASSERT_EQ(a.distance_threshold.components.size(), b.distance_threshold.components.size());
+      for (std::size_t k = 0; k < a.distance_threshold.components.size(); ++k) {
+        EXPECT_EQ(a.distance_threshold.components[k].mean, b.distance_threshold.components[k].mean);
+        EXPECT_EQ(a.distance_threshold.components[k].sd, b.distance_threshold.components[k].sd);
+      }
+    }
+  }
 }
 
 // Dropping a never-seen marker keeps every other marker's samples, label, description, residuals

@@ -50,6 +50,10 @@ bool TdcbOptions::IsValid(std::string* error) const {
     *error = "TDCB needs at least one bucket";
     return false;
   }
+  if (num_threads < 0) {
+    *error = "TDCB num_threads must be >= 0";
+    return false;
+  }
   return true;
 }
 
@@ -77,7 +81,7 @@ TdcbResult ComputeTdcbOrder(const TdcbOptions& options, const Trajectories& t) {
         }
       }
     }
-  }, 4096);
+  }, 4096, static_cast<unsigned>(options.num_threads));
   int best = -1;
   double best_score = INFINITY;
   for (int f = 1; f < N; ++f) {

@@ -44,6 +44,8 @@ struct TdcbOptions {
   int root_marker = -1;
   // Equal-width D^TD buckets; the paper's 10. >= 1.
   int num_buckets = 10;
+  // Threads for the most-static-frame search; 0: all cores. The result does not depend on it.
+  int num_threads = 0;
 
   bool IsValid(std::string* error) const;
 };
