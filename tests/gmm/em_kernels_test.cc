@@ -59,7 +59,7 @@ TEST(EmKernels, FusedPassEqualsTheEigenExpressionsToTheBit) {
   std::uint64_t seed = 1;
   for (const bool binned : {false, true}) {
     for (const std::size_t n : {1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 255, 256, 257, 258, 259, 515, 1001, 5003}) {
-      for (const int k : {1, 2, 3, 6}) {
+      for (const int k : {1, 2, 3, 4, 5, 6, 9}) {
         const Case t = MakeCase(n, k, binned, ++seed);
         const auto N = static_cast<Eigen::Index>(n);
         // The expressions of the EM step before the fused pass.
@@ -101,6 +101,9 @@ TEST(EmKernels, FusedPassEqualsTheEigenExpressionsToTheBit) {
           ASSERT_EQ(Bits(f_top[i]), Bits(top[i])) << "n " << n << " k " << k << " i " << i;
           ASSERT_EQ(Bits(f_total[i]), Bits(total[i])) << "n " << n << " k " << k << " i " << i;
         }
+        Eigen::ArrayXd means(k), squares(k);
+        for (int j = 0; j < k; ++j) means[j] = moment_sum[j] / weight_sum[j];
+        WeightedSquareSums(n, k, resp.data(), t.x.data(), t.v.data(), means.data(), squares.data());
         for (int j = 0; j < k; ++j) {
           const Eigen::ArrayXd w = r.col(j) / total * t.c;
           for (Eigen::Index i = 0; i < N; ++i) ASSERT_EQ(Bits(resp(i, j)), Bits(w[i])) << "n " << n << " k " << k;
@@ -108,9 +111,7 @@ TEST(EmKernels, FusedPassEqualsTheEigenExpressionsToTheBit) {
           EXPECT_EQ(Bits(weight_sum[j]), Bits(nk)) << "n " << n << " k " << k << " j " << j;
           EXPECT_EQ(Bits(moment_sum[j]), Bits((w * t.x).sum())) << "n " << n << " k " << k << " j " << j;
           const double mean = (w * t.x).sum() / nk;
-          EXPECT_EQ(Bits(WeightedSquareSum(n, resp.col(j).data(), t.x.data(), t.v.data(), mean)),
-                    Bits((w * ((t.x - mean).square() + t.v)).sum()))
-              << "n " << n << " k " << k << " j " << j;
+          EXPECT_EQ(Bits(squares[j]), Bits((w * ((t.x - mean).square() + t.v)).sum())) << "n " << n << " k " << k << " j " << j;
         }
       }
     }

@@ -51,7 +51,7 @@ struct EmScratch {
   Eigen::ArrayXXd resp;          // B x k count-weighted responsibilities
   Eigen::ArrayXd top, total;     // B
   std::vector<double> pass;      // internal::EmResponsibilityPass's blocks
-  Eigen::ArrayXd offset, scale, weight_sum, moment_sum;  // k
+  Eigen::ArrayXd offset, scale, weight_sum, moment_sum, squares;  // k
 };
 
 // One plain EM step: the log-likelihood of the support points under `p` (for bins, of the
@@ -70,6 +70,7 @@ double EmStep(const EmSupport& s, const EmParams& p, EmParams* next, EmScratch* 
   sc.scale.resize(k);
   sc.weight_sum.resize(k);
   sc.moment_sum.resize(k);
+  sc.squares.resize(k);
   for (Eigen::Index j = 0; j < k; ++j) {
     sc.offset[j] = std::log(p.weight[j]) - std::log(p.sd[j]) - 0.5 * std::log(2.0 * std::numbers::pi);
     sc.scale[j] = 0.5 / (p.sd[j] * p.sd[j]);
@@ -95,18 +96,21 @@ double EmStep(const EmSupport& s, const EmParams& p, EmParams* next, EmScratch* 
   next->weight.resize(k);
   next->mean.resize(k);
   next->sd.resize(k);
+  // The new means first (an empty component keeps its own), then every component's squares.
+  for (Eigen::Index j = 0; j < k; ++j) {
+    const double nk = sc.weight_sum[j];
+    next->mean[j] = nk < 1e-12 ? p.mean[j] : sc.moment_sum[j] / nk;
+  }
+  internal::WeightedSquareSums(in.n, in.k, sc.resp.data(), in.x, in.within, next->mean.data(),
+                               sc.squares.data());
   for (Eigen::Index j = 0; j < k; ++j) {
     const double nk = sc.weight_sum[j];
     if (nk < 1e-12) {
       next->weight[j] = 1e-300;
-      next->mean[j] = p.mean[j];
       next->sd[j] = p.sd[j];
       continue;
     }
-    const double mean = sc.moment_sum[j] / nk;
-    next->mean[j] = mean;
-    const double squares = internal::WeightedSquareSum(in.n, sc.resp.col(j).data(), in.x, in.within, mean);
-    next->sd[j] = std::max(std::sqrt(squares / nk), s.sd_floor);
+    next->sd[j] = std::max(std::sqrt(sc.squares[j] / nk), s.sd_floor);
     next->weight[j] = nk / s.n_values;
   }
   return ll;

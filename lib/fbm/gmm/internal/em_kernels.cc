@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "fbm/core/internal/exp_value.h"
@@ -25,7 +26,9 @@ constexpr std::size_t kBlock = 256;
   double x = input < kMinNormal ? kMinNormal : input;
   // frexp: the mantissa in [0.5, 1) and the exponent, from the bits (x is normal here).
   const std::uint64_t bits = std::bit_cast<std::uint64_t>(x);
-  double e = static_cast<double>(static_cast<std::int64_t>(bits >> 52)) - 1022.0;
+  // The biased exponent (bits >> 52, at most 2047 here) as a double: put in the low bits of
+  // 2^52's mantissa and take 2^52 away (exact; integer-to-double conversion would not vectorise).
+  double e = std::bit_cast<double>((bits >> 52) | 0x4330000000000000ull) - 4503599627370496.0 - 1022.0;
   x = std::bit_cast<double>((bits & 0x800FFFFFFFFFFFFFull) | 0x3FE0000000000000ull);
   const bool below = x < 0.70710678118654752440E0;
   const double tmp = below ? x : 0.0;
@@ -68,7 +71,23 @@ void EigenPacketLogArray(const double* in, double* out, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) out[i] = EigenPacketLog(in[i]);
 }
 
-std::size_t EmPassScratchSize(int k) { return static_cast<std::size_t>(k) * (kBlock + 8); }
+std::size_t EmPassScratchSize(int k) { return (static_cast<std::size_t>(k) + 1) * kBlock + 8 * static_cast<std::size_t>(k); }
+
+// Four lanes of LaneSum as one vector (GCC vector extensions: lane q adds the terms 4 i + q in
+// order, as the scalar definition does, so the same doubles in every clone); unaligned loads and
+// stores through memcpy.
+typedef double V4 __attribute__((vector_size(32)));
+
+// lanes[0..4) += the quads of t[0, quads).
+[[gnu::always_inline]] inline void AddQuads(double* lanes, const double* __restrict t, std::size_t quads) {
+  V4 acc, term;
+  std::memcpy(&acc, lanes, sizeof acc);
+  for (std::size_t i = 0; i < quads; i += 4) {
+    std::memcpy(&term, t + i, sizeof term);
+    acc += term;
+  }
+  std::memcpy(lanes, &acc, sizeof acc);
+}
 
 // Lanes start at -0.0, the identity of addition for every double (+0.0 + -0.0 is +0.0), so the
 // first quad's terms enter as themselves, as Eigen's first packets do.
@@ -76,9 +95,8 @@ std::size_t EmPassScratchSize(int k) { return static_cast<std::size_t>(k) * (kBl
                                                                                 const EmPassOutput& out,
                                                                                 double* scratch) {
   const std::size_t n = in.n, k = static_cast<std::size_t>(in.k);
-  // Eigen computes the whole packets' logs with its packet log and an odd last one with std::log.
-  const std::size_t packet_end = n & ~std::size_t{1};
-  double* const lanes = scratch + k * kBlock;  // k x (4 weight lanes, 4 moment lanes)
+  double* const terms = scratch + k * kBlock;  // kBlock: one block's log-likelihood or moment terms
+  double* const lanes = terms + kBlock;        // k x (4 weight lanes, 4 moment lanes)
   std::fill(lanes, lanes + 8 * k, -0.0);
   double ll_lanes[4] = {-0.0, -0.0, -0.0, -0.0};
   double ll_rest[3];
@@ -89,6 +107,7 @@ std::size_t EmPassScratchSize(int k) { return static_cast<std::size_t>(k) * (kBl
     const double* __restrict c = in.count + b;
     double* __restrict top = out.top + b;
     double* __restrict total = out.total + b;
+    double* __restrict term = terms;
     for (std::size_t j = 0; j < k; ++j) {
       double* __restrict r = scratch + j * kBlock;
       const double mean = in.mean[j], offset = in.offset[j], scale = in.scale[j];
@@ -110,31 +129,43 @@ std::size_t EmPassScratchSize(int k) { return static_cast<std::size_t>(k) * (kBl
         total[i] += r[i];
       }
     }
-    // The log-likelihood's terms c (top + log total).
-    {
-      double l[4] = {ll_lanes[0], ll_lanes[1], ll_lanes[2], ll_lanes[3]};
-      for (std::size_t i = 0; i < quads; i += 4) {
-        for (std::size_t q = 0; q < 4; ++q) l[q] += c[i + q] * (top[i + q] + EigenPacketLog(total[i + q]));
-      }
-      for (std::size_t q = 0; q < 4; ++q) ll_lanes[q] = l[q];
-      for (std::size_t i = quads; i < m; ++i) {
-        const double log_total = b + i < packet_end ? EigenPacketLog(total[i]) : std::log(total[i]);
-        ll_rest[i - quads] = c[i] * (top[i] + log_total);
-      }
-    }
+    // The log-likelihood's terms c (top + log total); Eigen takes an odd last value's log with
+    // std::log (its scalar tail).
+    for (std::size_t i = 0; i < m; ++i) term[i] = c[i] * (top[i] + EigenPacketLog(total[i]));
+    if (b + m == n && n % 2 == 1) term[m - 1] = c[m - 1] * (top[m - 1] + std::log(total[m - 1]));
+    AddQuads(ll_lanes, term, quads);
+    for (std::size_t i = quads; i < m; ++i) ll_rest[i - quads] = term[i];
     for (std::size_t j = 0; j < k; ++j) {
       const double* __restrict e = scratch + j * kBlock;
       double* __restrict w = out.resp + j * n + b;
       for (std::size_t i = 0; i < m; ++i) w[i] = e[i] / total[i] * c[i];
-      double lw[4], lx[4];
-      for (std::size_t q = 0; q < 4; ++q) lw[q] = lanes[8 * j + q], lx[q] = lanes[8 * j + 4 + q];
+    }
+    // The weight and moment lanes of four components at a time: eight independent chains of
+    // additions side by side (one chain at a time waits on each addition's latency). Past the
+    // last component a group repeats it and the repeat's lanes are dropped.
+    for (std::size_t j0 = 0; j0 < k; j0 += 4) {
+      const double* w[4];
+      V4 lw[4], lx[4];
+      for (std::size_t q = 0; q < 4; ++q) {
+        const std::size_t j = std::min(j0 + q, k - 1);
+        w[q] = out.resp + j * n + b;
+        std::memcpy(&lw[q], lanes + 8 * j, sizeof(V4));
+        std::memcpy(&lx[q], lanes + 8 * j + 4, sizeof(V4));
+      }
       for (std::size_t i = 0; i < quads; i += 4) {
+        V4 xi;
+        std::memcpy(&xi, x + i, sizeof xi);
         for (std::size_t q = 0; q < 4; ++q) {
-          lw[q] += w[i + q];
-          lx[q] += w[i + q] * x[i + q];
+          V4 wi;
+          std::memcpy(&wi, w[q] + i, sizeof wi);
+          lw[q] += wi;
+          lx[q] += wi * xi;
         }
       }
-      for (std::size_t q = 0; q < 4; ++q) lanes[8 * j + q] = lw[q], lanes[8 * j + 4 + q] = lx[q];
+      for (std::size_t q = 0; q < 4 && j0 + q < k; ++q) {
+        std::memcpy(lanes + 8 * (j0 + q), &lw[q], sizeof(V4));
+        std::memcpy(lanes + 8 * (j0 + q) + 4, &lx[q], sizeof(V4));
+      }
     }
   }
   const std::size_t quads = n & ~std::size_t{3}, rest = n - quads;
@@ -148,24 +179,32 @@ std::size_t EmPassScratchSize(int k) { return static_cast<std::size_t>(k) * (kBl
   }
 }
 
-[[gnu::target_clones("avx512f", "avx2", "default")]] double WeightedSquareSum(std::size_t n, const double* __restrict resp,
-                                                                               const double* __restrict x,
-                                                                               const double* __restrict within,
-                                                                               double mean) {
-  double lanes[4] = {-0.0, -0.0, -0.0, -0.0};
-  const std::size_t quads = n & ~std::size_t{3};
-  for (std::size_t i = 0; i < quads; i += 4) {
-    for (std::size_t l = 0; l < 4; ++l) {
-      const double d = x[i + l] - mean;
-      lanes[l] += resp[i + l] * (d * d + within[i + l]);
+[[gnu::target_clones("avx512f", "avx2", "default")]] void WeightedSquareSums(std::size_t n, int num_components,
+                                                                                const double* resp, const double* x,
+                                                                                const double* within,
+                                                                                const double* mean, double* sums) {
+  const std::size_t quads = n & ~std::size_t{3}, rest = n - quads;
+  for (std::size_t j = 0; j < static_cast<std::size_t>(num_components); ++j) {
+    const double* __restrict w = resp + j * n;
+    const double mj = mean[j];
+    const V4 mean4 = {mj, mj, mj, mj};
+    V4 lanes = {-0.0, -0.0, -0.0, -0.0};
+    for (std::size_t i = 0; i < quads; i += 4) {
+      V4 xi, wi, vi;
+      std::memcpy(&xi, x + i, sizeof xi);
+      std::memcpy(&wi, w + i, sizeof wi);
+      std::memcpy(&vi, within + i, sizeof vi);
+      const V4 d = xi - mean4;
+      lanes += wi * (d * d + vi);
     }
+    double terms[3], l[4];
+    for (std::size_t t = 0; t < rest; ++t) {
+      const double d = x[quads + t] - mj;
+      terms[t] = w[quads + t] * (d * d + within[quads + t]);
+    }
+    std::memcpy(l, &lanes, sizeof l);
+    sums[j] = FinishLaneSum(l, terms, rest);
   }
-  double rest[3];
-  for (std::size_t t = 0; quads + t < n; ++t) {
-    const double d = x[quads + t] - mean;
-    rest[t] = resp[quads + t] * (d * d + within[quads + t]);
-  }
-  return FinishLaneSum(lanes, rest, n - quads);
 }
 
 }  // namespace fbm::internal

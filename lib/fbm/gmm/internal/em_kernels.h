@@ -36,8 +36,10 @@ struct EmPassOutput {
 std::size_t EmPassScratchSize(int k);
 void EmResponsibilityPass(const EmPassInput& in, const EmPassOutput& out, double* scratch);
 
-// sum_i resp[i] ((x[i] - mean)^2 + within[i]) over n points, in LaneSum order.
-double WeightedSquareSum(std::size_t n, const double* resp, const double* x, const double* within, double mean);
+// sums[j] = sum_i resp_j[i] ((x[i] - mean[j])^2 + within[i]) over n points for the k
+// components (resp: n x k, column-major, as the pass writes it), each in LaneSum order.
+void WeightedSquareSums(std::size_t n, int k, const double* resp, const double* x, const double* within,
+                        const double* mean, double* sums);
 
 // out[i] = log(in[i]) by the operations of Eigen 3.4's packet log for double (without FMA), the
 // pass's log: the same double as Eigen's .log() of a whole SSE2 packet (tested).
