@@ -7,6 +7,8 @@ if(FBM_BUILD_TESTS)
   fbm_add_test(core_test
     SOURCES core/trajectories_test.cc core/parameter_set_test.cc core/units_test.cc core/gaps_test.cc core/vector_math_test.cc core/parallel_test.cc
     DEPS fbm_core)
+  # It compares inline exp code with the library's kernels, which are built without FMA.
+  set_source_files_properties(core/vector_math_test.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
   fbm_add_test(io_test
     SOURCES io/binary_test.cc io/c3d_roundtrip_test.cc io/c3d_real_files_test.cc io/c3d_malformed_test.cc
             io/trc_test.cc io/tsv_test.cc io/csv_test.cc io/file_test.cc io/model_io_test.cc io/label_map_test.cc

@@ -1,11 +1,16 @@
 #include "fbm/core/internal/vector_math.h"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
 #include <limits>
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "fbm/core/internal/exp_value.h"
 
 namespace fbm::internal {
 namespace {
@@ -53,6 +58,33 @@ TEST(VectorMath, ExpMatchesStdExp) {
     ExpArray(&x[i], &alone, 1);
     ASSERT_EQ(alone, y[i]) << x[i];
   }
+}
+
+// The EM step's exp for non-positive arguments gives ExpValue's doubles there: against ExpArray
+// (the library's build) on a million values over [-720, 0], a fine grid across the clamp at
+// -708.39 where the results turn subnormal and then 0, and the edges. This file is compiled
+// without FMA contraction, as the kernels are.
+TEST(VectorMath, NonPositiveExpIsExpOnItsDomain) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-720.0, 0.0);
+  std::vector<double> x(1 << 20);
+  for (double& v : x) v = u(rng);
+  for (int i = 0; i < 40001; ++i) x.push_back(-709.0 + 0.0001 * i);  // -709 .. -705
+  for (int i = 0; i < 20001; ++i) x.push_back(-1e-3 * i);
+  for (const double v : std::initializer_list<double>{0.0, -0.0, -5e-324, -1e-300, -708.39, std::nextafter(-708.39, 0.0), std::nextafter(-708.39, -1.0),
+                         -745.2, -1e300, -INFINITY}) {
+    x.push_back(v);
+  }
+  std::vector<double> y(x.size());
+  ExpArray(x.data(), y.data(), x.size());
+  int mismatches = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double e = ExpNonPositiveValue(x[i]);
+    if (std::bit_cast<std::uint64_t>(e) != std::bit_cast<std::uint64_t>(y[i]) && ++mismatches <= 5) {
+      ADD_FAILURE() << "exp(" << x[i] << "): " << e << " against " << y[i];
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
 }
 
 }  // namespace

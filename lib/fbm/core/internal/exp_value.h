@@ -49,4 +49,36 @@ namespace fbm::internal {
   return x != x ? x : y;
 }
 
+// ExpValue(x) for x <= 0 (not NaN), with fewer operations: no upper clamp and no NaN handling,
+// and 2^n in one factor (n >= -1022 after the clamp, so it is a normal double; multiplying by
+// it and by its two halves rounds the same exact product once). The same doubles as ExpValue on
+// that domain (tested); the EM step's exp, whose arguments are log-densities minus their
+// maximum.
+[[gnu::always_inline]] inline double ExpNonPositiveValue(double x) {
+  constexpr double kLog2e = 1.4426950408889634074;
+  constexpr double kLn2Hi = 6.93147180369123816490e-01, kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double kRound = 6755399441055744.0;
+  const double xc = x < -708.39 ? -708.39 : x;
+  const double shifted = xc * kLog2e + kRound;
+  const double n = shifted - kRound;
+  const double r = (xc - n * kLn2Hi) - n * kLn2Lo;
+  double p = 1.0 / 6227020800.0;
+  p = p * r + 1.0 / 479001600.0;
+  p = p * r + 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  const std::int64_t k = std::bit_cast<std::int64_t>(shifted) - std::bit_cast<std::int64_t>(kRound);
+  const double y = p * std::bit_cast<double>((k + 1023) << 52);
+  return x < -708.39 ? 0.0 : y;
+}
+
 }  // namespace fbm::internal

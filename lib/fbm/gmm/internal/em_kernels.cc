@@ -125,7 +125,7 @@ typedef double V4 __attribute__((vector_size(32)));
     for (std::size_t j = 0; j < k; ++j) {
       double* __restrict r = scratch + j * kBlock;
       for (std::size_t i = 0; i < m; ++i) {
-        r[i] = ExpValue(r[i] - top[i]);
+        r[i] = ExpNonPositiveValue(r[i] - top[i]);
         total[i] += r[i];
       }
     }
