@@ -13,14 +13,14 @@ namespace fbm::internal {
 namespace {
 
 // Points per block: the block's log-densities (k x kBlock) stay in L1 between the steps over
-// it. A multiple of 4, so that every block but the last holds whole quads of LaneSum.
+// it. A multiple of 4, so that every block but the last holds whole quads of FinishLaneSum.
 constexpr std::size_t kBlock = 256;
 
 // log(x) with the operations of Eigen 3.4's packet log for double without FMA
 // (plog_impl_double: the cephes rational approximation of log(1 + f) on [sqrt(1/2), sqrt(2)),
 // each multiply-add a product then a sum), so that it returns the same double as Eigen's
 // .log() of a whole packet; special values as Eigen's (0 -> -inf, +inf -> +inf, negative or
-// NaN -> NaN).
+// NaN -> a NaN, not Eigen's bits of it).
 [[gnu::always_inline]] inline double EigenPacketLog(double input) {
   constexpr double kMinNormal = 2.2250738585072014e-308;
   double x = input < kMinNormal ? kMinNormal : input;
@@ -56,6 +56,22 @@ constexpr std::size_t kBlock = 256;
   return input == 0.0 ? -INFINITY : x;
 }
 
+// Four lanes of FinishLaneSum's order as one vector (GCC vector extensions: lane q adds the
+// terms 4 i + q in order, as the scalar definition does, so the same doubles in every clone);
+// unaligned loads and stores through memcpy.
+typedef double V4 __attribute__((vector_size(32)));
+
+// lanes[0..4) += the quads of t[0, quads).
+[[gnu::always_inline]] inline void AddQuads(double* lanes, const double* __restrict t, std::size_t quads) {
+  V4 acc, term;
+  std::memcpy(&acc, lanes, sizeof acc);
+  for (std::size_t i = 0; i < quads; i += 4) {
+    std::memcpy(&term, t + i, sizeof term);
+    acc += term;
+  }
+  std::memcpy(lanes, &acc, sizeof acc);
+}
+
 }  // namespace
 
 double FinishLaneSum(const double lanes[4], const double* rest, std::size_t num_rest) {
@@ -73,29 +89,13 @@ void EigenPacketLogArray(const double* in, double* out, std::size_t n) {
 
 std::size_t EmPassScratchSize(int k) { return (static_cast<std::size_t>(k) + 1) * kBlock + 8 * static_cast<std::size_t>(k); }
 
-// Four lanes of LaneSum as one vector (GCC vector extensions: lane q adds the terms 4 i + q in
-// order, as the scalar definition does, so the same doubles in every clone); unaligned loads and
-// stores through memcpy.
-typedef double V4 __attribute__((vector_size(32)));
-
-// lanes[0..4) += the quads of t[0, quads).
-[[gnu::always_inline]] inline void AddQuads(double* lanes, const double* __restrict t, std::size_t quads) {
-  V4 acc, term;
-  std::memcpy(&acc, lanes, sizeof acc);
-  for (std::size_t i = 0; i < quads; i += 4) {
-    std::memcpy(&term, t + i, sizeof term);
-    acc += term;
-  }
-  std::memcpy(lanes, &acc, sizeof acc);
-}
-
 // Lanes start at -0.0, the identity of addition for every double (+0.0 + -0.0 is +0.0), so the
 // first quad's terms enter as themselves, as Eigen's first packets do.
 [[gnu::target_clones("avx512f", "avx2", "default")]] void EmResponsibilityPass(const EmPassInput& in,
                                                                                 const EmPassOutput& out,
                                                                                 double* scratch) {
   const std::size_t n = in.n, k = static_cast<std::size_t>(in.k);
-  double* const terms = scratch + k * kBlock;  // kBlock: one block's log-likelihood or moment terms
+  double* const terms = scratch + k * kBlock;  // kBlock: one block's log-likelihood terms
   double* const lanes = terms + kBlock;        // k x (4 weight lanes, 4 moment lanes)
   std::fill(lanes, lanes + 8 * k, -0.0);
   double ll_lanes[4] = {-0.0, -0.0, -0.0, -0.0};

@@ -5,7 +5,7 @@
 // AVX-512 and AVX2 as well as the baseline (GCC target_clones, chosen at run time), without
 // contraction into FMA. Each value goes through the operations of the Eigen expressions this
 // replaced, and each sum adds its terms in the order Eigen 3.4's vectorised sum of a double
-// array does on the baseline x86-64 (`LaneSum`), so the step gives the same doubles as before
+// array does on the baseline x86-64 (FinishLaneSum), so the step gives the same doubles as before
 // on every CPU (tested against those expressions).
 
 #include <cstddef>
@@ -19,8 +19,8 @@ namespace fbm::internal {
 //   top     = max_j r_j
 //   e_j     = exp(r_j - top),  total = sum_j e_j (j in order)
 //   resp_j  = e_j / total * count            (resp: n x k, column-major)
-//   weight_sum_j = sum resp_j,  moment_sum_j = sum resp_j x  (in LaneSum order)
-//   log_likelihood = sum count (top + log total)               (in LaneSum order)
+//   weight_sum_j = sum resp_j,  moment_sum_j = sum resp_j x  (in FinishLaneSum's order)
+//   log_likelihood = sum count (top + log total)               (in FinishLaneSum's order)
 // `scratch` holds EmPassScratchSize(k) doubles.
 struct EmPassInput {
   std::size_t n = 0;
@@ -37,7 +37,7 @@ std::size_t EmPassScratchSize(int k);
 void EmResponsibilityPass(const EmPassInput& in, const EmPassOutput& out, double* scratch);
 
 // sums[j] = sum_i resp_j[i] ((x[i] - mean[j])^2 + within[i]) over n points for the k
-// components (resp: n x k, column-major, as the pass writes it), each in LaneSum order.
+// components (resp: n x k, column-major, as the pass writes it), each in FinishLaneSum's order.
 void WeightedSquareSums(std::size_t n, int k, const double* resp, const double* x, const double* within,
                         const double* mean, double* sums);
 
