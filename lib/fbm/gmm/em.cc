@@ -75,23 +75,13 @@ double EmStep(const EmSupport& s, const EmParams& p, EmParams* next, EmScratch* 
     sc.offset[j] = std::log(p.weight[j]) - std::log(p.sd[j]) - 0.5 * std::log(2.0 * std::numbers::pi);
     sc.scale[j] = 0.5 / (p.sd[j] * p.sd[j]);
   }
-  internal::EmPassInput in;
-  in.n = static_cast<std::size_t>(B);
-  in.x = s.x.data();
-  in.count = s.c.data();
-  in.within = s.v.data();
-  in.k = static_cast<int>(k);
-  in.offset = sc.offset.data();
-  in.mean = p.mean.data();
-  in.scale = sc.scale.data();
-  internal::EmPassOutput out;
-  out.top = sc.top.data();
-  out.total = sc.total.data();
-  out.resp = sc.resp.data();
-  out.weight_sum = sc.weight_sum.data();
-  out.moment_sum = sc.moment_sum.data();
   double ll = 0;
-  out.log_likelihood = &ll;
+  const internal::EmPassInput in{.n = static_cast<std::size_t>(B), .x = s.x.data(), .count = s.c.data(), .within = s.v.data(),
+                                 .k = static_cast<int>(k), .offset = sc.offset.data(), .mean = p.mean.data(),
+                                 .scale = sc.scale.data()};
+  const internal::EmPassOutput out{.top = sc.top.data(), .total = sc.total.data(), .resp = sc.resp.data(),
+                                   .weight_sum = sc.weight_sum.data(), .moment_sum = sc.moment_sum.data(),
+                                   .log_likelihood = &ll};
   internal::EmResponsibilityPass(in, out, sc.pass.data());
   next->weight.resize(k);
   next->mean.resize(k);

@@ -140,32 +140,20 @@ std::size_t EmPassScratchSize(int k) { return (static_cast<std::size_t>(k) + 1) 
       double* __restrict w = out.resp + j * n + b;
       for (std::size_t i = 0; i < m; ++i) w[i] = e[i] / total[i] * c[i];
     }
-    // The weight and moment lanes of four components at a time: eight independent chains of
-    // additions side by side (one chain at a time waits on each addition's latency). Past the
-    // last component a group repeats it and the repeat's lanes are dropped.
-    for (std::size_t j0 = 0; j0 < k; j0 += 4) {
-      const double* w[4];
-      V4 lw[4], lx[4];
-      for (std::size_t q = 0; q < 4; ++q) {
-        const std::size_t j = std::min(j0 + q, k - 1);
-        w[q] = out.resp + j * n + b;
-        std::memcpy(&lw[q], lanes + 8 * j, sizeof(V4));
-        std::memcpy(&lx[q], lanes + 8 * j + 4, sizeof(V4));
-      }
+    // Each component's weight and moment lanes, as two vectors of four.
+    for (std::size_t j = 0; j < k; ++j) {
+      const double* __restrict w = out.resp + j * n + b;
+      V4 lw, lx, wi, xi;
+      std::memcpy(&lw, lanes + 8 * j, sizeof lw);
+      std::memcpy(&lx, lanes + 8 * j + 4, sizeof lx);
       for (std::size_t i = 0; i < quads; i += 4) {
-        V4 xi;
+        std::memcpy(&wi, w + i, sizeof wi);
         std::memcpy(&xi, x + i, sizeof xi);
-        for (std::size_t q = 0; q < 4; ++q) {
-          V4 wi;
-          std::memcpy(&wi, w[q] + i, sizeof wi);
-          lw[q] += wi;
-          lx[q] += wi * xi;
-        }
+        lw += wi;
+        lx += wi * xi;
       }
-      for (std::size_t q = 0; q < 4 && j0 + q < k; ++q) {
-        std::memcpy(lanes + 8 * (j0 + q), &lw[q], sizeof(V4));
-        std::memcpy(lanes + 8 * (j0 + q) + 4, &lx[q], sizeof(V4));
-      }
+      std::memcpy(lanes + 8 * j, &lw, sizeof lw);
+      std::memcpy(lanes + 8 * j + 4, &lx, sizeof lx);
     }
   }
   const std::size_t quads = n & ~std::size_t{3}, rest = n - quads;
