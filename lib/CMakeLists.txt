@@ -10,8 +10,9 @@ target_compile_definitions(fbm_core PRIVATE FBM_DEFAULT_DATA_DIR="${FBM_DEFAULT_
 # fp-contract=off: no FMA in the AVX2 builds either, so values are the same on every CPU.
 set_source_files_properties(fbm/core/vector_math.cc fbm/stats/internal/pair_kernels.cc fbm/stats/pairwise_ranges.cc fbm/stats/streaming_tails.cc
                             fbm/gmm/internal/em_kernels.cc fbm/structure/vertical.cc PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
-# The sphere fit's square roots are of sums of squares: without errno to set they vectorise.
-set_source_files_properties(fbm/stats/internal/sphere_kernels.cc PROPERTIES COMPILE_OPTIONS
+# The square roots of the sphere fit and of the floor search's caps are of sums of squares:
+# without errno to set they vectorise.
+set_source_files_properties(fbm/stats/internal/sphere_kernels.cc fbm/structure/internal/floor_points.cc PROPERTIES COMPILE_OPTIONS
                             "-fno-trapping-math;-ffp-contract=off;-fno-math-errno")
 
 fbm_add_library(fbm_io
@@ -33,7 +34,8 @@ fbm_add_library(fbm_gmm
 fbm_add_library(fbm_structure
   SOURCES fbm/structure/tdcb.cc fbm/structure/sibling_clusters.cc fbm/structure/parent_votes.cc
           fbm/structure/pipeline.cc fbm/structure/score.cc fbm/structure/range_threshold.cc
-          fbm/structure/linkage_clusters.cc fbm/structure/auto_inference.cc fbm/structure/vertical.cc fbm/structure/relative_rotation.cc
+          fbm/structure/linkage_clusters.cc fbm/structure/auto_inference.cc fbm/structure/vertical.cc fbm/structure/internal/floor_points.cc
+          fbm/structure/relative_rotation.cc
   DEPS fbm_gmm fbm_stats Boost::headers)
 
 fbm_add_library(fbm_joints

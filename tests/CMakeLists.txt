@@ -28,7 +28,7 @@ if(FBM_BUILD_TESTS)
             structure/pipeline_test.cc structure/score_test.cc
             structure/linkage_clusters_test.cc structure/auto_inference_test.cc structure/vertical_test.cc
             structure/paper_method_test.cc structure/relative_rotation_test.cc
-            structure/rotation_invariance_test.cc
+            structure/rotation_invariance_test.cc structure/floor_points_test.cc
     DEPS fbm_structure fbm_synth SANITIZE_FILTER "-RotationInvariance.SameGroupsAndTreeInAnyOrientation")
   target_compile_definitions(structure_test PRIVATE FBM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   fbm_add_test(synth_test

@@ -1,6 +1,7 @@
 #include "fbm/structure/vertical.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -11,6 +12,7 @@
 
 #include "fbm/core/internal/parallel.h"
 #include "fbm/stats/quantile.h"
+#include "fbm/structure/internal/floor_points.h"
 
 
 namespace fbm {
@@ -18,106 +20,57 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The sampled frames' points, coordinate by coordinate (frame k's points are
-// [offset[k], offset[k + 1]), in marker order), for the vectorised lowest-point search of
-// FloorSpread: every `step`-th frame from 0 where at least half of the markers (and one) are
-// valid. Filled marker by marker, each marker's samples read in the order they are stored.
-struct FramePoints {
-  std::vector<double> x, y, z;
-  std::vector<std::size_t> offset{0};
-
-  FramePoints(const Trajectories& t, int step) {
-    const int M = t.NumMarkers(), N = t.NumFrames();
-    std::vector<int> sampled, valid;
-    for (int f = 0; f < N; f += step) sampled.push_back(f);
-    valid.assign(sampled.size(), 0);
-    for (int m = 0; m < M; ++m) {
-      const std::uint8_t* ok = t.MarkerValidity(m);
-      for (std::size_t k = 0; k < sampled.size(); ++k) valid[k] += ok[sampled[k]];
-    }
-    std::vector<int> kept;  // the sampled frames' indices that are used
-    for (std::size_t k = 0; k < sampled.size(); ++k) {
-      if (2 * valid[k] >= M && valid[k] > 0) {
-        kept.push_back(sampled[k]);
-        offset.push_back(offset.back() + static_cast<std::size_t>(valid[k]));
-      }
-    }
-    x.resize(offset.back()), y.resize(offset.back()), z.resize(offset.back());
-    std::vector<std::size_t> next(offset.begin(), offset.end() - 1);
-    for (int m = 0; m < M; ++m) {
-      const std::uint8_t* ok = t.MarkerValidity(m);
-      const float* xyz = t.MarkerData(m);
-      for (std::size_t k = 0; k < kept.size(); ++k) {
-        const auto f = static_cast<std::size_t>(kept[k]);
-        if (!ok[f]) continue;
-        const std::size_t i = next[k]++;
-        x[i] = xyz[3 * f], y[i] = xyz[3 * f + 1], z[i] = xyz[3 * f + 2];
-      }
-    }
-  }
-
-  std::size_t NumFrames() const { return offset.size() - 1; }
-  Eigen::Vector3d Point(std::size_t i) const { return {x[i], y[i], z[i]}; }
-};
-
-// Each frame's lowest height (nx x + ny y) + nz z of its points (frame f's are [offset[f],
-// offset[f + 1]) of x, y, z) into lowest[f]: Eigen's order of operations for n.dot(p) of
-// 3-vectors, so the same doubles as that. One call for all frames (the AVX2 clone is chosen once
-// per direction, not per frame).
-[[gnu::target_clones("avx2", "default")]] void LowestHeights(const double* __restrict x, const double* __restrict y,
-                                                             const double* __restrict z, const std::size_t* __restrict offset,
-                                                             std::size_t frames, double nx, double ny, double nz,
-                                                             double* __restrict lowest) {
-  // Running minima four at a time (GCC vector extensions: the minimum does not depend on the
-  // order in which it is taken), then the rest one by one.
-  typedef double V4 __attribute__((vector_size(32)));
-  const V4 vx = {nx, nx, nx, nx}, vy = {ny, ny, ny, ny}, vz = {nz, nz, nz, nz};
-  const double inf = std::numeric_limits<double>::infinity();
-  for (std::size_t f = 0; f < frames; ++f) {
-    const std::size_t end = offset[f + 1];
-    V4 lo = {inf, inf, inf, inf};
-    std::size_t i = offset[f];
-    for (; i + 4 <= end; i += 4) {
-      V4 px, py, pz;
-      std::memcpy(&px, x + i, sizeof px);
-      std::memcpy(&py, y + i, sizeof py);
-      std::memcpy(&pz, z + i, sizeof pz);
-      const V4 h = (vx * px + vy * py) + vz * pz;
-      lo = h < lo ? h : lo;
-    }
-    double m = inf;
-    for (int k = 0; k < 4; ++k) m = lo[k] < m ? lo[k] : m;
-    for (; i < end; ++i) {
-      const double h = (nx * x[i] + ny * y[i]) + nz * z[i];
-      m = h < m ? h : m;
-    }
-    lowest[f] = m;
-  }
-}
+using internal::FramePoints;
 
 // P90 - P10 over the frames of the lowest marker's height along n.
 double FloorSpread(const FramePoints& frames, const Eigen::Vector3d& n, std::vector<double>* scratch) {
   const std::size_t count = frames.NumFrames();
   scratch->resize(count);
-  LowestHeights(frames.x.data(), frames.y.data(), frames.z.data(), frames.offset.data(), count, n.x(), n.y(), n.z(),
-                scratch->data());
+  internal::LowestHeights(frames, n, scratch->data());
   return InterPercentileRange(*scratch, 10.0, 90.0);
 }
 
-// The lowest point along n of every frame (the first of equals).
-std::vector<Eigen::Vector3d> ContactPoints(const FramePoints& frames, const Eigen::Vector3d& n) {
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(frames.NumFrames());
-  for (std::size_t k = 0; k < frames.NumFrames(); ++k) {
-    std::size_t lo = frames.offset[k];
-    double lowest = n.dot(frames.Point(lo));
-    for (std::size_t i = lo + 1; i < frames.offset[k + 1]; ++i) {
-      const double h = n.dot(frames.Point(i));
-      if (h < lowest) lo = i, lowest = h;
-    }
-    out.push_back(frames.Point(lo));
+// The floor spreads along dirs[i] for i in [first, last) into (*spread)[i], the directions
+// grouped into cells of about equal area (6 bands of z, each cut into arcs of about its own
+// height: 76 cells some 20 degrees across) and each cell's spreads computed on the points of its
+// cap (CapPoints; all the points without `caps`): the same doubles either way. The cells are
+// handed out one at a time to `num_threads` threads. 6 bands: the dense human's search took 20
+// ms with them against 23 ms with 4 bands, 28 ms with 10 and 30 ms without caps; a lab file of
+// 113 markers (PiG_Motion-FlatFoot-Full.c3d) 27 ms against 30, 35 and 62 ms.
+void CapSpreads(const FramePoints& points, const std::vector<Eigen::Vector3d>& dirs, std::size_t first, std::size_t last,
+                bool caps, std::vector<double>* spread, int num_threads) {
+  constexpr int kBands = 6;
+  std::vector<int> sectors(kBands), cell_from(kBands + 1, 0);
+  for (int b = 0; b < kBands; ++b) {
+    const double z = -1.0 + (b + 0.5) * 2.0 / kBands;
+    sectors[b] = std::max(1, static_cast<int>(std::lround(kPi * (1.0 - z * z) * kBands)));
+    cell_from[b + 1] = cell_from[b] + sectors[b];
   }
-  return out;
+  std::vector<std::vector<std::size_t>> cells(static_cast<std::size_t>(cell_from[kBands]));
+  for (std::size_t i = first; i < last; ++i) {
+    const Eigen::Vector3d& d = dirs[i];
+    const int b = std::clamp(static_cast<int>((d.z() + 1.0) * 0.5 * kBands), 0, kBands - 1);
+    const double turn = (std::atan2(d.y(), d.x()) + kPi) / (2.0 * kPi);  // in [0, 1]
+    const int sector = std::clamp(static_cast<int>(turn * sectors[b]), 0, sectors[b] - 1);
+    cells[static_cast<std::size_t>(cell_from[b] + sector)].push_back(i);
+  }
+  std::erase_if(cells, [](const auto& c) { return c.empty(); });
+  // Handed out one cell at a time; each thread reuses its cap's arrays.
+  std::atomic<std::size_t> next{0};
+  const int threads = std::min(num_threads > 0 ? num_threads : internal::HardwareThreads(), static_cast<int>(cells.size()));
+  internal::RunOnThreads(std::max(1, threads), [&](int) {
+    FramePoints cap;
+    std::vector<double> own;
+    for (std::size_t c; (c = next.fetch_add(1)) < cells.size();) {
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (std::size_t i : cells[c]) centre += dirs[i];
+      centre.normalize();
+      double chord = 0;  // the farthest of the cell's directions, a little more for rounding
+      for (std::size_t i : cells[c]) chord = std::max(chord, (dirs[i] - centre).norm());
+      if (caps) internal::CapPoints(points, centre, chord * (1 + 1e-12), &cap, &own);
+      for (std::size_t i : cells[c]) (*spread)[i] = FloorSpread(caps ? cap : points, dirs[i], &own);
+    }
+  });
 }
 
 // The covariance of the points about their mean (only those with keep[i] when `keep` is given;
@@ -186,14 +139,14 @@ bool FitPlane(const std::vector<Eigen::Vector3d>& q, const Eigen::Vector3d& towa
 
 // From a seed direction: the plane fitted to its contact points (FitPlane), iterated while that
 // lowers the spread, then a pattern search on the spread itself.
-Candidate Refine(const FramePoints& points, Eigen::Vector3d n, std::vector<double>* scratch) {
+Candidate Refine(internal::NearbyPoints* points, Eigen::Vector3d n, std::vector<double>* scratch) {
   Candidate c;
-  double s = FloorSpread(points, n, scratch);
+  double s = FloorSpread(points->For(n), n, scratch);
   for (int iteration = 0; iteration < 20; ++iteration) {
     Eigen::Vector3d normal;
     double extent = 0.0;
-    if (!FitPlane(ContactPoints(points, n), n, &normal, &extent) || extent < kMinContactExtentMm) break;
-    const double sn = FloorSpread(points, normal, scratch);
+    if (!FitPlane(internal::ContactPoints(points->For(n), n), n, &normal, &extent) || extent < kMinContactExtentMm) break;
+    const double sn = FloorSpread(points->For(normal), normal, scratch);
     if (sn >= s) break;
     const bool settled = normal.dot(n) > std::cos(1e-7);
     n = normal, s = sn;
@@ -209,7 +162,7 @@ Candidate Refine(const FramePoints& points, Eigen::Vector3d n, std::vector<doubl
       const Eigen::Vector3d a = n.unitOrthogonal(), b = n.cross(a);
       for (const Eigen::Vector3d& d : {a, Eigen::Vector3d(-a), b, Eigen::Vector3d(-b)}) {
         const Eigen::Vector3d cand = (n + step_rad * d).normalized();
-        const double sc = FloorSpread(points, cand, scratch);
+        const double sc = FloorSpread(points->For(cand), cand, scratch);
         if (sc < s) s = sc, n = cand, improved = true;
       }
     }
@@ -218,7 +171,7 @@ Candidate Refine(const FramePoints& points, Eigen::Vector3d n, std::vector<doubl
   c.spread = s;
   // The extent of the final contacts across the plane: the covariance with n projected out.
   const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - n * n.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(across * Covariance(ContactPoints(points, n)) * across);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(across * Covariance(internal::ContactPoints(points->For(n), n)) * across);
   c.extent_mm = std::sqrt(std::max(0.0, eig.eigenvalues()[1]));  // [0] is ~0: along n
   c.spans_floor = SpansFloor(c.extent_mm, s);
   return c;
@@ -235,7 +188,9 @@ std::string NearestAxisName(const Eigen::Vector3d& d, double* angle_deg) {
   return std::string(d[k] >= 0 ? "+" : "-") + "xyz"[k];
 }
 
-VerticalEstimate EstimateVertical(const Trajectories& t, int num_threads) {
+VerticalEstimate EstimateVertical(const Trajectories& t, int num_threads) { return internal::EstimateVertical(t, num_threads, true); }
+
+VerticalEstimate internal::EstimateVertical(const Trajectories& t, int num_threads, bool caps) {
   VerticalEstimate r;
   constexpr int kMaxFrames = 300;
   const FramePoints points(t, std::max(1, t.NumFrames() / kMaxFrames));
@@ -254,11 +209,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t, int num_threads) {
     const double z = 1.0 - 2.0 * (i + 0.5) / kDirections, rho = std::sqrt(1.0 - z * z), phi = golden * i;
     dirs[i] = Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), z);
   }
-  // Each direction's spread on its own (a scratch buffer per thread).
-  internal::ParallelFor(kDirections, [&](std::size_t begin, std::size_t end) {
-    std::vector<double> own;
-    for (std::size_t i = begin; i < end; ++i) spread[i] = FloorSpread(points, dirs[i], &own);
-  }, 64, static_cast<unsigned>(std::max(0, num_threads)));
+  CapSpreads(points, dirs, 0, kDirections, caps, &spread, num_threads);
   // 1b. A body that travels travels over the floor: the vertical is perpendicular to the path.
   //     Over a long walk the directions of small spread are a valley too narrow for the lattice
   //     (0.1 degree of tilt over 70 m of travel is 120 mm), so the great circle perpendicular to
@@ -282,10 +233,7 @@ VerticalEstimate EstimateVertical(const Trajectories& t, int num_threads) {
       dirs.push_back((-eig.eigenvectors().col(0)).normalized());
     }
     spread.resize(dirs.size());
-    internal::ParallelFor(dirs.size() - kDirections, [&](std::size_t begin, std::size_t end) {
-      std::vector<double> own;
-      for (std::size_t i = kDirections + begin; i < kDirections + end; ++i) spread[i] = FloorSpread(points, dirs[i], &own);
-    }, 64, static_cast<unsigned>(std::max(0, num_threads)));
+    CapSpreads(points, dirs, kDirections, dirs.size(), caps, &spread, num_threads);
   }
   const int num_directions = static_cast<int>(dirs.size());
   // 2. Candidates: the best directions at least 15 degrees apart.
@@ -306,7 +254,8 @@ VerticalEstimate EstimateVertical(const Trajectories& t, int num_threads) {
   std::vector<Candidate> candidates(seeds.size());
   internal::ParallelForEachJob(seeds.size(), [&](std::size_t c) {
     std::vector<double> own;
-    candidates[c] = Refine(points, seeds[c], &own);
+    internal::NearbyPoints near(points, caps);
+    candidates[c] = Refine(&near, seeds[c], &own);
   }, static_cast<unsigned>(std::max(0, num_threads)));
   // 4. The best candidate whose contact points span a floor; if none does, the best of all.
   int best = -1;

@@ -19,6 +19,8 @@
 //     their second principal sd across the plane at least 10 times their height spread and at
 //     least 5 mm (a single marker that stays lowest and still, such as the fixed point of a
 //     hanging body, says nothing about the floor's tilt).
+// Each direction's lowest heights are searched only among the points that can be lowest along
+// it (caps of directions: structure/internal/floor_points.h), with the same results as over all.
 // The sign comes with it (along -n the "lowest" marker is the highest, whose height varies with
 // head and arm motion). Confident when the contacts span a floor and the spread is under half
 // the spread along -n and under half the best spread more than 30 degrees away. It finds the

@@ -1,0 +1,153 @@
+#include "fbm/structure/internal/floor_points.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace fbm::internal {
+namespace {
+
+// LowestHeights' kernel: one call for all frames (the AVX2 clone is chosen once per direction,
+// not per frame). Running minima four at a time (GCC vector extensions: the minimum does not
+// depend on the order in which it is taken), then the rest one by one.
+[[gnu::target_clones("avx2", "default")]] void LowestHeightsKernel(const double* __restrict x, const double* __restrict y,
+                                                                   const double* __restrict z, const std::size_t* __restrict offset,
+                                                                   std::size_t frames, double nx, double ny, double nz,
+                                                                   double* __restrict lowest) {
+  typedef double V4 __attribute__((vector_size(32)));
+  const V4 vx = {nx, nx, nx, nx}, vy = {ny, ny, ny, ny}, vz = {nz, nz, nz, nz};
+  const double inf = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < frames; ++f) {
+    const std::size_t end = offset[f + 1];
+    V4 lo = {inf, inf, inf, inf};
+    std::size_t i = offset[f];
+    for (; i + 4 <= end; i += 4) {
+      V4 px, py, pz;
+      std::memcpy(&px, x + i, sizeof px);
+      std::memcpy(&py, y + i, sizeof py);
+      std::memcpy(&pz, z + i, sizeof pz);
+      const V4 h = (vx * px + vy * py) + vz * pz;
+      lo = h < lo ? h : lo;
+    }
+    double m = inf;
+    for (int k = 0; k < 4; ++k) m = lo[k] < m ? lo[k] : m;
+    for (; i < end; ++i) {
+      const double h = (nx * x[i] + ny * y[i]) + nz * z[i];
+      m = h < m ? h : m;
+    }
+    lowest[f] = m;
+  }
+}
+
+// CapPoints' kernel, frame by frame: the heights along the centre, a lowest point q, each point's
+// bound, and the points kept (branch-free: every point is written, kept or not).
+[[gnu::target_clones("avx2", "default")]] std::size_t CapKernel(const FramePoints& all, double cx, double cy, double cz, double chord,
+                                                                double* __restrict kx, double* __restrict ky, double* __restrict kz,
+                                                                std::size_t* __restrict offset, double* __restrict h) {
+  const double *__restrict x = all.x.data(), *__restrict y = all.y.data(), *__restrict z = all.z.data();
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < all.NumFrames(); ++k) {
+    const std::size_t begin = all.offset[k], n = all.offset[k + 1] - begin;
+    for (std::size_t i = 0; i < n; ++i) h[i] = (cx * x[begin + i] + cy * y[begin + i]) + cz * z[begin + i];
+    double lowest = h[0];
+    for (std::size_t i = 1; i < n; ++i) lowest = h[i] < lowest ? h[i] : lowest;
+    std::size_t q = 0;  // a lowest point (any point would do for the bound; the lowest makes it tight)
+    while (q + 1 < n && !(h[q] == lowest)) ++q;
+    const double qx = x[begin + q], qy = y[begin + q], qz = z[begin + q];
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dx = x[begin + i] - qx, dy = y[begin + i] - qy, dz = z[begin + i] - qz;
+      h[i] = ((cx * dx + cy * dy) + cz * dz) - chord * std::sqrt((dx * dx + dy * dy) + dz * dz);
+    }
+    const double limit = all.margin[k];
+    for (std::size_t i = 0; i < n; ++i) {
+      kx[kept] = x[begin + i], ky[kept] = y[begin + i], kz[kept] = z[begin + i];
+      kept += !(h[i] > limit);
+    }
+    offset[k + 1] = kept;
+  }
+  return kept;
+}
+
+}  // namespace
+
+// Filled marker by marker, each marker's samples read in the order they are stored.
+FramePoints::FramePoints(const Trajectories& t, int step) {
+  const int M = t.NumMarkers(), N = t.NumFrames();
+  std::vector<int> sampled, valid;
+  for (int f = 0; f < N; f += step) sampled.push_back(f);
+  valid.assign(sampled.size(), 0);
+  for (int m = 0; m < M; ++m) {
+    const std::uint8_t* ok = t.MarkerValidity(m);
+    for (std::size_t k = 0; k < sampled.size(); ++k) valid[k] += ok[sampled[k]];
+  }
+  std::vector<int> kept;  // the sampled frames' indices that are used
+  for (std::size_t k = 0; k < sampled.size(); ++k) {
+    if (2 * valid[k] >= M && valid[k] > 0) {
+      kept.push_back(sampled[k]);
+      offset.push_back(offset.back() + static_cast<std::size_t>(valid[k]));
+    }
+  }
+  x.resize(offset.back()), y.resize(offset.back()), z.resize(offset.back());
+  std::vector<std::size_t> next(offset.begin(), offset.end() - 1);
+  for (int m = 0; m < M; ++m) {
+    const std::uint8_t* ok = t.MarkerValidity(m);
+    const float* xyz = t.MarkerData(m);
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      const auto f = static_cast<std::size_t>(kept[k]);
+      if (!ok[f]) continue;
+      const std::size_t i = next[k]++;
+      x[i] = xyz[3 * f], y[i] = xyz[3 * f + 1], z[i] = xyz[3 * f + 2];
+    }
+  }
+  margin.resize(NumFrames());
+  for (std::size_t k = 0; k < NumFrames(); ++k) {
+    double size = 0;
+    for (std::size_t i = offset[k]; i < offset[k + 1]; ++i) size = std::max(size, std::abs(x[i]) + std::abs(y[i]) + std::abs(z[i]));
+    margin[k] = 1e-9 * size;
+  }
+}
+
+void LowestHeights(const FramePoints& frames, const Eigen::Vector3d& n, double* lowest) {
+  LowestHeightsKernel(frames.x.data(), frames.y.data(), frames.z.data(), frames.offset.data(), frames.NumFrames(), n.x(), n.y(),
+                      n.z(), lowest);
+}
+
+std::vector<Eigen::Vector3d> ContactPoints(const FramePoints& frames, const Eigen::Vector3d& n) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(frames.NumFrames());
+  for (std::size_t k = 0; k < frames.NumFrames(); ++k) {
+    std::size_t lo = frames.offset[k];
+    double lowest = n.dot(frames.Point(lo));
+    for (std::size_t i = lo + 1; i < frames.offset[k + 1]; ++i) {
+      const double h = n.dot(frames.Point(i));
+      if (h < lowest) lo = i, lowest = h;
+    }
+    out.push_back(frames.Point(lo));
+  }
+  return out;
+}
+
+void CapPoints(const FramePoints& all, const Eigen::Vector3d& centre, double chord, FramePoints* cap, std::vector<double>* scratch) {
+  const std::size_t total = all.x.size();
+  if (cap->x.size() < total) cap->x.resize(total), cap->y.resize(total), cap->z.resize(total);
+  cap->offset.resize(all.offset.size());
+  cap->offset[0] = 0;
+  cap->margin = all.margin;
+  std::size_t most = 0;  // the largest frame
+  for (std::size_t k = 0; k < all.NumFrames(); ++k) most = std::max(most, all.offset[k + 1] - all.offset[k]);
+  if (scratch->size() < most) scratch->resize(most);
+  CapKernel(all, centre.x(), centre.y(), centre.z(), chord, cap->x.data(), cap->y.data(), cap->z.data(), cap->offset.data(),
+            scratch->data());
+}
+
+const FramePoints& NearbyPoints::For(const Eigen::Vector3d& n) {
+  if (!caps_) return all_;
+  if (!built_ || !((n - centre_).norm() <= kChord)) {
+    CapPoints(all_, n, kChord, &cap_, &scratch_);
+    centre_ = n, built_ = true;
+  }
+  return cap_;
+}
+
+}  // namespace fbm::internal
