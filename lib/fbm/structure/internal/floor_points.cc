@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 
@@ -41,28 +42,49 @@ namespace {
 }
 
 // CapPoints' kernel, frame by frame: the heights along the centre, a lowest point q, each point's
-// bound, and the points kept (branch-free: every point is written, kept or not).
+// bound and whether it is kept, then the kept points copied (eight at a time skipped when none of
+// them is kept, as most are not).
 [[gnu::target_clones("avx2", "default")]] std::size_t CapKernel(const FramePoints& all, double cx, double cy, double cz, double chord,
                                                                 double* __restrict kx, double* __restrict ky, double* __restrict kz,
-                                                                std::size_t* __restrict offset, double* __restrict h) {
+                                                                std::size_t* __restrict offset, double* __restrict h,
+                                                                std::uint8_t* __restrict keep) {
+  typedef double V4 __attribute__((vector_size(32)));
   const double *__restrict x = all.x.data(), *__restrict y = all.y.data(), *__restrict z = all.z.data();
+  const double inf = std::numeric_limits<double>::infinity();
   std::size_t kept = 0;
   for (std::size_t k = 0; k < all.NumFrames(); ++k) {
     const std::size_t begin = all.offset[k], n = all.offset[k + 1] - begin;
-    for (std::size_t i = 0; i < n; ++i) h[i] = (cx * x[begin + i] + cy * y[begin + i]) + cz * z[begin + i];
-    double lowest = h[0];
-    for (std::size_t i = 1; i < n; ++i) lowest = h[i] < lowest ? h[i] : lowest;
+    const double *__restrict fx = x + begin, *__restrict fy = y + begin, *__restrict fz = z + begin;
+    for (std::size_t i = 0; i < n; ++i) h[i] = (cx * fx[i] + cy * fy[i]) + cz * fz[i];
+    V4 low4 = {inf, inf, inf, inf};  // running minima in four lanes, as LowestHeights
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+      V4 hi;
+      std::memcpy(&hi, h + i, sizeof hi);
+      low4 = hi < low4 ? hi : low4;
+    }
+    double lowest = inf;
+    for (int l = 0; l < 4; ++l) lowest = low4[l] < lowest ? low4[l] : lowest;
+    for (; i < n; ++i) lowest = h[i] < lowest ? h[i] : lowest;
     std::size_t q = 0;  // a lowest point (any point would do for the bound; the lowest makes it tight)
     while (q + 1 < n && !(h[q] == lowest)) ++q;
-    const double qx = x[begin + q], qy = y[begin + q], qz = z[begin + q];
-    for (std::size_t i = 0; i < n; ++i) {
-      const double dx = x[begin + i] - qx, dy = y[begin + i] - qy, dz = z[begin + i] - qz;
-      h[i] = ((cx * dx + cy * dy) + cz * dz) - chord * std::sqrt((dx * dx + dy * dy) + dz * dz);
+    const double qx = fx[q], qy = fy[q], qz = fz[q], limit = all.margin[k];
+    for (std::size_t j = 0; j < n; ++j) {
+      const double dx = fx[j] - qx, dy = fy[j] - qy, dz = fz[j] - qz;
+      const double bound = ((cx * dx + cy * dy) + cz * dz) - chord * std::sqrt((dx * dx + dy * dy) + dz * dz);
+      keep[j] = !(bound > limit);
     }
-    const double limit = all.margin[k];
-    for (std::size_t i = 0; i < n; ++i) {
-      kx[kept] = x[begin + i], ky[kept] = y[begin + i], kz[kept] = z[begin + i];
-      kept += !(h[i] > limit);
+    std::size_t j = 0;
+    for (; j + 8 <= n; j += 8) {
+      std::uint64_t eight;
+      std::memcpy(&eight, keep + j, sizeof eight);
+      if (eight == 0) continue;
+      for (std::size_t t = j; t < j + 8; ++t) {
+        if (keep[t]) kx[kept] = fx[t], ky[kept] = fy[t], kz[kept] = fz[t], ++kept;
+      }
+    }
+    for (; j < n; ++j) {
+      if (keep[j]) kx[kept] = fx[j], ky[kept] = fy[j], kz[kept] = fz[j], ++kept;
     }
     offset[k + 1] = kept;
   }
@@ -136,9 +158,9 @@ void CapPoints(const FramePoints& all, const Eigen::Vector3d& centre, double cho
   cap->margin = all.margin;
   std::size_t most = 0;  // the largest frame
   for (std::size_t k = 0; k < all.NumFrames(); ++k) most = std::max(most, all.offset[k + 1] - all.offset[k]);
-  if (scratch->size() < most) scratch->resize(most);
+  if (scratch->size() < 2 * most) scratch->resize(2 * most);  // the heights, then the keep bytes
   CapKernel(all, centre.x(), centre.y(), centre.z(), chord, cap->x.data(), cap->y.data(), cap->z.data(), cap->offset.data(),
-            scratch->data());
+            scratch->data(), reinterpret_cast<std::uint8_t*>(scratch->data() + most));
 }
 
 const FramePoints& NearbyPoints::For(const Eigen::Vector3d& n) {

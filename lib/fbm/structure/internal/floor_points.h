@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "fbm/core/internal/parallel.h"
 #include "fbm/core/trajectories.h"
 #include "fbm/structure/vertical.h"
 
@@ -17,10 +18,11 @@ namespace fbm::internal {
 
 // The sampled frames' points, coordinate by coordinate (frame k's points are [offset[k],
 // offset[k + 1]), in marker order): every `step`-th frame from 0 where at least half of the
-// markers (and one) are valid. A cap's points (CapPoints) have the arrays of all the points,
-// of which only the first offset.back() are its own.
+// markers (and one) are valid. A cap's points (CapPoints) have arrays as long as all the
+// points', of which only the first offset.back() are its own: default-initialised, so that the
+// pages a cap never reaches are never touched.
 struct FramePoints {
-  std::vector<double> x, y, z;
+  std::vector<double, DefaultInitAllocator<double>> x, y, z;
   std::vector<std::size_t> offset{0};
   // Per frame, a margin far above the rounding of its heights and of the caps' bounds: 1e-9 of
   // its largest |x| + |y| + |z| (each is computed within a few 1e-16 of that).
