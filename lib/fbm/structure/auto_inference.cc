@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <numeric>
 
 #include <boost/math/distributions/normal.hpp>
@@ -485,9 +486,13 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
     }
     // Each large cluster's poses, fitted once for all the pieces tried against it (the same
     // displacements and spreads as fitted for each).
+    // Fitted on first use, also from the threads of the slide tests below (on one thread each
+    // then: the poses do not depend on it).
     std::vector<std::optional<ClusterPoses>> large_poses(C);
+    std::vector<std::once_flag> posed(static_cast<std::size_t>(C));
+    int pose_threads = range_options.num_threads;
     auto poses_of = [&](int r) -> const ClusterPoses& {
-      if (!large_poses[r]) large_poses[r] = ComputeClusterPoses(t, large[r], tdcb.static_frame, kMotionFrames, range_options.num_threads);
+      std::call_once(posed[r], [&] { large_poses[r] = ComputeClusterPoses(t, large[r], tdcb.static_frame, kMotionFrames, pose_threads); });
       return *large_poses[r];
     };
     // Whether piece a (two markers) slides in the frame of large cluster r without turning.
@@ -505,6 +510,37 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       const RelativeRotation rot = relative_rotation(c, a);
       return rot.ok && rot.p99_deg <= still_bound_deg(rot);
     };
+    // The large clusters a two-marker piece may slide in, nearest on average first, and the first
+    // of them it slides in (-1: none; each test fits a pose per frame).
+    using Nearest = std::vector<std::pair<double, int>>;
+    auto nearest_of = [&](int i) {
+      Nearest nearest;
+      for (int r = 0; r < C; ++r) {
+        if (large[r].empty() || sets.Find(r) == sets.Find(i)) continue;
+        const double mean = MeanBetween(z, (*cs)[i], large[r]);
+        if (!std::isnan(mean)) nearest.emplace_back(mean, r);
+      }
+      std::sort(nearest.begin(), nearest.end());
+      return nearest;
+    };
+    // The tests are tried as many at a time as there are threads, the first that passes in the
+    // list's order taken: the same result as one at a time (at most threads - 1 tests more).
+    const int threads = range_options.num_threads > 0 ? range_options.num_threads : internal::HardwareThreads();
+    auto first_slide = [&](int i, const Nearest& nearest) {
+      const auto step = static_cast<std::size_t>(threads);
+      std::vector<char> passes(step);
+      for (std::size_t from = 0; from < nearest.size(); from += step) {
+        const std::size_t n = std::min(step, nearest.size() - from);
+        if (n > 1) pose_threads = 1;
+        internal::ParallelForEachJob(n, [&](std::size_t k) { passes[k] = slides((*cs)[i], nearest[from + k].second); },
+                                     static_cast<unsigned>(threads));
+        pose_threads = range_options.num_threads;
+        for (std::size_t k = 0; k < n; ++k) {
+          if (passes[k]) return nearest[from + k].second;
+        }
+      }
+      return -1;
+    };
     for (int i = 0; i < C; ++i) {
       const auto& a = (*cs)[i];
       if (a.size() >= 3) continue;
@@ -518,21 +554,9 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
         if (rides) best = r, best_mean = mean;
       }
       if (best < 0 && a.size() == 2 && options.slide_min_noise > 0) {  // a sliding piece, whatever its ratios
-        // The nearest large cluster it slides in: tried from the nearest on average (each test
-        // fits a pose per frame), the first that passes.
-        std::vector<std::pair<double, int>> nearest;
-        for (int r = 0; r < C; ++r) {
-          if (large[r].empty() || sets.Find(r) == sets.Find(i)) continue;
-          const double mean = MeanBetween(z, a, large[r]);
-          if (!std::isnan(mean)) nearest.emplace_back(mean, r);
-        }
-        std::sort(nearest.begin(), nearest.end());
-        for (const auto& [mean, r] : nearest) {
-          if (slides(a, r)) {
-            best = r;
-            break;
-          }
-        }
+        // The nearest large cluster it slides in: tried from the nearest on average, the first
+        // that passes.
+        best = first_slide(i, nearest_of(i));
         if (best >= 0) ++slid;
       }
       if (best >= 0) join(best, i);
