@@ -1,6 +1,7 @@
 #include "fbm/structure/relative_rotation.h"
 
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -142,6 +143,43 @@ TEST(RelativeSpread, TheAmplitudeOfASlideWhereverTheReferenceFalls) {
     for (std::size_t i = 0; i < one.frames.size(); ++i) {
       EXPECT_TRUE(many.reference_from_world[i].matrix() == one.reference_from_world[i].matrix()) << threads << " " << i;
     }
+  }
+}
+
+// From the fitted cluster's poses: the same result to the bit, for a second cluster of three
+// and of two markers, either given first, with gaps in both and at the poses' reference frame
+// (then the direct computation starts elsewhere and is what is returned), and for poses of
+// other settings.
+TEST(RelativeRotation, FromThePosesIsTheSame) {
+  auto expect_same = [](const RelativeRotation& a, const RelativeRotation& b, const std::string& what) {
+    EXPECT_EQ(a.ok, b.ok) << what;
+    EXPECT_EQ(a.p99_deg, b.p99_deg) << what;
+    EXPECT_EQ(a.noise_sd_deg, b.noise_sd_deg) << what;
+    EXPECT_EQ(a.frames_used, b.frames_used) << what;
+    EXPECT_EQ(a.radius_a_mm, b.radius_a_mm) << what;
+    EXPECT_EQ(a.radius_b_mm, b.radius_b_mm) << what;
+  };
+  const std::vector<int> a = {0, 1, 2, 3};
+  for (int b_markers : {3, 2}) {
+    Trajectories t = Scene(true, b_markers);
+    for (int f = 5; f < t.NumFrames(); f += 9) t.SetMissing(4, f);
+    for (int f = 3; f < t.NumFrames(); f += 31) t.SetMissing(1, f);
+    const std::vector<int> b = b_markers == 3 ? std::vector<int>{4, 5, 6} : std::vector<int>{4, 5};
+    int from_poses = 0;
+    for (int reference : {0, 5, 14, 250}) {
+      const ClusterPoses poses = ComputeClusterPoses(t, a, reference);
+      ASSERT_GE(poses.reference_frame, 0);
+      from_poses += t.IsValid(4, poses.reference_frame);
+      const std::string what = std::to_string(b_markers) + " markers, reference " + std::to_string(reference);
+      const RelativeRotation direct = ComputeRelativeRotation(t, a, b, 0.3, reference);
+      EXPECT_TRUE(direct.ok) << what;
+      expect_same(ComputeRelativeRotation(t, poses, a, b, 0.3, reference), direct, what);
+      if (b_markers == 2) expect_same(ComputeRelativeRotation(t, poses, b, a, 0.3, reference), ComputeRelativeRotation(t, b, a, 0.3, reference), what + " swapped");
+      // Poses of other settings are not used.
+      expect_same(ComputeRelativeRotation(t, ComputeClusterPoses(t, a, reference, 100), a, b, 0.3, reference), direct, what + ", 100 frames");
+    }
+    EXPECT_GE(from_poses, 2) << b_markers;                                                       // the poses served
+    EXPECT_FALSE(t.IsValid(4, ComputeClusterPoses(t, a, 5).reference_frame)) << b_markers;    // and the fallback too
   }
 }
 

@@ -429,11 +429,13 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   // size make: allowance / mean(r_a, r_b) rad, r the RMS radii.
   // The rotation of clusters a and b against each other (noise: the larger sigma of their
   // markers), and the rotation below which they do not turn: max(min_rotation_deg, 3 noise sd).
-  auto relative_rotation = [&](const std::vector<int>& a, const std::vector<int>& b) {
+  // With `posed`, the poses of the cluster the test fits (a when it has three or more markers).
+  auto relative_rotation = [&](const std::vector<int>& a, const std::vector<int>& b, const ClusterPoses* posed = nullptr) {
     double sigma_ab = 0;
     for (int m : a) sigma_ab = std::max(sigma_ab, sigma(m));
     for (int m : b) sigma_ab = std::max(sigma_ab, sigma(m));
-    return ComputeRelativeRotation(t, a, b, sigma_ab, tdcb.static_frame);
+    return posed ? ComputeRelativeRotation(t, *posed, a, b, sigma_ab, tdcb.static_frame)
+                 : ComputeRelativeRotation(t, a, b, sigma_ab, tdcb.static_frame);
   };
   auto still_bound_deg = [&](const RelativeRotation& rot) { return std::max(options.min_rotation_deg, 3.0 * rot.noise_sd_deg); };
   auto turn_together = [&](const std::vector<int>& a, const std::vector<int>& b, bool with_allowance) {
@@ -507,7 +509,7 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       for (int m : a) sigma_ac = std::max(sigma_ac, sigma(m));
       for (int m : c) sigma_ac = std::max(sigma_ac, sigma(m));
       if (!(moved > options.slide_min_noise * sigma_ac)) return false;
-      const RelativeRotation rot = relative_rotation(c, a);
+      const RelativeRotation rot = relative_rotation(c, a, &poses_of(r));
       return rot.ok && rot.p99_deg <= still_bound_deg(rot);
     };
     // The large clusters a two-marker piece may slide in, nearest on average first, and the first

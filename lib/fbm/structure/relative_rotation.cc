@@ -63,8 +63,12 @@ double RmsRadius(const Eigen::Matrix3Xd& p) {
 
 }  // namespace
 
-RelativeRotation ComputeRelativeRotation(const Trajectories& t, const std::vector<int>& a_in, const std::vector<int>& b_in,
-                                         double sigma, int reference_frame, int max_frames) {
+namespace {
+
+// ComputeRelativeRotation, with the poses of the cluster it fits (`a`, three or more markers)
+// taken from `posed` when given and they start from the frame it starts from.
+RelativeRotation RelativeRotationOf(const Trajectories& t, const ClusterPoses* posed, const std::vector<int>& a_in,
+                                    const std::vector<int>& b_in, double sigma, int reference_frame, int max_frames) {
   RelativeRotation r;
   const bool swap = a_in.size() < 3;
   const std::vector<int>& a = swap ? b_in : a_in;
@@ -78,14 +82,12 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& t, const std::vecto
   const double ra = RmsRadius(a_ref), rb = RmsRadius(b_ref);
   if (!(ra > 0 && rb > 0)) return r;
   std::vector<double> angles;
-  const RigidFitter fit_a(a_ref), fit_b(b_ref);
+  const RigidFitter fit_b(b_ref);
   Eigen::Matrix3Xd pa, pb;
-  ForSampledValidFrames(t, both, max_frames, [&](int f) {
-    PositionsInto(t, a, f, &pa);
-    const RigidFit fa = fit_a.Fit(pa);
-    if (!fa.ok) return;
+  // b in a's reference frame at frame f, given the transform there from world to it.
+  auto add = [&](int f, const Eigen::Isometry3d& reference_from_world) {
     PositionsInto(t, b, f, &pb);
-    const Eigen::Matrix3Xd q = fa.b_from_a.inverse() * pb;  // b in a's reference frame
+    const Eigen::Matrix3Xd q = reference_from_world * pb;
     double angle = 0;
     if (b.size() >= 3) {
       const RigidFit fb = fit_b.Fit(q);
@@ -96,7 +98,21 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& t, const std::vecto
       angle = std::acos(std::clamp(u.dot(v), -1.0, 1.0));
     }
     angles.push_back(angle * kDeg);
-  });
+  };
+  if (posed != nullptr && posed->reference_frame == ref && posed->max_frames == max_frames) {
+    // The poses' frames are the sampled frames where a is valid and its fit succeeded, in order,
+    // each fitted from a's shape at ref as below: those where b is valid are the frames below.
+    for (std::size_t i = 0; i < posed->frames.size(); ++i) {
+      if (AllValid(t, b, posed->frames[i])) add(posed->frames[i], posed->reference_from_world[i]);
+    }
+  } else {
+    const RigidFitter fit_a(a_ref);
+    ForSampledValidFrames(t, both, max_frames, [&](int f) {
+      PositionsInto(t, a, f, &pa);
+      const RigidFit fa = fit_a.Fit(pa);
+      if (fa.ok) add(f, fa.b_from_a.inverse());
+    });
+  }
   r.frames_used = static_cast<int>(angles.size());
   if (angles.size() < 20) return r;
   r.p99_deg = Percentile(angles, 99.0);
@@ -105,6 +121,18 @@ RelativeRotation ComputeRelativeRotation(const Trajectories& t, const std::vecto
   r.radius_b_mm = swap ? ra : rb;
   r.ok = true;
   return r;
+}
+
+}  // namespace
+
+RelativeRotation ComputeRelativeRotation(const Trajectories& t, const std::vector<int>& a, const std::vector<int>& b, double sigma,
+                                         int reference_frame, int max_frames) {
+  return RelativeRotationOf(t, nullptr, a, b, sigma, reference_frame, max_frames);
+}
+
+RelativeRotation ComputeRelativeRotation(const Trajectories& t, const ClusterPoses& posed, const std::vector<int>& a,
+                                         const std::vector<int>& b, double sigma, int reference_frame, int max_frames) {
+  return RelativeRotationOf(t, &posed, a, b, sigma, reference_frame, max_frames);
 }
 
 namespace {

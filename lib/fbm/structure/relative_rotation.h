@@ -83,6 +83,14 @@ struct ClusterPoses {
 };
 ClusterPoses ComputeClusterPoses(const Trajectories& trajectories, const std::vector<int>& cluster, int reference_frame = 0,
                                  int max_frames = kMotionFrames, int num_threads = 1);
+// ComputeRelativeRotation with the poses of the cluster it fits given (ComputeClusterPoses of `a`
+// when it has three or more markers, else of `b`, with the same reference frame and max_frames):
+// the same result, without a fit of that cluster per frame, when the poses start from the frame
+// the direct computation starts from (the first from reference_frame on where all the markers of
+// both are valid); otherwise computed directly.
+RelativeRotation ComputeRelativeRotation(const Trajectories& trajectories, const ClusterPoses& posed, const std::vector<int>& a,
+                                         const std::vector<int>& b, double noise_sigma_mm, int reference_frame = 0,
+                                         int max_frames = kMotionFrames);
 // ComputeRelativeSpread with the cluster's poses given (ComputeClusterPoses of the same cluster,
 // reference frame and max_frames): the same value, without a fit per frame, when the marker is
 // valid in the poses' reference frame (then that is the frame the direct computation starts
