@@ -116,18 +116,7 @@ TEST(FloorPoints, NearbyPointsFollowAWalk) {
   EXPECT_GT(rebuilt, 100);
 }
 
-void ExpectSameEstimate(const VerticalEstimate& a, const VerticalEstimate& b, const std::string& what) {
-  EXPECT_EQ(a.up, b.up) << what;
-  EXPECT_EQ(a.floor_spread_mm, b.floor_spread_mm) << what;
-  EXPECT_EQ(a.ratio_opposite, b.ratio_opposite) << what;
-  EXPECT_EQ(a.ratio_other, b.ratio_other) << what;
-  EXPECT_EQ(a.contact_extent_mm, b.contact_extent_mm) << what;
-  EXPECT_EQ(a.spans_floor, b.spans_floor) << what;
-  EXPECT_EQ(a.frames_used, b.frames_used) << what;
-  EXPECT_EQ(a.confident, b.confident) << what;
-}
-
-// The whole estimate with the caps is the one without them, to the bit: generated bodies on a
+// The whole estimate with the caps is the one without them, every field to the bit: generated bodies on a
 // floor in random orientations (a human, a dog, a hanging chain), the tall body above, and real
 // recordings when present.
 TEST(FloorPoints, TheVerticalIsTheSameWithoutCaps) {
@@ -142,15 +131,15 @@ TEST(FloorPoints, TheVerticalIsTheSameWithoutCaps) {
     const Trajectories t = synth::Synthesize(o).capture.points;
     const Eigen::Matrix3d R = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
     for (const Trajectories& moved : {t, t.RigidlyMoved(R, Eigen::Vector3d(300, -4000, 900))}) {
-      ExpectSameEstimate(EstimateVertical(moved, 0, true), EstimateVertical(moved, 0, false), body);
+      EXPECT_TRUE(EstimateVertical(moved, 0, true) == EstimateVertical(moved, 0, false)) << body;
     }
   }
-  ExpectSameEstimate(EstimateVertical(TallBody(600, 1e5, 4), 2, true), EstimateVertical(TallBody(600, 1e5, 4), 2, false), "tall");
+  EXPECT_TRUE(EstimateVertical(TallBody(600, 1e5, 4), 2, true) == EstimateVertical(TallBody(600, 1e5, 4), 2, false));
   for (const char* file : {"btkdata/PiG_Motion-FlatFoot-Full.c3d", "mocaptoolbox/walk2.tsv", "btkdata/MOTEK_T.trc"}) {
     const std::string path = fbm::testing::RealFile(file);
     if (!std::filesystem::exists(path)) continue;  // a real recording absent: the others still run
     const Trajectories t = ReadCapture(path).points;
-    ExpectSameEstimate(EstimateVertical(t, 0, true), EstimateVertical(t, 0, false), file);
+    EXPECT_TRUE(EstimateVertical(t, 0, true) == EstimateVertical(t, 0, false)) << file;
   }
 }
 

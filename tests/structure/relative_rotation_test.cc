@@ -151,13 +151,9 @@ TEST(RelativeSpread, TheAmplitudeOfASlideWhereverTheReferenceFalls) {
 // (then the direct computation starts elsewhere and is what is returned), and for poses of
 // other settings.
 TEST(RelativeRotation, FromThePosesIsTheSame) {
+  // Every field to the bit (RelativeRotation's ==), with the angle shown when they differ.
   auto expect_same = [](const RelativeRotation& a, const RelativeRotation& b, const std::string& what) {
-    EXPECT_EQ(a.ok, b.ok) << what;
-    EXPECT_EQ(a.p99_deg, b.p99_deg) << what;
-    EXPECT_EQ(a.noise_sd_deg, b.noise_sd_deg) << what;
-    EXPECT_EQ(a.frames_used, b.frames_used) << what;
-    EXPECT_EQ(a.radius_a_mm, b.radius_a_mm) << what;
-    EXPECT_EQ(a.radius_b_mm, b.radius_b_mm) << what;
+    EXPECT_TRUE(a == b) << what << ": p99 " << a.p99_deg << " against " << b.p99_deg;
   };
   const std::vector<int> a = {0, 1, 2, 3};
   for (int b_markers : {3, 2}) {

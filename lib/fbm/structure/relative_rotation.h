@@ -31,6 +31,8 @@ struct RelativeRotation {
   double noise_sd_deg = 0.0;   // what noise alone gives (one sd)
   int frames_used = 0;
   double radius_a_mm = 0.0, radius_b_mm = 0.0;  // RMS distance of each cluster's markers from its centroid
+
+  bool operator==(const RelativeRotation&) const = default;  // every field, exactly
 };
 
 RelativeRotation ComputeRelativeRotation(const Trajectories& trajectories, const std::vector<int>& a,

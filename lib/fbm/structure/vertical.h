@@ -53,6 +53,8 @@ struct VerticalEstimate {
   std::string nearest_axis;                       // "+x", "-y", ... the file axis nearest to up
   double angle_to_axis_deg = 0.0;
   bool confident = false;  // spans_floor, ratio_opposite < 0.5 and ratio_other < 0.5
+
+  bool operator==(const VerticalEstimate&) const = default;  // every field, exactly
 };
 
 // Uses frames with at least half the markers valid; fewer than 3 such frames: z-up, not
