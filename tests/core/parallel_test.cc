@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <numeric>
 #include <stdexcept>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -36,6 +37,30 @@ TEST(Parallel, EveryJobRunsOnce) {
                  if (job == 17) throw Error("job 17 failed");
                }, 2),
                Error);
+}
+
+// With the worker's index: every job once, each worker's index below the threads asked for
+// (and below the jobs), and no two threads with the same index.
+TEST(Parallel, EveryJobRunsOnceOnANumberedWorker) {
+  for (std::size_t n : {0, 1, 5, 1000}) {
+    for (unsigned threads : {1u, 2u, 3u}) {
+      std::vector<std::atomic<int>> hits(n);
+      std::vector<std::atomic<std::thread::id>> owner(threads);
+      std::atomic<int> bad{0};
+      ParallelForEachJobOnWorkers(n, [&](std::size_t job, int worker) {
+        ++hits[job];
+        if (worker < 0 || static_cast<std::size_t>(worker) >= std::min<std::size_t>(threads, n)) {
+          ++bad;
+          return;
+        }
+        std::thread::id none{};
+        const std::thread::id me = std::this_thread::get_id();
+        if (!owner[worker].compare_exchange_strong(none, me) && none != me) ++bad;
+      }, threads);
+      for (const auto& h : hits) EXPECT_EQ(h.load(), 1) << n << " jobs, " << threads << " threads";
+      EXPECT_EQ(bad.load(), 0) << n << " jobs, " << threads << " threads";
+    }
+  }
 }
 
 TEST(Parallel, AnExceptionOnAWorkerThreadReachesTheCaller) {

@@ -6,7 +6,6 @@
 #include <functional>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <numeric>
 
 #include <boost/math/distributions/normal.hpp>
@@ -487,14 +486,11 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       if ((*cs)[i].size() >= 3) large[sets.Find(i)].insert(large[sets.Find(i)].end(), (*cs)[i].begin(), (*cs)[i].end());
     }
     // Each large cluster's poses, fitted once for all the pieces tried against it (the same
-    // displacements and spreads as fitted for each).
-    // Fitted on first use, also from the threads of the slide tests below (on one thread each
-    // then: the poses do not depend on it).
+    // displacements, spreads and rotations as fitted for each), on first use (the slide tests
+    // below fit theirs before they run side by side).
     std::vector<std::optional<ClusterPoses>> large_poses(C);
-    std::vector<std::once_flag> posed(static_cast<std::size_t>(C));
-    int pose_threads = range_options.num_threads;
     auto poses_of = [&](int r) -> const ClusterPoses& {
-      std::call_once(posed[r], [&] { large_poses[r] = ComputeClusterPoses(t, large[r], tdcb.static_frame, kMotionFrames, pose_threads); });
+      if (!large_poses[r]) large_poses[r] = ComputeClusterPoses(t, large[r], tdcb.static_frame, kMotionFrames, range_options.num_threads);
       return *large_poses[r];
     };
     // Whether piece a (two markers) slides in the frame of large cluster r without turning.
@@ -533,10 +529,17 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       std::vector<char> passes(step);
       for (std::size_t from = 0; from < nearest.size(); from += step) {
         const std::size_t n = std::min(step, nearest.size() - from);
-        if (n > 1) pose_threads = 1;
+        // Every test needs its cluster's poses: those not fitted yet, side by side (one thread each).
+        std::vector<int> unposed;
+        for (std::size_t k = 0; k < n; ++k) {
+          if (!large_poses[nearest[from + k].second]) unposed.push_back(nearest[from + k].second);
+        }
+        const int pose_threads = unposed.size() > 1 ? 1 : range_options.num_threads;
+        internal::ParallelForEachJob(unposed.size(), [&](std::size_t u) {
+          large_poses[unposed[u]] = ComputeClusterPoses(t, large[unposed[u]], tdcb.static_frame, kMotionFrames, pose_threads);
+        }, static_cast<unsigned>(threads));
         internal::ParallelForEachJob(n, [&](std::size_t k) { passes[k] = slides((*cs)[i], nearest[from + k].second); },
                                      static_cast<unsigned>(threads));
-        pose_threads = range_options.num_threads;
         for (std::size_t k = 0; k < n; ++k) {
           if (passes[k]) return nearest[from + k].second;
         }

@@ -1,7 +1,6 @@
 #include "fbm/structure/vertical.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -55,22 +54,22 @@ void CapSpreads(const FramePoints& points, const std::vector<Eigen::Vector3d>& d
     cells[static_cast<std::size_t>(cell_from[b] + sector)].push_back(i);
   }
   std::erase_if(cells, [](const auto& c) { return c.empty(); });
-  // Handed out one cell at a time; each thread reuses its cap's arrays.
-  std::atomic<std::size_t> next{0};
-  const int threads = std::min(num_threads > 0 ? num_threads : internal::HardwareThreads(), static_cast<int>(cells.size()));
-  internal::RunOnThreads(std::max(1, threads), [&](int) {
+  // Each thread reuses its cap's arrays and its scratch from cell to cell.
+  struct Worker {
     FramePoints cap;
-    std::vector<double> own;
-    for (std::size_t c; (c = next.fetch_add(1)) < cells.size();) {
-      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-      for (std::size_t i : cells[c]) centre += dirs[i];
-      centre.normalize();
-      double chord = 0;  // the farthest of the cell's directions, a little more for rounding
-      for (std::size_t i : cells[c]) chord = std::max(chord, (dirs[i] - centre).norm());
-      if (caps) internal::CapPoints(points, centre, chord * (1 + 1e-12), &cap, &own);
-      for (std::size_t i : cells[c]) (*spread)[i] = FloorSpread(caps ? cap : points, dirs[i], &own);
-    }
-  });
+    std::vector<double> scratch;
+  };
+  std::vector<Worker> workers(static_cast<std::size_t>(num_threads > 0 ? num_threads : internal::HardwareThreads()));
+  internal::ParallelForEachJobOnWorkers(cells.size(), [&](std::size_t c, int worker) {
+    Worker& w = workers[static_cast<std::size_t>(worker)];
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (std::size_t i : cells[c]) centre += dirs[i];
+    centre.normalize();
+    double chord = 0;  // the farthest of the cell's directions, a little more for rounding
+    for (std::size_t i : cells[c]) chord = std::max(chord, (dirs[i] - centre).norm());
+    if (caps) internal::CapPoints(points, centre, chord * (1 + 1e-12), &w.cap, &w.scratch);
+    for (std::size_t i : cells[c]) (*spread)[i] = FloorSpread(caps ? w.cap : points, dirs[i], &w.scratch);
+  }, static_cast<unsigned>(std::max(0, num_threads)));
 }
 
 // The covariance of the points about their mean (only those with keep[i] when `keep` is given;

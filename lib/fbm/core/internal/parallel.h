@@ -63,21 +63,28 @@ void ParallelFor(std::size_t n, Fn fn, std::size_t min_per_thread = 1, unsigned 
   });
 }
 
-// Calls fn(job) for every job in [0, n), handed out one at a time to up to `max_threads` threads
-// (0: all hardware threads), for jobs of unequal cost; serially for one thread or one job.
-// Exceptions as RunOnThreads.
+// Calls fn(job, worker) for every job in [0, n), handed out one at a time to up to `max_threads`
+// threads (0: all hardware threads), for jobs of unequal cost; serially (worker 0) for one thread
+// or one job. `worker` is the calling thread's index, below the thread count, for state a thread
+// keeps from job to job. Exceptions as RunOnThreads.
 template <typename Fn>
-void ParallelForEachJob(std::size_t n, Fn fn, unsigned max_threads = 0) {
+void ParallelForEachJobOnWorkers(std::size_t n, Fn fn, unsigned max_threads = 0) {
   const std::size_t wanted = max_threads > 0 ? max_threads : static_cast<unsigned>(HardwareThreads());
   const int threads = static_cast<int>(std::min(wanted, n));
   if (threads <= 1) {
-    for (std::size_t job = 0; job < n; ++job) fn(job);
+    for (std::size_t job = 0; job < n; ++job) fn(job, 0);
     return;
   }
   std::atomic<std::size_t> next{0};
-  RunOnThreads(threads, [&](int) {
-    for (std::size_t job; (job = next.fetch_add(1)) < n;) fn(job);
+  RunOnThreads(threads, [&](int worker) {
+    for (std::size_t job; (job = next.fetch_add(1)) < n;) fn(job, worker);
   });
+}
+
+// The same for fn(job).
+template <typename Fn>
+void ParallelForEachJob(std::size_t n, Fn fn, unsigned max_threads = 0) {
+  ParallelForEachJobOnWorkers(n, [&](std::size_t job, int) { fn(job); }, max_threads);
 }
 
 // Buffers of at least kHugePageFrom bytes are placed on 2 MiB boundaries and offered to the

@@ -44,10 +44,10 @@ namespace {
 // CapPoints' kernel, frame by frame: the heights along the centre, a lowest point q, each point's
 // bound and whether it is kept, then the kept points copied (eight at a time skipped when none of
 // them is kept, as most are not).
-[[gnu::target_clones("avx2", "default")]] std::size_t CapKernel(const FramePoints& all, double cx, double cy, double cz, double chord,
-                                                                double* __restrict kx, double* __restrict ky, double* __restrict kz,
-                                                                std::size_t* __restrict offset, double* __restrict h,
-                                                                std::uint8_t* __restrict keep) {
+[[gnu::target_clones("avx2", "default")]] void CapKernel(const FramePoints& all, double cx, double cy, double cz, double chord,
+                                                         double* __restrict kx, double* __restrict ky, double* __restrict kz,
+                                                         std::size_t* __restrict offset, double* __restrict h,
+                                                         std::uint8_t* __restrict keep) {
   typedef double V4 __attribute__((vector_size(32)));
   const double *__restrict x = all.x.data(), *__restrict y = all.y.data(), *__restrict z = all.z.data();
   const double inf = std::numeric_limits<double>::infinity();
@@ -88,7 +88,6 @@ namespace {
     }
     offset[k + 1] = kept;
   }
-  return kept;
 }
 
 }  // namespace
