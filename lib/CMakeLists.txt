@@ -8,7 +8,7 @@ target_compile_definitions(fbm_core PRIVATE FBM_DEFAULT_DATA_DIR="${FBM_DEFAULT_
 # Comparisons that may not raise floating-point exceptions can become vector blends: without this
 # the branch-free exp loops stay scalar. It changes no value.
 # fp-contract=off: no FMA in the AVX2 builds either, so values are the same on every CPU.
-set_source_files_properties(fbm/core/vector_math.cc fbm/stats/internal/pair_kernels.cc fbm/stats/pairwise_ranges.cc fbm/stats/streaming_tails.cc
+set_source_files_properties(fbm/core/vector_math.cc fbm/stats/internal/pair_kernels.cc fbm/stats/internal/rank_counts.cc fbm/stats/pairwise_ranges.cc fbm/stats/streaming_tails.cc
                             fbm/gmm/internal/em_kernels.cc fbm/structure/vertical.cc PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-ffp-contract=off")
 # The square roots of the sphere fit and of the floor search's caps are of sums of squares:
 # without errno to set they vectorise.
@@ -22,7 +22,7 @@ fbm_add_library(fbm_io
   DEPS fbm_core nlohmann_json::nlohmann_json)
 
 fbm_add_library(fbm_stats
-  SOURCES fbm/stats/quantile.cc fbm/stats/streaming_tails.cc fbm/stats/internal/pair_kernels.cc fbm/stats/pairwise_ranges.cc fbm/stats/partition_metrics.cc fbm/stats/marker_noise.cc fbm/stats/rigid_fit.cc fbm/stats/sphere_fit.cc fbm/stats/internal/sphere_kernels.cc
+  SOURCES fbm/stats/quantile.cc fbm/stats/internal/rank_counts.cc fbm/stats/streaming_tails.cc fbm/stats/internal/pair_kernels.cc fbm/stats/pairwise_ranges.cc fbm/stats/partition_metrics.cc fbm/stats/marker_noise.cc fbm/stats/rigid_fit.cc fbm/stats/sphere_fit.cc fbm/stats/internal/sphere_kernels.cc
           fbm/stats/confidence_intervals.cc fbm/stats/hypothesis_tests.cc
   DEPS fbm_core Threads::Threads Boost::headers)
 

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -74,6 +77,56 @@ TEST(Percentile, LongSeriesAgreeWithFullSortExactly) {
           std::vector<double> w = v;
           ASSERT_EQ(Percentile(w, p, m), BruteForce(v, p, m)) << "n " << n << " kind " << kind << " "
                                                               << QuantileMethodName(m) << " p=" << p;
+        }
+      }
+    }
+  }
+}
+
+// Series of 64 to 8 192 values take their two percentiles by counting values below pivots: the
+// same doubles as the full sort, on series made to mislead the pivots (trends, a far outlier,
+// heavy tails, many equal values, two values, magnitudes near the double range where the
+// interpolation overflows, subnormals), at the edges of that size range, for every method and
+// pair of levels; values that are not finite go the other ways.
+TEST(Percentile, RangesOfShorterSeriesAgreeWithFullSortExactly) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal;
+  std::uniform_int_distribution<int> small(0, 9);
+  auto same = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0 || (std::isnan(x) && std::isnan(y)); };
+  constexpr int kKinds = 14;
+  for (std::size_t n : {63u, 64u, 65u, 100u, 127u, 300u, 450u, 601u, 1000u, 4097u, 8192u, 8193u}) {
+    for (int kind = 0; kind < kKinds; ++kind) {
+      std::vector<double> v(n);
+      double walk = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double z = normal(rng);
+        switch (kind) {
+          case 0: v[i] = z; break;
+          case 1: v[i] = small(rng); break;                                     // ties
+          case 2: v[i] = static_cast<double>(i); break;                          // sorted
+          case 3: v[i] = -static_cast<double>(i) * 0.37; break;                  // reversed
+          case 4: v[i] = walk += z; break;                                       // a trend
+          case 5: v[i] = 2.5; break;                                             // all equal
+          case 6: v[i] = small(rng) == 0 ? 1.0 : 0.0; break;                    // two values
+          case 7: v[i] = z * std::exp(3.0 * normal(rng)); break;                // heavy tails
+          case 8: v[i] = (i % 2 ? 1.0 : -1.0) * 1.7e308 * std::abs(std::tanh(z)); break;  // near the double range
+          case 9: v[i] = z * 1e-310; break;                                      // subnormal
+          case 10: v[i] = i == n / 3 ? 1e12 : z; break;                          // one far outlier
+          case 11: v[i] = static_cast<double>(i % 17) + (i % 5 == 0 ? 0.5 : 0.0); break;  // a sawtooth
+          case 12: v[i] = i < n / 5 ? 7.0 : z; break;                            // a tie group at the lower ranks
+          default: v[i] = i == 5 ? INFINITY : i == 9 ? -INFINITY : z; break;     // not finite
+        }
+      }
+      for (auto m : {QuantileMethod::kLinear, QuantileMethod::kLower, QuantileMethod::kHigher, QuantileMethod::kNearest,
+                     QuantileMethod::kMidpoint}) {
+        for (auto [lo, hi] : {std::pair{0.0, 100.0}, std::pair{0.5, 99.5}, std::pair{1.0, 99.0}, std::pair{10.0, 90.0},
+                              std::pair{25.0, 75.0}, std::pair{50.0, 50.0}, std::pair{0.0, 10.0}, std::pair{90.0, 100.0},
+                              std::pair{37.3, 62.7}}) {
+          if (kind == kKinds - 1 && (lo == 0.0 || hi == 100.0)) continue;  // the reference's 0 x inf at the infinities
+          std::vector<double> w = v;
+          const double got = InterPercentileRange(w, lo, hi, m), want = BruteForce(v, hi, m) - BruteForce(v, lo, m);
+          ASSERT_TRUE(same(got, want)) << "n " << n << " kind " << kind << " " << QuantileMethodName(m) << " " << lo << "-" << hi
+                                       << ": " << got << " against " << want;
         }
       }
     }

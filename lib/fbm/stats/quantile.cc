@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <utility>
 #include <vector>
 
 #include "fbm/core/error.h"
+#include "fbm/stats/internal/rank_counts.h"
 #include "fbm/stats/internal/select.h"
 #include "fbm/stats/streaming_tails.h"
 
@@ -117,6 +120,149 @@ bool BracketedPercentile(std::span<const double> v, double p, QuantileMethod met
   return true;
 }
 
+// Both percentiles of a shorter series by counting. For each percentile's order statistics x_a
+// and x_b (b = a + 1, or b = a), a bracket [L, U) holds them: at most a values are below L and
+// more than b below U. Each pass counts the values below four pivots (two per percentile, placed
+// by interpolating the counts across the bracket, the first pass at two values of a sorted sample
+// of 16) and narrows the brackets. A pivot with exactly a + 1 values below it has x_a as the
+// greatest value below it, one with exactly b below it x_b as the least at or above it: a last
+// pass finds those, or gathers the few values of a bracket (at most 16, or what is left when
+// passes stop narrowing it: many equal values) to select among them. Every step is a comparison
+// of the values themselves, so the order statistics are those of sorting them. False, with
+// nothing computed, when a value is not finite (NaN, the missing samples StreamingTails skips, or
+// an infinity): the caller's other ways handle those.
+// The floor search's lowest heights over 300-600 frames and a marker's coordinates are time
+// series, which trend: there the streaming tails take many candidates and selections, and this
+// is 2.4-4.5x faster (P10-P90 of the lattice's 4 000 directions on four real captures: 0.7-1.3
+// against 1.7-5.8 us a direction; P1-P99 of the dense human's coordinates, 4 000 frames: 8.1
+// against 12.6 us). On values in no order it measured 0.75-1.8x (slowest on heavy tails and
+// many ties, below 100 values).
+constexpr std::size_t kCountedMinValues = 64, kCountedMaxValues = 8192;
+bool CountedRange(std::span<const double> v, double low, double high, QuantileMethod method, double* result) {
+  const std::size_t n = v.size();
+  if (n < kCountedMinValues || n > kCountedMaxValues) return false;
+  double least, greatest;
+  if (!internal::FiniteMinMax(v.data(), n, &least, &greatest)) return false;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const QuantileRanks ranks[2] = {RanksOfPercentile(n, low, method), RanksOfPercentile(n, high, method)};
+  struct Bracket {
+    std::int64_t a, b;            // the ranks wanted
+    double low, high;             // [low, high): high = +inf at first
+    std::int64_t below_low, below_high;  // the values below each end
+    // Pivots with exactly a + 1 and b values below (NaN until found).
+    double split_a = std::numeric_limits<double>::quiet_NaN(), split_b = split_a;
+    double margin = 0.05;         // the pivots' offset from the target, a fraction of the bracket
+    int stalls = 0;
+    bool HasA() const { return split_a == split_a; }
+    bool HasB() const { return split_b == split_b; }
+    bool Split() const { return a == b ? HasA() || HasB() : HasA() && HasB(); }
+    bool Done() const { return Split() || below_high - below_low <= 16 || stalls >= 2; }
+  };
+  Bracket t[2];
+  for (int k = 0; k < 2; ++k) {
+    t[k].a = static_cast<std::int64_t>(ranks[k].a);
+    t[k].b = static_cast<std::int64_t>(ranks[k].b);
+    t[k].low = least;
+    t[k].high = kInf;
+    t[k].below_low = 0;
+    t[k].below_high = static_cast<std::int64_t>(n);
+  }
+  // A sorted sample of 16 values, evenly spaced, for the first pivots.
+  constexpr std::size_t kSample = 16;
+  double sample[kSample];
+  const std::size_t stride = n / kSample;
+  for (std::size_t i = 0; i < kSample; ++i) {
+    const double x = v[i * stride + stride / 2];
+    std::size_t j = i;
+    for (; j > 0 && x < sample[j - 1]; --j) sample[j] = sample[j - 1];
+    sample[j] = x;
+  }
+  auto note = [](Bracket& q, double pivot, std::int64_t below) {
+    if (below == q.a + 1) q.split_a = pivot;
+    if (below == q.b) q.split_b = pivot;
+    if (pivot > q.low && pivot < q.high) {
+      if (below <= q.a) {
+        q.low = pivot, q.below_low = below;
+      } else if (below > q.b) {
+        q.high = pivot, q.below_high = below;
+      }
+    }
+  };
+  for (int pass = 0; pass < 10; ++pass) {
+    double pivots[4];
+    bool any = false;
+    for (int k = 0; k < 2; ++k) {
+      Bracket& q = t[k];
+      pivots[2 * k] = pivots[2 * k + 1] = -kInf;  // none: nothing is below it
+      if (q.Done()) continue;
+      if (pass == 0) {
+        const double at = (static_cast<double>(q.a) + 0.5) / static_cast<double>(n) * kSample - 0.5;
+        const auto below = static_cast<std::ptrdiff_t>(std::floor(at)), above = static_cast<std::ptrdiff_t>(std::ceil(at));
+        pivots[2 * k] = below >= 0 ? sample[below] : least;
+        pivots[2 * k + 1] = above < static_cast<std::ptrdiff_t>(kSample) ? sample[above] : greatest;
+      } else {
+        // The pivots where the counts, interpolated linearly across the bracket, reach a + 1
+        // less and more a margin: the one a pivot between x_a and x_b has.
+        const double top = q.high == kInf ? greatest : q.high;
+        const double width = static_cast<double>(q.below_high - q.below_low);
+        const double margin = std::max(0.5, q.margin * width), target = static_cast<double>(q.a) + 1.0;
+        auto at = [&](double count) { return q.low + (top - q.low) * ((count - static_cast<double>(q.below_low)) / width); };
+        pivots[2 * k] = at(std::max(target - margin, static_cast<double>(q.below_low) + 0.5));
+        pivots[2 * k + 1] = at(std::min(target + margin, static_cast<double>(q.below_high) - 0.5));
+      }
+      any = true;
+    }
+    if (!any) break;
+    std::int64_t below[4];
+    internal::CountBelow(v.data(), n, pivots, below);
+    for (int k = 0; k < 2; ++k) {
+      Bracket& q = t[k];
+      if (pivots[2 * k] == -kInf && pivots[2 * k + 1] == -kInf) continue;
+      const std::int64_t width = q.below_high - q.below_low;
+      const double low_before = q.low, high_before = q.high;
+      note(q, pivots[2 * k], below[2 * k]);
+      note(q, pivots[2 * k + 1], below[2 * k + 1]);
+      if (q.low == low_before && q.high == high_before) q.margin = 2 * q.margin + 0.01;  // both missed: wider
+      // A bracket that keeps most of its values (many equal ones) is gathered as it is.
+      if (4 * (q.below_high - q.below_low) > 3 * width) ++q.stalls;
+    }
+  }
+  // The last pass: the neighbours of the split pivots, or the values of each bracket.
+  thread_local std::vector<double> gathered[2];
+  double split_a[2], split_b[2], low_end[2], high_end[2], greatest_below[2], least_from[2];
+  double* into[2];
+  std::size_t count[2];
+  for (int k = 0; k < 2; ++k) {
+    const Bracket& q = t[k];
+    const bool split = q.Split();
+    split_a[k] = split && q.HasA() ? q.split_a : -kInf;
+    split_b[k] = split && q.HasB() ? q.split_b : kInf;
+    low_end[k] = split ? kInf : q.low;  // an empty bracket when split
+    high_end[k] = split ? -kInf : q.high;
+    const std::size_t room = split ? 4 : static_cast<std::size_t>(q.below_high - q.below_low) + 4;
+    if (gathered[k].size() < room) gathered[k].resize(room);
+    into[k] = gathered[k].data();
+  }
+  internal::TailPass(v.data(), n, split_a, split_b, low_end, high_end, greatest_below, least_from, into, count);
+  double q[2];
+  for (int k = 0; k < 2; ++k) {
+    const Bracket& b = t[k];
+    double xa, xb;
+    if (b.Split()) {
+      xa = b.HasA() ? greatest_below[k] : least_from[k];  // a == b when only split_b is known
+      xb = b.a == b.b ? xa : least_from[k];
+    } else {
+      const auto j = static_cast<std::size_t>(b.a - b.below_low);
+      internal::SelectKth(into[k], count[k], j);
+      xa = into[k][j];
+      xb = b.a == b.b ? xa : internal::FirstAfterKth(into[k], count[k], j, std::less<>());
+    }
+    q[k] = PercentileFromRanks(xa, xb, ranks[k], method);
+  }
+  *result = q[1] - q[0];
+  return true;
+}
+
 }  // namespace
 
 QuantileRanks RanksOfPercentile(std::size_t n, double p, QuantileMethod method) {
@@ -173,6 +319,7 @@ double Percentile(std::span<double> values, double p, QuantileMethod method) {
 double InterPercentileRange(std::span<double> values, double low, double high, QuantileMethod method) {
   FBM_CHECK(!values.empty());
   FBM_CHECK(low >= 0.0 && low <= high && high <= 100.0);
+  if (double r; CountedRange(values, low, high, method, &r)) return r;
   // Outer percentiles of long series (the paper's 0.5/99.5 and 1/99) touch few order
   // statistics: select both tails in one pass instead of two partitions.
   if (double r; TailRanges(values, low, high, method, &r)) return r;
