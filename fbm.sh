@@ -4,7 +4,7 @@
 #   ./fbm.sh test   install what is missing, build everything (and a clang tree with ASan, UBSan
 #                   and the libFuzzer targets), run every test (CTest: unit, sanitize, fuzz,
 #                   slurm, browser, ...)
-#   ./fbm.sh build  install and build only; the binary is build/fbm
+#   ./fbm.sh build  install and build only; the binary is build/fbm (build/fbm-full beside it)
 #   ./fbm.sh figures  the seed paper's figures into results/figures/ (installs graphviz)
 #   ./fbm.sh paper    the write-up, paper/fbm.pdf, from results/ (installs texlive and latexmk)
 set -euo pipefail

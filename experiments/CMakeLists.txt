@@ -1,7 +1,19 @@
-add_executable(fbm fbm/main.cc fbm/info_command.cc fbm/convert_command.cc fbm/demo_command.cc fbm/infer_command.cc fbm/infer_options.cc fbm/synth_command.cc fbm/score_command.cc fbm/gmm_command.cc fbm/joints_command.cc fbm/sweep_command.cc fbm/sweep_spec.cc fbm/sweep_merge.cc fbm/progress.cc
-               fbm/view_command.cc fbm/view_page.cc fbm/view_assets.cc fbm/fill_command.cc fbm/check_command.cc)
-target_link_libraries(fbm PRIVATE fbm_io fbm_structure fbm_joints fbm_signal fbm_synth CLI11::CLI11)
-set_target_properties(fbm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The command line, as two programs (experiments/fbm/main.cc): fbm-full has every command; fbm
+# has those that do not fit joint centres, so that it starts without mapping Ceres's shared
+# libraries, and runs fbm-full (beside it) for the others.
+add_library(fbm_commands OBJECT fbm/info_command.cc fbm/convert_command.cc fbm/infer_command.cc fbm/infer_options.cc fbm/synth_command.cc
+            fbm/score_command.cc fbm/gmm_command.cc fbm/sweep_command.cc fbm/sweep_spec.cc fbm/sweep_merge.cc fbm/progress.cc)
+target_link_libraries(fbm_commands PUBLIC fbm_io fbm_structure fbm_synth CLI11::CLI11)
+add_executable(fbm fbm/main.cc)
+target_link_libraries(fbm PRIVATE fbm_commands)
+target_compile_definitions(fbm PRIVATE FBM_ALL_COMMANDS=0)
+add_executable(fbm-full fbm/main.cc fbm/demo_command.cc fbm/joints_command.cc fbm/view_command.cc fbm/view_page.cc fbm/view_assets.cc
+               fbm/fill_command.cc fbm/check_command.cc)
+target_link_libraries(fbm-full PRIVATE fbm_commands fbm_joints fbm_signal)
+target_compile_definitions(fbm-full PRIVATE FBM_ALL_COMMANDS=1)
+set_target_properties(fbm fbm-full PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# Building fbm builds fbm-full: one needs the other.
+add_dependencies(fbm fbm-full)
 # fbm view's page: the template and viewer (experiments/fbm/view/) and three.js from npm
 # (node_modules, installed by ./fbm.sh from the committed package-lock.json) are embedded into
 # the binary; without three.js fbm view says so and exits with 2.
@@ -37,8 +49,8 @@ add_custom_target(fbm_revision
   COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/generated/fbm_revision.h
           -P ${PROJECT_SOURCE_DIR}/cmake/WriteRevision.cmake
   BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/fbm_revision.h)
-add_dependencies(fbm fbm_revision)
-target_include_directories(fbm PRIVATE ${PROJECT_BINARY_DIR}/generated)
+add_dependencies(fbm_commands fbm_revision)
+target_include_directories(fbm_commands PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 # The sanitizer tree needs only the command line (its tests run it).
 if(NOT FBM_BUILD_EXPERIMENT_DRIVERS)

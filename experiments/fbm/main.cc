@@ -1,6 +1,18 @@
 // fbm: infer a body's kinematic structure from raw marker trajectories.
+//
+// Two programs from this file. fbm-full (FBM_ALL_COMMANDS) has every command. fbm has those that
+// do not fit joint centres and runs fbm-full, found beside it, for the others (and for help and
+// --version): joint centres need Ceres, whose 21 shared libraries (glog, SuiteSparse, LAPACK,
+// ATLAS, gfortran, ...) the dynamic loader maps at every start, 2.5-4 ms of each command: a
+// tenth of `fbm infer` on a lab capture of a few hundred frames.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <string>
+#include <string_view>
+
+#include <unistd.h>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -22,7 +34,37 @@ void AddReadOptions(CLI::App* app, ReadOptions* options) {
 
 }  // namespace fbm::cli
 
+namespace {
+
+#if !FBM_ALL_COMMANDS
+// The commands this program has itself.
+constexpr std::string_view kOwnCommands[] = {"info", "convert", "infer", "synth", "score", "gmm", "sweep"};
+
+// Runs fbm-full from fbm's own directory with the same arguments; returns only if that fails.
+int RunFullProgram(char** argv) {
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  std::string full = "fbm-full";
+  if (n > 0) {
+    self[n] = '\0';
+    const char* slash = std::strrchr(self, '/');
+    full = std::string(self, slash ? static_cast<std::size_t>(slash - self + 1) : 0) + "fbm-full";
+  }
+  execv(full.c_str(), argv);
+  std::fprintf(stderr, "fbm: internal error: cannot run %s (it has the commands that fit joint centres): %s\n", full.c_str(),
+               std::strerror(errno));
+  return 1;
+}
+#endif
+
+}  // namespace
+
 int main(int argc, char** argv) {
+#if !FBM_ALL_COMMANDS
+  bool own = false;
+  for (std::string_view c : kOwnCommands) own = own || (argc > 1 && c == argv[1]);
+  if (!own) return RunFullProgram(argv);
+#endif
 #if defined(__GLIBC__)
   // Memory freed by one step is reused by the next instead of going back to the system and being
   // faulted in again page by page (a page fault costs microseconds, more in a virtual machine):
@@ -40,15 +82,21 @@ int main(int argc, char** argv) {
   fbm::cli::AddInfoCommand(app);
   fbm::cli::AddConvertCommand(app);
   fbm::cli::AddInferCommand(app);
+#if FBM_ALL_COMMANDS
   fbm::cli::AddJointsCommand(app);
+#endif
   fbm::cli::AddSynthCommand(app);
   fbm::cli::AddScoreCommand(app);
   fbm::cli::AddGmmCommand(app);
+#if FBM_ALL_COMMANDS
   fbm::cli::AddDemoCommand(app);
+#endif
   fbm::cli::AddSweepCommand(app);
+#if FBM_ALL_COMMANDS
   fbm::cli::AddViewCommand(app);
   fbm::cli::AddFillCommand(app);
   fbm::cli::AddCheckCommand(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -1,6 +1,7 @@
 // The fbm command line as a user meets it: exit codes, one-line errors, no partial output.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cmath>
 #include <cstdlib>
@@ -80,6 +81,53 @@ TEST(Cli, UsageErrorsExitWith2) {
   EXPECT_EQ(RunFbm("").exit_code, 2);
   EXPECT_EQ(RunFbm("info").exit_code, 2);
   EXPECT_EQ(RunFbm("--help").exit_code, 0);
+}
+
+// fbm has the commands that do not fit joint centres and runs fbm-full for the others: every
+// command answers from fbm, and help lists them all.
+TEST(Cli, EveryCommandRunsFromFbm) {
+  const RunResult help = RunFbm("--help");
+  ASSERT_EQ(help.exit_code, 0) << help.out;
+  for (const char* command : {"info", "convert", "infer", "joints", "synth", "score", "gmm", "demo", "sweep", "view", "fill", "check"}) {
+    EXPECT_NE(help.out.find(std::string("  ") + command + " "), std::string::npos) << command << " missing from\n" << help.out;
+    const RunResult r = RunFbm(std::string(command) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << command << ": " << r.out;
+    EXPECT_NE(r.out.find(std::string("Usage: fbm ") + command), std::string::npos) << r.out;
+  }
+  EXPECT_EQ(RunFbm("--version").out, std::string(FBM_VERSION) + "\n");
+}
+
+// The output of a command run with the dynamic loader's trace of the libraries it loads.
+std::string LibrariesLoaded(const std::string& binary, const std::string& args) {
+  return testing::RunCommand("LD_DEBUG=libs " + binary + " " + args).out;
+}
+
+// The commands without joint centres start without the shared libraries Ceres needs (glog,
+// SuiteSparse's CHOLMOD, LAPACK, ...); those with them load them (through fbm-full), which shows
+// that the trace would tell.
+TEST(Cli, CommandsWithoutJointCentresStartWithoutCeres) {
+  const std::string file = Generated("startup.c3d");
+  for (const char* library : {"libglog", "libcholmod", "liblapack"}) {
+    EXPECT_EQ(LibrariesLoaded(FBM_BINARY, "info " + file).find(library), std::string::npos) << library;
+    EXPECT_EQ(LibrariesLoaded(FBM_BINARY, "infer --help").find(library), std::string::npos) << library;
+    EXPECT_NE(LibrariesLoaded(FBM_BINARY, "joints --help").find(library), std::string::npos) << library;
+  }
+}
+
+// Without fbm-full beside it, fbm still runs its own commands and says what is missing for the
+// others (exit 1: an installation's fault, not the input's).
+TEST(Cli, WithoutFbmFullTheOtherCommandsSaySo) {
+  const std::filesystem::path dir = testing::TempPath("fbm_alone");
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path alone = dir / "fbm";
+  std::filesystem::copy_file(FBM_BINARY, alone, std::filesystem::copy_options::overwrite_existing);
+  const std::string file = Generated("alone.c3d");
+  auto run = [&](const std::string& args) { return testing::RunCommand(alone.string() + " " + args); };
+  EXPECT_EQ(run("info " + file).exit_code, 0);
+  const RunResult joints = run("joints --help");
+  EXPECT_EQ(joints.exit_code, 1);
+  EXPECT_NE(joints.out.find("fbm: internal error: cannot run " + (dir / "fbm-full").string()), std::string::npos) << joints.out;
+  EXPECT_EQ(std::count(joints.out.begin(), joints.out.end(), '\n'), 1) << joints.out;
 }
 
 }  // namespace

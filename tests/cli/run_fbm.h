@@ -12,8 +12,9 @@ struct RunResult {
   std::string out;  // stdout and stderr
 };
 
-inline RunResult RunFbm(const std::string& args) {
-  const std::string cmd = std::string(FBM_BINARY) + " " + args + " 2>&1";
+// Runs a shell command line (stderr joined to stdout).
+inline RunResult RunCommand(const std::string& command_line) {
+  const std::string cmd = command_line + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -21,5 +22,7 @@ inline RunResult RunFbm(const std::string& args) {
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+
+inline RunResult RunFbm(const std::string& args) { return RunCommand(std::string(FBM_BINARY) + " " + args); }
 
 }  // namespace fbm::testing
