@@ -58,9 +58,13 @@ typedef long long Lanes __attribute__((vector_size(32)));
   counts[3] = c3;
 }
 
-[[gnu::target_clones("avx2", "default")]] void TailPass(const double* v, std::size_t n, const double* below, const double* from,
-                                                        const double* low, const double* high, double* greatest_below,
-                                                        double* least_from, double* const* gathered, std::size_t* count) {
+namespace {
+
+// TailPass's loop; without `kNeighbours` (no split pivot) only the gathering.
+template <bool kNeighbours>
+[[gnu::always_inline]] inline void TailLoop(const double* v, std::size_t n, const double* below, const double* from, const double* low,
+                                            const double* high, double* greatest_below, double* least_from, double* const* gathered,
+                                            std::size_t* count) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   Doubles gb0 = {-kInf, -kInf, -kInf, -kInf}, gb1 = gb0, lf0 = {kInf, kInf, kInf, kInf}, lf1 = lf0;
   const double b0 = below[0], b1 = below[1], f0 = from[0], f1 = from[1];
@@ -78,10 +82,12 @@ typedef long long Lanes __attribute__((vector_size(32)));
   for (; i + 4 <= n; i += 4) {
     Doubles x;
     std::memcpy(&x, v + i, sizeof x);
-    gb0 = ((x < b0) & (x > gb0)) ? x : gb0;
-    gb1 = ((x < b1) & (x > gb1)) ? x : gb1;
-    lf0 = ((x >= f0) & (x < lf0)) ? x : lf0;
-    lf1 = ((x >= f1) & (x < lf1)) ? x : lf1;
+    if constexpr (kNeighbours) {
+      gb0 = ((x < b0) & (x > gb0)) ? x : gb0;
+      gb1 = ((x < b1) & (x > gb1)) ? x : gb1;
+      lf0 = ((x >= f0) & (x < lf0)) ? x : lf0;
+      lf1 = ((x >= f1) & (x < lf1)) ? x : lf1;
+    }
     const Lanes in = ((x >= l0) & (x < h0)) | ((x >= l1) & (x < h1));
     if ((in[0] | in[1] | in[2] | in[3]) != 0) {
       for (int j = 0; j < 4; ++j) gather(x[j]);
@@ -108,6 +114,20 @@ typedef long long Lanes __attribute__((vector_size(32)));
   least_from[1] = s1;
   count[0] = k0;
   count[1] = k1;
+}
+
+}  // namespace
+
+// Most calls only gather (62 % of the floor search's): their loop leaves out the neighbours'.
+[[gnu::target_clones("avx2", "default")]] void TailPass(const double* v, std::size_t n, const double* below, const double* from,
+                                                        const double* low, const double* high, double* greatest_below,
+                                                        double* least_from, double* const* gathered, std::size_t* count) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (below[0] == -kInf && below[1] == -kInf && from[0] == kInf && from[1] == kInf) {
+    TailLoop<false>(v, n, below, from, low, high, greatest_below, least_from, gathered, count);
+  } else {
+    TailLoop<true>(v, n, below, from, low, high, greatest_below, least_from, gathered, count);
+  }
 }
 
 }  // namespace fbm::internal

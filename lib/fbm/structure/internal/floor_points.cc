@@ -9,21 +9,69 @@
 namespace fbm::internal {
 namespace {
 
+// The lowest height along n of the points [begin, end), and `lowest` itself: running minima four
+// at a time (GCC vector extensions: the minimum does not depend on the order in which it is
+// taken), then the rest one by one. Inlined into each kernel's clones.
+[[gnu::always_inline]] inline double LowestOf(const double* __restrict x, const double* __restrict y, const double* __restrict z,
+                                               std::size_t begin, std::size_t end, double nx, double ny, double nz, double lowest) {
+  typedef double V4 __attribute__((vector_size(32)));
+  const V4 vx = {nx, nx, nx, nx}, vy = {ny, ny, ny, ny}, vz = {nz, nz, nz, nz};
+  const double inf = std::numeric_limits<double>::infinity();
+  V4 lo = {inf, inf, inf, inf};
+  std::size_t i = begin;
+  for (; i + 4 <= end; i += 4) {
+    V4 px, py, pz;
+    std::memcpy(&px, x + i, sizeof px);
+    std::memcpy(&py, y + i, sizeof py);
+    std::memcpy(&pz, z + i, sizeof pz);
+    const V4 h = (vx * px + vy * py) + vz * pz;
+    lo = h < lo ? h : lo;
+  }
+  double m = lowest;
+  for (int k = 0; k < 4; ++k) m = lo[k] < m ? lo[k] : m;
+  for (; i < end; ++i) {
+    const double h = (nx * x[i] + ny * y[i]) + nz * z[i];
+    m = h < m ? h : m;
+  }
+  return m;
+}
+
 // LowestHeights' kernel: one call for all frames (the AVX2 clone is chosen once per direction,
-// not per frame). Running minima four at a time (GCC vector extensions: the minimum does not
-// depend on the order in which it is taken), then the rest one by one.
+// not per frame).
 [[gnu::target_clones("avx2", "default")]] void LowestHeightsKernel(const double* __restrict x, const double* __restrict y,
                                                                    const double* __restrict z, const std::size_t* __restrict offset,
                                                                    std::size_t frames, double nx, double ny, double nz,
                                                                    double* __restrict lowest) {
+  const double inf = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < frames; ++f) lowest[f] = LowestOf(x, y, z, offset[f], offset[f + 1], nx, ny, nz, inf);
+}
+
+// The points of the frames that overflow a cap's slots, beyond them, into their lowest heights.
+[[gnu::target_clones("avx2", "default")]] void OverflowHeightsKernel(const double* __restrict x, const double* __restrict y,
+                                                                     const double* __restrict z, const std::size_t* __restrict offset,
+                                                                     const std::size_t* __restrict overflow, std::size_t count,
+                                                                     std::size_t skip, double nx, double ny, double nz,
+                                                                     double* __restrict lowest) {
+  for (std::size_t j = 0; j < count; ++j) {
+    const std::size_t k = overflow[j];
+    lowest[k] = LowestOf(x, y, z, offset[k] + skip, offset[k + 1], nx, ny, nz, lowest[k]);
+  }
+}
+
+// LowestHeights on slots: four frames at a time, the running minimum over the slots (the
+// minimum does not depend on the order in which it is taken; a repeated point changes nothing),
+// then the frames left one by one.
+[[gnu::target_clones("avx2", "default")]] void SlotHeightsKernel(const double* __restrict x, const double* __restrict y,
+                                                                 const double* __restrict z, std::size_t frames, int slots,
+                                                                 double nx, double ny, double nz, double* __restrict lowest) {
   typedef double V4 __attribute__((vector_size(32)));
   const V4 vx = {nx, nx, nx, nx}, vy = {ny, ny, ny, ny}, vz = {nz, nz, nz, nz};
+  std::size_t f = 0;
   const double inf = std::numeric_limits<double>::infinity();
-  for (std::size_t f = 0; f < frames; ++f) {
-    const std::size_t end = offset[f + 1];
+  for (; f + 4 <= frames; f += 4) {
     V4 lo = {inf, inf, inf, inf};
-    std::size_t i = offset[f];
-    for (; i + 4 <= end; i += 4) {
+    for (int s = 0; s < slots; ++s) {
+      const std::size_t i = static_cast<std::size_t>(s) * frames + f;
       V4 px, py, pz;
       std::memcpy(&px, x + i, sizeof px);
       std::memcpy(&py, y + i, sizeof py);
@@ -31,13 +79,50 @@ namespace {
       const V4 h = (vx * px + vy * py) + vz * pz;
       lo = h < lo ? h : lo;
     }
-    double m = inf;
-    for (int k = 0; k < 4; ++k) m = lo[k] < m ? lo[k] : m;
-    for (; i < end; ++i) {
+    std::memcpy(lowest + f, &lo, sizeof lo);
+  }
+  for (; f < frames; ++f) {
+    double m = (nx * x[f] + ny * y[f]) + nz * z[f];
+    for (int s = 1; s < slots; ++s) {
+      const std::size_t i = static_cast<std::size_t>(s) * frames + f;
       const double h = (nx * x[i] + ny * y[i]) + nz * z[i];
       m = h < m ? h : m;
     }
     lowest[f] = m;
+  }
+}
+
+// The slots of a cap (FramePoints::slots): as many as cover all but a sixteenth of the frames,
+// the frames with more points listed as overflow; none when that takes more than 4 (the points
+// frame by frame then). The vertical alone with at most 4 slots, against none: 9.1 -> 8.2 ms on
+// TESTAPI.c3d, 15.7 -> 13.8 ms on PiG_Motion-FlatFoot-Full.c3d, 15.2 -> 14.3 ms on Vicon.c3d,
+// level on the dense human (12.7 / 12.5 ms); with at most 8, that one took 13.0 ms.
+void FillSlots(FramePoints* cap) {
+  const std::size_t frames = cap->NumFrames();
+  constexpr int kMaxSlots = 4;
+  std::size_t more_than[kMaxSlots + 1] = {};  // frames with more than s points
+  for (std::size_t k = 0; k < frames; ++k) {
+    const std::size_t n = cap->offset[k + 1] - cap->offset[k];
+    for (int s = 0; s <= kMaxSlots; ++s) more_than[s] += n > static_cast<std::size_t>(s);
+  }
+  int slots = 1;
+  while (slots <= kMaxSlots && 16 * more_than[slots] > frames) ++slots;
+  cap->overflow.clear();
+  if (slots > kMaxSlots) {
+    cap->slots = 0;
+    return;
+  }
+  cap->slots = slots;
+  const std::size_t size = static_cast<std::size_t>(slots) * frames;
+  if (cap->sx.size() < size) cap->sx.resize(size), cap->sy.resize(size), cap->sz.resize(size);
+  for (std::size_t k = 0; k < frames; ++k) {
+    const std::size_t begin = cap->offset[k], n = cap->offset[k + 1] - begin;
+    for (int s = 0; s < slots; ++s) {
+      const std::size_t from = begin + (static_cast<std::size_t>(s) < n ? static_cast<std::size_t>(s) : 0);
+      const std::size_t to = static_cast<std::size_t>(s) * frames + k;
+      cap->sx[to] = cap->x[from], cap->sy[to] = cap->y[from], cap->sz[to] = cap->z[from];
+    }
+    if (n > static_cast<std::size_t>(slots)) cap->overflow.push_back(k);
   }
 }
 
@@ -130,8 +215,15 @@ FramePoints::FramePoints(const Trajectories& t, int step) {
 }
 
 void LowestHeights(const FramePoints& frames, const Eigen::Vector3d& n, double* lowest) {
-  LowestHeightsKernel(frames.x.data(), frames.y.data(), frames.z.data(), frames.offset.data(), frames.NumFrames(), n.x(), n.y(),
-                      n.z(), lowest);
+  if (frames.slots == 0) {
+    LowestHeightsKernel(frames.x.data(), frames.y.data(), frames.z.data(), frames.offset.data(), frames.NumFrames(), n.x(), n.y(),
+                        n.z(), lowest);
+    return;
+  }
+  SlotHeightsKernel(frames.sx.data(), frames.sy.data(), frames.sz.data(), frames.NumFrames(), frames.slots, n.x(), n.y(), n.z(),
+                    lowest);
+  OverflowHeightsKernel(frames.x.data(), frames.y.data(), frames.z.data(), frames.offset.data(), frames.overflow.data(),
+                        frames.overflow.size(), static_cast<std::size_t>(frames.slots), n.x(), n.y(), n.z(), lowest);
 }
 
 std::vector<Eigen::Vector3d> ContactPoints(const FramePoints& frames, const Eigen::Vector3d& n) {
@@ -160,6 +252,7 @@ void CapPoints(const FramePoints& all, const Eigen::Vector3d& centre, double cho
   if (scratch->size() < 2 * most) scratch->resize(2 * most);  // the heights, then the keep bytes
   CapKernel(all, centre.x(), centre.y(), centre.z(), chord, cap->x.data(), cap->y.data(), cap->z.data(), cap->offset.data(),
             scratch->data(), reinterpret_cast<std::uint8_t*>(scratch->data() + most));
+  FillSlots(cap);
 }
 
 const FramePoints& NearbyPoints::For(const Eigen::Vector3d& n) {

@@ -28,6 +28,16 @@ struct FramePoints {
   // its largest |x| + |y| + |z| (each is computed within a few 1e-16 of that).
   std::vector<double> margin;
 
+  // A cap's points again as slots, for LowestHeights (empty, slots == 0, for all the points):
+  // slot s of frame k at s * NumFrames() + k, each frame's first `slots` points, a frame with
+  // fewer repeating its first. Frames with more points than slots are listed in `overflow`; a
+  // cap whose frames need more than 4 slots has none.
+  // Frame by frame, the few points of a cap (3-8 on average in the lattice's caps) kept the
+  // loops over points from vectorising; the slots are read four frames at a time.
+  int slots = 0;
+  std::vector<double, DefaultInitAllocator<double>> sx, sy, sz;
+  std::vector<std::size_t> overflow;
+
   FramePoints() = default;
   FramePoints(const Trajectories& t, int step);
 
@@ -36,7 +46,8 @@ struct FramePoints {
 };
 
 // Each frame's lowest height n . p of its points into lowest[k] (NumFrames() values), in Eigen's
-// order of operations for n.dot(p) of 3-vectors: the same doubles as that.
+// order of operations for n.dot(p) of 3-vectors: the same doubles as that (from the slots where
+// a cap has them).
 void LowestHeights(const FramePoints& frames, const Eigen::Vector3d& n, double* lowest);
 
 // The lowest point along n of every frame (the first of equals).
