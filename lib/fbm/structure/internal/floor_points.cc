@@ -9,28 +9,40 @@
 namespace fbm::internal {
 namespace {
 
+typedef double V4 __attribute__((vector_size(32)));
+
+// The height of point i along (nx, ny, nz), in Eigen's order for a 3-vector dot product.
+[[gnu::always_inline]] inline double Height(const double* x, const double* y, const double* z, std::size_t i, double nx, double ny,
+                                             double nz) {
+  return (nx * x[i] + ny * y[i]) + nz * z[i];
+}
+
+// The heights of points i..i+3 along (vx, vy, vz) (each lane the direction) into the running
+// minima *lo, four lanes at once. Inlined into each kernel's clones.
+[[gnu::always_inline]] inline void LowerFour(const double* x, const double* y, const double* z, std::size_t i, const V4& vx,
+                                              const V4& vy, const V4& vz, V4* lo) {
+  V4 px, py, pz;
+  std::memcpy(&px, x + i, sizeof px);
+  std::memcpy(&py, y + i, sizeof py);
+  std::memcpy(&pz, z + i, sizeof pz);
+  const V4 h = (vx * px + vy * py) + vz * pz;
+  *lo = h < *lo ? h : *lo;
+}
+
 // The lowest height along n of the points [begin, end), and `lowest` itself: running minima four
 // at a time (GCC vector extensions: the minimum does not depend on the order in which it is
-// taken), then the rest one by one. Inlined into each kernel's clones.
+// taken), then the rest one by one.
 [[gnu::always_inline]] inline double LowestOf(const double* __restrict x, const double* __restrict y, const double* __restrict z,
                                                std::size_t begin, std::size_t end, double nx, double ny, double nz, double lowest) {
-  typedef double V4 __attribute__((vector_size(32)));
   const V4 vx = {nx, nx, nx, nx}, vy = {ny, ny, ny, ny}, vz = {nz, nz, nz, nz};
   const double inf = std::numeric_limits<double>::infinity();
   V4 lo = {inf, inf, inf, inf};
   std::size_t i = begin;
-  for (; i + 4 <= end; i += 4) {
-    V4 px, py, pz;
-    std::memcpy(&px, x + i, sizeof px);
-    std::memcpy(&py, y + i, sizeof py);
-    std::memcpy(&pz, z + i, sizeof pz);
-    const V4 h = (vx * px + vy * py) + vz * pz;
-    lo = h < lo ? h : lo;
-  }
+  for (; i + 4 <= end; i += 4) LowerFour(x, y, z, i, vx, vy, vz, &lo);
   double m = lowest;
   for (int k = 0; k < 4; ++k) m = lo[k] < m ? lo[k] : m;
   for (; i < end; ++i) {
-    const double h = (nx * x[i] + ny * y[i]) + nz * z[i];
+    const double h = Height(x, y, z, i, nx, ny, nz);
     m = h < m ? h : m;
   }
   return m;
@@ -64,28 +76,18 @@ namespace {
 [[gnu::target_clones("avx2", "default")]] void SlotHeightsKernel(const double* __restrict x, const double* __restrict y,
                                                                  const double* __restrict z, std::size_t frames, int slots,
                                                                  double nx, double ny, double nz, double* __restrict lowest) {
-  typedef double V4 __attribute__((vector_size(32)));
   const V4 vx = {nx, nx, nx, nx}, vy = {ny, ny, ny, ny}, vz = {nz, nz, nz, nz};
-  std::size_t f = 0;
   const double inf = std::numeric_limits<double>::infinity();
+  std::size_t f = 0;
   for (; f + 4 <= frames; f += 4) {
     V4 lo = {inf, inf, inf, inf};
-    for (int s = 0; s < slots; ++s) {
-      const std::size_t i = static_cast<std::size_t>(s) * frames + f;
-      V4 px, py, pz;
-      std::memcpy(&px, x + i, sizeof px);
-      std::memcpy(&py, y + i, sizeof py);
-      std::memcpy(&pz, z + i, sizeof pz);
-      const V4 h = (vx * px + vy * py) + vz * pz;
-      lo = h < lo ? h : lo;
-    }
+    for (int s = 0; s < slots; ++s) LowerFour(x, y, z, static_cast<std::size_t>(s) * frames + f, vx, vy, vz, &lo);
     std::memcpy(lowest + f, &lo, sizeof lo);
   }
   for (; f < frames; ++f) {
-    double m = (nx * x[f] + ny * y[f]) + nz * z[f];
-    for (int s = 1; s < slots; ++s) {
-      const std::size_t i = static_cast<std::size_t>(s) * frames + f;
-      const double h = (nx * x[i] + ny * y[i]) + nz * z[i];
+    double m = inf;
+    for (int s = 0; s < slots; ++s) {
+      const double h = Height(x, y, z, static_cast<std::size_t>(s) * frames + f, nx, ny, nz);
       m = h < m ? h : m;
     }
     lowest[f] = m;
@@ -133,7 +135,6 @@ void FillSlots(FramePoints* cap) {
                                                          double* __restrict kx, double* __restrict ky, double* __restrict kz,
                                                          std::size_t* __restrict offset, double* __restrict h,
                                                          std::uint8_t* __restrict keep) {
-  typedef double V4 __attribute__((vector_size(32)));
   const double *__restrict x = all.x.data(), *__restrict y = all.y.data(), *__restrict z = all.z.data();
   const double inf = std::numeric_limits<double>::infinity();
   std::size_t kept = 0;
