@@ -10,7 +10,6 @@
 #include <cstring>
 #include <exception>
 #include <string>
-#include <string_view>
 
 #include <unistd.h>
 
@@ -37,9 +36,6 @@ void AddReadOptions(CLI::App* app, ReadOptions* options) {
 namespace {
 
 #if !FBM_ALL_COMMANDS
-// The commands this program has itself.
-constexpr std::string_view kOwnCommands[] = {"info", "convert", "infer", "synth", "score", "gmm", "sweep"};
-
 // Runs fbm-full from fbm's own directory with the same arguments; returns only if that fails.
 int RunFullProgram(char** argv) {
   char self[4096];
@@ -60,11 +56,6 @@ int RunFullProgram(char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-#if !FBM_ALL_COMMANDS
-  bool own = false;
-  for (std::string_view c : kOwnCommands) own = own || (argc > 1 && c == argv[1]);
-  if (!own) return RunFullProgram(argv);
-#endif
 #if defined(__GLIBC__)
   // Memory freed by one step is reused by the next instead of going back to the system and being
   // faulted in again page by page (a page fault costs microseconds, more in a virtual machine):
@@ -96,6 +87,11 @@ int main(int argc, char** argv) {
   fbm::cli::AddViewCommand(app);
   fbm::cli::AddFillCommand(app);
   fbm::cli::AddCheckCommand(app);
+#else
+  // Anything but one of the commands registered above (another command, help, --version, a
+  // typo) is fbm-full's to answer.
+  const auto own = app.get_subcommands([&](const CLI::App* c) { return argc > 1 && c->get_name() == argv[1]; });
+  if (own.empty()) return RunFullProgram(argv);
 #endif
   try {
     app.parse(argc, argv);

@@ -141,7 +141,7 @@ void FillSlots(FramePoints* cap) {
   for (std::size_t k = 0; k < all.NumFrames(); ++k) {
     const std::size_t begin = all.offset[k], n = all.offset[k + 1] - begin;
     const double *__restrict fx = x + begin, *__restrict fy = y + begin, *__restrict fz = z + begin;
-    for (std::size_t i = 0; i < n; ++i) h[i] = (cx * fx[i] + cy * fy[i]) + cz * fz[i];
+    for (std::size_t i = 0; i < n; ++i) h[i] = Height(fx, fy, fz, i, cx, cy, cz);
     V4 low4 = {inf, inf, inf, inf};  // running minima in four lanes, as LowestHeights
     std::size_t i = 0;
     for (; i + 4 <= n; i += 4) {
