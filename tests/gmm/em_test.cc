@@ -1,5 +1,6 @@
 #include "fbm/gmm/em.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <span>
@@ -165,6 +166,42 @@ TEST(MixtureFit, ThreadCountDoesNotChangeTheFit) {
   EXPECT_EQ(a.criterion, b.criterion);
   ASSERT_EQ(a.mixture.NumComponents(), b.mixture.NumComponents());
   for (int j = 0; j < a.mixture.NumComponents(); ++j) EXPECT_EQ(a.mixture.components[j].mean, b.mixture.components[j].mean);
+}
+
+// The fits of several k at once (their starts as separate jobs, the scratch of one run reused by
+// the next on its thread) are each k's own fit to the bit, on values and on bins, plain and
+// SQUAREM, on one thread and on all, with the ks in any order.
+TEST(Em, SeveralKAtOnceAreEachKsOwnFit) {
+  for (int n : {2000, 12000}) {
+    const auto x = Sample(6, {{0.3, 2.0, 0.5}, {0.4, 10.0, 1.0}, {0.3, 25.0, 3.0}}, n);
+    std::vector<double> sorted = x;
+    std::sort(sorted.begin(), sorted.end());
+    for (EmAcceleration acceleration : {EmAcceleration::kNone, EmAcceleration::kSquarem}) {
+      EmOptions o;
+      o.acceleration = acceleration;
+      o.seed = 3;
+      const std::vector<int> ks = {3, 1, 6, 2};
+      for (int threads : {1, 0}) {
+        const std::vector<EmResult> all = FitGaussianMixturesEm(o, x, sorted, ks, threads);
+        ASSERT_EQ(all.size(), ks.size());
+        for (std::size_t i = 0; i < ks.size(); ++i) {
+          const EmResult one = FitGaussianMixtureEm(o, x, ks[i]);
+          const EmResult& r = all[i];
+          SCOPED_TRACE(testing::Message() << n << " values, k " << ks[i] << ", threads " << threads);
+          EXPECT_EQ(r.log_likelihood, one.log_likelihood);
+          EXPECT_EQ(r.iterations, one.iterations);
+          EXPECT_EQ(r.converged, one.converged);
+          EXPECT_EQ(r.num_support_points, one.num_support_points);
+          ASSERT_EQ(r.mixture.NumComponents(), one.mixture.NumComponents());
+          for (int j = 0; j < r.mixture.NumComponents(); ++j) {
+            EXPECT_EQ(r.mixture.components[j].weight, one.mixture.components[j].weight);
+            EXPECT_EQ(r.mixture.components[j].mean, one.mixture.components[j].mean);
+            EXPECT_EQ(r.mixture.components[j].sd, one.mixture.components[j].sd);
+          }
+        }
+      }
+    }
+  }
 }
 
 TEST(Em, SameSeedSameFit) {

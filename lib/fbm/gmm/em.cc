@@ -10,6 +10,8 @@
 #include <Eigen/Core>
 
 #include "fbm/core/error.h"
+#include "fbm/core/internal/parallel.h"
+#include "fbm/core/internal/sort_doubles.h"
 #include "fbm/gmm/equal_count_bins.h"
 #include "fbm/gmm/internal/em_kernels.h"
 
@@ -31,6 +33,9 @@ Moments ComputeMoments(std::span<const double> x) {
   for (double v : x) ss += (v - mean) * (v - mean);
   return {mean, std::sqrt(ss / n)};
 }
+
+// SdFloor for data of standard deviation `sd`.
+double FloorForSd(const EmOptions& o, double sd) { return std::max(o.min_sd_absolute, o.min_sd_fraction * sd); }
 
 // The parameters of a k-component mixture.
 struct EmParams {
@@ -133,13 +138,13 @@ EmParams FromCoordinates(const Eigen::ArrayXd& phi, double sd_floor) {
 // theta2); the log-likelihood at the start of each cycle never decreases. The fixed points are plain EM's and so is the
 // stopping rule: a plain step that changes the log-likelihood by at most tolerance x n ends the
 // run at that step's result. Each step counts as one of max_iterations.
-EmResult RunEm(const EmOptions& o, const EmSupport& s, std::vector<double> means, double data_sd) {
+EmResult RunEm(const EmOptions& o, const EmSupport& s, std::vector<double> means, double data_sd, EmScratch* scratch) {
   const auto k = static_cast<Eigen::Index>(means.size());
   EmParams theta;
   theta.mean = Eigen::Map<const Eigen::ArrayXd>(means.data(), k);
   theta.sd = Eigen::ArrayXd::Constant(k, std::max(data_sd / static_cast<double>(k), s.sd_floor));
   theta.weight = Eigen::ArrayXd::Constant(k, 1.0 / static_cast<double>(k));
-  EmScratch resp;
+  EmScratch& resp = *scratch;
   EmParams theta1, theta2, theta3;
   EmResult r;
   const double tolerance = o.tolerance * s.n_values;
@@ -203,6 +208,44 @@ EmResult RunEm(const EmOptions& o, const EmSupport& s, std::vector<double> means
   }
 }
 
+// The initial means of start `start` of k components: the first at evenly spaced quantiles of
+// `sorted`, the others k-means++-style: each next mean drawn from `points` with probability
+// proportional to the squared distance from the nearest chosen one times the point's count.
+std::vector<double> StartMeans(std::span<const double> points, std::span<const double> counts, std::span<const double> sorted,
+                               int k, std::size_t start, std::mt19937_64* rng) {
+  std::vector<double> means;
+  if (start == 0) {
+    for (int j = 0; j < k; ++j) {
+      means.push_back(sorted[static_cast<std::size_t>((j + 0.5) / k * static_cast<double>(sorted.size()))]);
+    }
+    return means;
+  }
+  std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
+  means.push_back(points[pick(*rng)]);
+  std::vector<double> d2(points.size());
+  while (static_cast<int>(means.size()) < k) {
+    double total = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      double d = INFINITY;
+      for (double m : means) d = std::min(d, (points[i] - m) * (points[i] - m));
+      total += (d2[i] = d * counts[i]);
+    }
+    if (total <= 0) {
+      means.push_back(points[pick(*rng)]);
+      continue;
+    }
+    std::uniform_real_distribution<double> u(0.0, total);
+    double target = u(*rng), acc = 0;
+    std::size_t i = 0;
+    for (; i + 1 < points.size(); ++i) {
+      acc += d2[i];
+      if (acc >= target) break;
+    }
+    means.push_back(points[i]);
+  }
+  return means;
+}
+
 }  // namespace
 
 bool EmOptions::IsValid(std::string* error) const {
@@ -221,76 +264,69 @@ bool EmOptions::IsValid(std::string* error) const {
   return true;
 }
 
-double SdFloor(const EmOptions& o, std::span<const double> data) {
-  return std::max(o.min_sd_absolute, o.min_sd_fraction * ComputeMoments(data).sd);
-}
+double SdFloor(const EmOptions& o, std::span<const double> data) { return FloorForSd(o, ComputeMoments(data).sd); }
 
 EmResult FitGaussianMixtureEm(const EmOptions& o, std::span<const double> x, int k) {
   std::vector<double> sorted(x.begin(), x.end());
-  std::sort(sorted.begin(), sorted.end());
+  internal::SortDoubles(sorted);
   return FitGaussianMixtureEm(o, x, sorted, k);
 }
 
 EmResult FitGaussianMixtureEm(const EmOptions& o, std::span<const double> x, std::span<const double> sorted, int k) {
+  const int ks[] = {k};
+  return std::move(FitGaussianMixturesEm(o, x, sorted, ks, 1).front());
+}
+
+std::vector<EmResult> FitGaussianMixturesEm(const EmOptions& o, std::span<const double> x, std::span<const double> sorted,
+                                            std::span<const int> ks, int num_threads) {
   std::string error;
   if (!o.IsValid(&error)) throw Error("gmm: " + error);
-  FBM_CHECK(!x.empty());
-  FBM_CHECK(k >= 1 && static_cast<std::size_t>(k) <= x.size());
+  FBM_CHECK(!x.empty() && num_threads >= 0);
+  for (int k : ks) FBM_CHECK(k >= 1 && static_cast<std::size_t>(k) <= x.size());
   FBM_CHECK(sorted.size() == x.size() && std::is_sorted(sorted.begin(), sorted.end()));
   const Moments mom = ComputeMoments(x);
-  const double floor = SdFloor(o, x);
+  const double floor = FloorForSd(o, mom.sd);
   const bool binned = o.max_support_points > 0 && x.size() > static_cast<std::size_t>(o.max_support_points);
   ValueBins bins;
   if (binned) bins = EqualCountBins(sorted, o.max_support_points);
-  // The points k-means++ draws from, with their counts.
-  const std::span<const double> points = binned ? std::span<const double>(bins.mean) : x;
   const double n = static_cast<double>(x.size());
   std::vector<double> ones, zeros;
   if (!binned) ones.assign(x.size(), 1.0), zeros.assign(x.size(), 0.0);
-  std::mt19937_64 rng(o.seed);
-  EmResult best;
-  best.log_likelihood = -INFINITY;
-  for (int start = 0; start < o.num_starts; ++start) {
-    std::vector<double> means;
-    if (start == 0) {
-      for (int j = 0; j < k; ++j) {
-        means.push_back(sorted[static_cast<std::size_t>((j + 0.5) / k * static_cast<double>(sorted.size()))]);
-      }
-    } else {
-      // k-means++ seeding: each next mean drawn with probability proportional to the squared
-      // distance from the nearest chosen one (times the bin's count when binned).
-      std::uniform_int_distribution<std::size_t> pick(0, points.size() - 1);
-      means.push_back(points[pick(rng)]);
-      std::vector<double> d2(points.size());
-      while (static_cast<int>(means.size()) < k) {
-        double total = 0;
-        for (std::size_t i = 0; i < points.size(); ++i) {
-          double d = INFINITY;
-          for (double m : means) d = std::min(d, (points[i] - m) * (points[i] - m));
-          if (binned) d *= bins.count[i];
-          total += (d2[i] = d);
-        }
-        if (total <= 0) {
-          means.push_back(points[pick(rng)]);
-          continue;
-        }
-        std::uniform_real_distribution<double> u(0.0, total);
-        double target = u(rng), acc = 0;
-        std::size_t i = 0;
-        for (; i + 1 < points.size(); ++i) {
-          acc += d2[i];
-          if (acc >= target) break;
-        }
-        means.push_back(points[i]);
-      }
+  const EmSupport sup = binned ? EmSupport{Map(bins.mean), Map(bins.count), Map(bins.within), n, floor}
+                               : EmSupport{Map(x), Map(ones), Map(zeros), n, floor};
+  // Every start's means first (each k's starts draw from one generator in turn), then the runs,
+  // the largest k first, shared out one at a time.
+  const auto starts = static_cast<std::size_t>(o.num_starts);
+  std::vector<std::vector<double>> means(ks.size() * starts);
+  for (std::size_t i = 0; i < ks.size(); ++i) {
+    std::mt19937_64 rng(o.seed);
+    for (std::size_t start = 0; start < starts; ++start) {
+      means[i * starts + start] = StartMeans(binned ? std::span<const double>(bins.mean) : x, binned ? bins.count : ones,
+                                             sorted, ks[i], start, &rng);
     }
-    const EmSupport sup = binned ? EmSupport{Map(bins.mean), Map(bins.count), Map(bins.within), n, floor}
-                                 : EmSupport{Map(x), Map(ones), Map(zeros), n, floor};
-    EmResult r = RunEm(o, sup, std::move(means), mom.sd);
-    if (r.log_likelihood > best.log_likelihood) best = std::move(r);
   }
-  best.num_support_points = static_cast<int>(binned ? bins.mean.size() : x.size());
-  if (binned) best.log_likelihood = best.mixture.LogLikelihood(x);
+  std::vector<std::size_t> order(means.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ks[a / starts] > ks[b / starts]; });
+  std::vector<EmResult> runs(means.size());
+  const int threads = std::min(num_threads > 0 ? num_threads : internal::HardwareThreads(), static_cast<int>(runs.size()));
+  std::vector<EmScratch> scratch(static_cast<std::size_t>(std::max(1, threads)));
+  internal::ParallelForEachJobOnWorkers(order.size(), [&](std::size_t job, int worker) {
+    const std::size_t run = order[job];
+    runs[run] = RunEm(o, sup, std::move(means[run]), mom.sd, &scratch[static_cast<std::size_t>(worker)]);
+  }, static_cast<unsigned>(threads));
+  // Each k's best start (the first of the most likely), and for bins the raw values' likelihood.
+  std::vector<EmResult> best(ks.size());
+  internal::ParallelForEachJob(ks.size(), [&](std::size_t i) {
+    EmResult& b = best[i];
+    b.log_likelihood = -INFINITY;
+    for (std::size_t start = 0; start < starts; ++start) {
+      EmResult& r = runs[i * starts + start];
+      if (r.log_likelihood > b.log_likelihood) b = std::move(r);
+    }
+    b.num_support_points = static_cast<int>(binned ? bins.mean.size() : x.size());
+    if (binned) b.log_likelihood = b.mixture.LogLikelihood(x);
+  }, static_cast<unsigned>(threads));
   return best;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "fbm/gmm/gaussian_mixture.h"
 
@@ -65,6 +66,13 @@ EmResult FitGaussianMixtureEm(const EmOptions& options, std::span<const double> 
 // The same, with `sorted` the values of `data` in ascending order (for callers that fit several
 // k to one data set and sort it once; the result is the same to the bit).
 EmResult FitGaussianMixtureEm(const EmOptions& options, std::span<const double> data, std::span<const double> sorted, int k);
+
+// The fits of several numbers of components to one data set (each k in `ks` as above), the same
+// to the bit as FitGaussianMixtureEm of each: the values' moments and bins are computed once,
+// and the starts of all k run as separate jobs, the largest k first, on up to `num_threads`
+// threads (0: all hardware threads); the result does not depend on it.
+std::vector<EmResult> FitGaussianMixturesEm(const EmOptions& options, std::span<const double> data, std::span<const double> sorted,
+                                            std::span<const int> ks, int num_threads = 1);
 
 // The sd floor that EmOptions implies for `data`.
 double SdFloor(const EmOptions& options, std::span<const double> data);

@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <numeric>
 
 #include "fbm/core/error.h"
-#include "fbm/core/internal/parallel.h"
+#include "fbm/core/internal/sort_doubles.h"
 #include "fbm/gmm/figueiredo_jain.h"
 
 namespace fbm {
@@ -82,7 +83,7 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
     return fit;
   }
   std::vector<double> sorted(values.begin(), values.end());
-  std::sort(sorted.begin(), sorted.end());
+  internal::SortDoubles(sorted);
   fit.num_distinct = 1;
   for (std::size_t i = 1; i < sorted.size(); ++i) fit.num_distinct += sorted[i] != sorted[i - 1];
   if (options.selector == MixtureSelector::kFigueiredoJain) {
@@ -127,17 +128,16 @@ MixtureFit FitMixture(const MixtureFitOptions& options, std::span<const double> 
   }
   const double n = static_cast<double>(values.size());
   if (options.selector == MixtureSelector::kFixed) {
-    EmResult r = FitGaussianMixtureEm(options.em, values, sorted, kmax);
+    const int ks[] = {kmax};
+    EmResult r = std::move(FitGaussianMixturesEm(options.em, values, sorted, ks, options.num_threads).front());
     fit.mixture = std::move(r.mixture);
     fit.log_likelihood = r.log_likelihood;
     return fit;
   }
-  // The fits of k = 1..kmax are independent: share them out, the largest k (the slowest) first.
-  std::vector<EmResult> fits(static_cast<std::size_t>(kmax));
-  internal::ParallelForEachJob(static_cast<std::size_t>(kmax), [&](std::size_t job) {
-    const int k = kmax - static_cast<int>(job);
-    fits[static_cast<std::size_t>(k - 1)] = FitGaussianMixtureEm(options.em, values, sorted, k);  // one sort for all k
-  }, static_cast<unsigned>(options.num_threads));
+  // The fits of k = 1..kmax are independent: their starts run side by side.
+  std::vector<int> ks(static_cast<std::size_t>(kmax));
+  std::iota(ks.begin(), ks.end(), 1);
+  std::vector<EmResult> fits = FitGaussianMixturesEm(options.em, values, sorted, ks, options.num_threads);
   double best = INFINITY;
   for (int k = 1; k <= kmax; ++k) {
     EmResult& r = fits[static_cast<std::size_t>(k - 1)];
