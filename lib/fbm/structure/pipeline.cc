@@ -258,15 +258,15 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
 }
 
 PaperMixtures FitPaperMixtures(const FbmOptions& options, const PairwiseRanges& ranges) {
-  // The two mixtures are independent: fit them side by side, each sharing its k out over its
-  // half of the threads (--threads 1: one after the other on the calling thread).
+  // The two mixtures are independent: fit side by side, each sharing its starts out over all the
+  // threads, so that the one that finishes first leaves the cores to the other. On the 400 x
+  // 30 000 chain 269 ms against 302 ms with a thread each (R^c's mixture takes longer there than
+  // R^E's); level on the dense human (207 against 205 ms).
   PaperMixtures m;
   const int threads = options.gmm.num_threads > 0 ? options.gmm.num_threads : internal::HardwareThreads();
-  MixtureFitOptions gmm = options.gmm;
-  gmm.num_threads = std::max(1, threads / 2);
   internal::RunOnThreads(std::min(2, threads), [&](int t) {
-    if (t == 0) m.distance = FitRangeMixture("distance", gmm, ranges.distance_range);
-    if (t == 1 || threads == 1) m.coherence = FitRangeMixture("coherence", gmm, ranges.coherence_range);
+    if (t == 0) m.distance = FitRangeMixture("distance", options.gmm, ranges.distance_range);
+    if (t == 1 || threads == 1) m.coherence = FitRangeMixture("coherence", options.gmm, ranges.coherence_range);
   });
   return m;
 }
