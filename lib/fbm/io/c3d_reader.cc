@@ -443,6 +443,8 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   // its markers: at 1 000 x 100 000 the read took about 1 s more). Chunks
   // of frames are decoded in turn (markers shared out over threads within a chunk, each thread
   // writing only its own markers' samples), and a mapped file's pages are released behind them.
+  // A thread takes at least 65 536 samples (about 1 ms of decoding): the dense human's 129 x 4 000
+  // read in 4.9-5.9 ms on two threads against 8.2-9.0 ms on one (at least 2^20 before).
   constexpr int kTile = 256;
   constexpr int kMarkers = 8;
   constexpr int kChunk = 16384;
@@ -492,7 +494,7 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
           }
         }
       }
-    }, static_cast<std::size_t>(std::max(1, (1 << 20) / std::max(1, c1 - c0))));
+    }, static_cast<std::size_t>(std::max(1, (1 << 16) / std::max(1, c1 - c0))));
     if (source != nullptr) {
       const std::size_t from = static_cast<std::size_t>(data - b.data()) + static_cast<std::size_t>(c0) * frame_bytes;
       source->Release(from, static_cast<std::size_t>(c1 - c0) * frame_bytes);

@@ -47,12 +47,15 @@ constexpr double kSecondLooseness = 4.0;
 
 // The blocks of the markers of one tile, `length` frames each: the float arrays and the gradient's
 // usability bytes of the filter (FillFilterBlock), or the double arrays of the exact values
-// (FillMarkerBlock, for the samples); the other pointers stay null.
+// (FillMarkerBlock, for the samples); the other pointers stay null. Not zeroed: the kernels read
+// only what the fills wrote.
 struct TileBlocks {
   enum class Kind { kFilter, kExact };
-  std::vector<double> doubles;
-  std::vector<float> floats;
-  std::vector<std::uint8_t> bytes;
+  template <typename T>
+  using Buffer = std::vector<T, internal::DefaultInitAllocator<T>>;
+  Buffer<double> doubles;
+  Buffer<float> floats;
+  Buffer<std::uint8_t> bytes;
   std::vector<internal::MarkerBlock> blocks;
 
   TileBlocks(int markers, std::size_t length, Kind kind) {
