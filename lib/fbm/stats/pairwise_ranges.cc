@@ -35,8 +35,12 @@ static_assert(kBlock % 64 == 0, "a block starts at a word of the validity bits")
 // of a trend towards the extremes. A seed that proves too tight (StreamingTails::Exact) makes
 // the pair run again (kSecondLooseness). From 256 frames (16 samples) on, seeding paid at every
 // size of the benchmark sweep (1 000 markers x 1 000 frames: 3.8 s unseeded, 2.0 s seeded).
+// About 1 024 rather than 512 samples: at 400 x 30 000 (R^E and R^c) the pairs offered 561 and
+// 1 090 exact values to their tails instead of 687 and 1 283, 1.4 % of them ran again instead of
+// 3.9 %, and the pass took 2.23 s against 2.29-2.38 s (alternating); R^E alone was level (0.87-0.89
+// s); 768 and 1 536 were no better. Below 16 384 frames the stride's floor of 16 decides.
 constexpr std::size_t kSampleFrom = 256;
-constexpr std::size_t kSampleSize = 512;
+constexpr std::size_t kSampleSize = 1024;
 // The seeds sit at 1.5 times the ranks a tail needs; a pair whose seed proves too tight runs again
 // seeded at 4 times, and only if that fails too, unseeded. At 400 x 30 000 (R^E alone) the
 // seeds at twice the ranks (the rule before, with no second chance) kept 2.7 times the values a
