@@ -22,7 +22,7 @@ fbm_add_library(fbm_io
   DEPS fbm_core nlohmann_json::nlohmann_json)
 
 fbm_add_library(fbm_stats
-  SOURCES fbm/stats/quantile.cc fbm/stats/internal/rank_counts.cc fbm/stats/streaming_tails.cc fbm/stats/internal/pair_kernels.cc fbm/stats/pairwise_ranges.cc fbm/stats/partition_metrics.cc fbm/stats/marker_noise.cc fbm/stats/rigid_fit.cc fbm/stats/sphere_fit.cc fbm/stats/internal/sphere_kernels.cc
+  SOURCES fbm/stats/quantile.cc fbm/stats/internal/rank_counts.cc fbm/stats/internal/counted_selection.cc fbm/stats/streaming_tails.cc fbm/stats/internal/pair_kernels.cc fbm/stats/pairwise_ranges.cc fbm/stats/partition_metrics.cc fbm/stats/marker_noise.cc fbm/stats/rigid_fit.cc fbm/stats/sphere_fit.cc fbm/stats/internal/sphere_kernels.cc
           fbm/stats/confidence_intervals.cc fbm/stats/hypothesis_tests.cc
   DEPS fbm_core Threads::Threads Boost::headers)
 

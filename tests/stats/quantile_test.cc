@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "fbm/stats/internal/counted_selection.h"
+
 namespace fbm {
 namespace {
 
@@ -131,6 +133,57 @@ TEST(Percentile, RangesOfShorterSeriesAgreeWithFullSortExactly) {
       }
     }
   }
+}
+
+// Order statistics by counting, for one pair of ranks and for two, against a full sort to the
+// bit: every rank of series of 64-300 values and some of 8 192 (trends, many ties, all equal, a
+// far outlier, values of both signs), adjacent ranks and a rank alone, the values left in their
+// order; refused outside 64-8 192 values or with a value that is not finite.
+TEST(CountedOrderStatistics, EveryRankAgreesWithFullSort) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> z;
+  std::uniform_int_distribution<int> coarse(-4, 4);
+  for (std::size_t n : {std::size_t{64}, std::size_t{65}, std::size_t{127}, std::size_t{300}, std::size_t{8192}}) {
+    for (int kind = 0; kind < 5; ++kind) {
+      std::vector<double> v(n);
+      double walk = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        walk += z(rng);
+        v[i] = kind == 0 ? walk : kind == 1 ? coarse(rng) : kind == 2 ? 7.5 : kind == 3 ? z(rng) : -1e3 * z(rng);
+      }
+      if (kind == 3) v[n / 3] = 1e300;
+      std::vector<double> sorted = v;
+      std::sort(sorted.begin(), sorted.end());
+      const std::vector<double> before = v;
+      const std::size_t step = n > 300 ? 97 : 1;
+      for (std::size_t a = 0; a < n; a += step) {
+        for (std::size_t b : {a, std::min(a + 1, n - 1)}) {
+          const internal::RankPair one[1] = {{a, b}};
+          double xa[2], xb[2];
+          ASSERT_TRUE(internal::CountedOrderStatistics(v, one, xa, xb));
+          EXPECT_EQ(xa[0], sorted[a]) << n << " values, kind " << kind << ", rank " << a;
+          EXPECT_EQ(xb[0], sorted[b]) << n << " values, kind " << kind << ", rank " << b;
+          const std::size_t c = (a * 7 + 3) % n, d = std::min(c + 1, n - 1);
+          const internal::RankPair two[2] = {{a, b}, {c, d}};
+          ASSERT_TRUE(internal::CountedOrderStatistics(v, two, xa, xb));
+          EXPECT_EQ(xa[0], sorted[a]);
+          EXPECT_EQ(xb[0], sorted[b]);
+          EXPECT_EQ(xa[1], sorted[c]) << n << " values, kind " << kind << ", rank " << c;
+          EXPECT_EQ(xb[1], sorted[d]);
+        }
+      }
+      EXPECT_EQ(v, before);
+    }
+  }
+  const internal::RankPair ranks[1] = {{10, 11}};
+  double xa[1], xb[1];
+  EXPECT_FALSE(internal::CountedOrderStatistics(std::vector<double>(63, 1.0), ranks, xa, xb));
+  EXPECT_FALSE(internal::CountedOrderStatistics(std::vector<double>(8193, 1.0), ranks, xa, xb));
+  std::vector<double> with_nan(100, 1.0), with_inf(100, 1.0);
+  with_nan[50] = NAN;
+  with_inf[3] = INFINITY;
+  EXPECT_FALSE(internal::CountedOrderStatistics(with_nan, ranks, xa, xb));
+  EXPECT_FALSE(internal::CountedOrderStatistics(with_inf, ranks, xa, xb));
 }
 
 TEST(Percentile, HandWorked) {

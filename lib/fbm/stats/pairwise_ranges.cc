@@ -13,6 +13,7 @@
 
 #include "fbm/core/error.h"
 #include "fbm/core/internal/parallel.h"
+#include "fbm/stats/internal/counted_selection.h"
 #include "fbm/stats/internal/pair_kernels.h"
 #include "fbm/stats/internal/select.h"
 #include "fbm/stats/streaming_tails.h"
@@ -127,10 +128,19 @@ bool SampleThresholds(std::vector<double>& sample, std::size_t from_low, std::si
   }
   sample.erase(std::remove_if(sample.begin(), sample.end(), [](double x) { return x != x; }), sample.end());
   if (sample.size() <= from_low + from_high + 1) return false;
+  // Both ranks by counting when the sample allows (R^c's seeds from 1 024 samples: ranks about 18).
+  const std::size_t top = sample.size() - 1 - from_high;
+  const internal::RankPair ranks[2] = {{from_low, from_low}, {top, top}};
+  double x[2], unused[2];
+  if (internal::CountedOrderStatistics(sample, ranks, x, unused)) {
+    *below = x[0];
+    *above = x[1];
+    return *below < *above;
+  }
   internal::SelectKth(sample.data(), sample.size(), from_low);
   *below = sample[from_low];
   // Every value after from_low is at least *below, and the top's rank lies among them.
-  const std::size_t top = sample.size() - 1 - from_high, after = from_low + 1;
+  const std::size_t after = from_low + 1;
   internal::SelectKth(sample.data() + after, sample.size() - after, top - after);
   *above = sample[top];
   return *below < *above;

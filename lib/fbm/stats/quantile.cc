@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "fbm/core/error.h"
-#include "fbm/stats/internal/rank_counts.h"
+#include "fbm/stats/internal/counted_selection.h"
 #include "fbm/stats/internal/select.h"
 #include "fbm/stats/streaming_tails.h"
 
@@ -120,19 +120,7 @@ bool BracketedPercentile(std::span<const double> v, double p, QuantileMethod met
   return true;
 }
 
-// Both percentiles of a shorter series by counting. For each percentile's order statistics x_a
-// and x_b (b = a + 1, or b = a), a bracket [L, U) holds them: at most a values are below L and
-// more than b below U. Each pass counts the values below four pivots, two per percentile: the
-// first pass at two values of a sorted sample of 16, the next by regula falsi on the counts
-// across the bracket (with the Illinois rule, so that values crowding towards one end do not
-// stall it). A pivot with exactly a + 1 values below it has x_a as the greatest value below it,
-// one with exactly b below it x_b as the least at or above it: a last pass finds those, or
-// gathers a bracket's values (at most 16, or what is left when passes stop narrowing it) to
-// select among them. A bracket left with many values is first checked for holding one value
-// only (many equal values), by its least and greatest. Every step compares the values
-// themselves, so the order statistics are those of sorting them. False, with nothing computed,
-// when a value is not finite (NaN, the missing samples StreamingTails skips, or an infinity):
-// the caller's other ways handle those.
+// Both percentiles of a shorter series by counting (internal/counted_selection.h).
 // The floor search's lowest heights over 300-600 frames and a marker's coordinates are time
 // series, which trend: there the streaming tails take many candidates and selections, and this
 // is 2.4-4.6x faster (P10-P90 of the lattice's 4 000 directions on four real captures: 0.7-1.3
@@ -140,151 +128,13 @@ bool BracketedPercentile(std::span<const double> v, double p, QuantileMethod met
 // against 12.6 us). On random walks and sorted runs of 450-8 192 values it was 1.2-3.7x faster;
 // on values in no order 1.1-1.8x at P10-P90, and at P1-P99 0.9-1.2x for normal values and
 // 0.6-0.9x for heavy tails and many ties, where few values are ever candidates of the tails.
-constexpr std::size_t kCountedMinValues = 64, kCountedMaxValues = 8192;
 bool CountedRange(std::span<const double> v, double low, double high, QuantileMethod method, double* result) {
-  const std::size_t n = v.size();
-  if (n < kCountedMinValues || n > kCountedMaxValues) return false;
-  double least, greatest;
-  if (!internal::FiniteMinMax(v.data(), n, &least, &greatest)) return false;
-  constexpr double kInf = std::numeric_limits<double>::infinity(), kNaN = std::numeric_limits<double>::quiet_NaN();
-  const QuantileRanks ranks[2] = {RanksOfPercentile(n, low, method), RanksOfPercentile(n, high, method)};
-  struct Bracket {
-    std::int64_t a, b;                   // the ranks wanted
-    double low, high;                    // [low, high): high = +inf at first
-    std::int64_t below_low, below_high;  // the values below each end
-    // Pivots with exactly a + 1 and b values below (NaN until found).
-    double split_a = kNaN, split_b = kNaN;
-    int kept_low = 0, kept_high = 0;  // passes each end has stayed while the other moved
-    int unchanged = 0;                // passes in a row that left the bracket's count as it was
-    bool HasA() const { return split_a == split_a; }
-    bool HasB() const { return split_b == split_b; }
-    bool Split() const { return a == b ? HasA() || HasB() : HasA() && HasB(); }
-    bool Done() const { return Split() || below_high - below_low <= 16 || unchanged >= 2; }
-  };
-  Bracket t[2];
-  for (int k = 0; k < 2; ++k) {
-    t[k].a = static_cast<std::int64_t>(ranks[k].a);
-    t[k].b = static_cast<std::int64_t>(ranks[k].b);
-    t[k].low = least;
-    t[k].high = kInf;
-    t[k].below_low = 0;
-    t[k].below_high = static_cast<std::int64_t>(n);
-  }
-  // A sorted sample of 16 values, evenly spaced, for the first pivots.
-  constexpr std::size_t kSample = 16;
-  double sample[kSample];
-  const std::size_t stride = n / kSample;
-  for (std::size_t i = 0; i < kSample; ++i) {
-    const double x = v[i * stride + stride / 2];
-    std::size_t j = i;
-    for (; j > 0 && x < sample[j - 1]; --j) sample[j] = sample[j - 1];
-    sample[j] = x;
-  }
-  auto note = [](Bracket& q, double pivot, std::int64_t below) {
-    if (below == q.a + 1) q.split_a = pivot;
-    if (below == q.b) q.split_b = pivot;
-    if (pivot > q.low && pivot < q.high) {
-      if (below <= q.a) {
-        q.low = pivot, q.below_low = below;
-      } else if (below > q.b) {
-        q.high = pivot, q.below_high = below;
-      }
-    }
-  };
-  for (int pass = 0; pass < 10; ++pass) {
-    double pivots[4];
-    bool any = false;
-    for (int k = 0; k < 2; ++k) {
-      Bracket& q = t[k];
-      pivots[2 * k] = pivots[2 * k + 1] = -kInf;  // none: nothing is below it
-      if (q.Done()) continue;
-      if (pass == 0) {
-        const double at = (static_cast<double>(q.a) + 0.5) / static_cast<double>(n) * kSample - 0.5;
-        const auto below = static_cast<std::ptrdiff_t>(std::floor(at)), above = static_cast<std::ptrdiff_t>(std::ceil(at));
-        pivots[2 * k] = below >= 0 ? sample[below] : least;
-        pivots[2 * k + 1] = above < static_cast<std::ptrdiff_t>(kSample) ? sample[above] : greatest;
-      } else {
-        // Regula falsi on the count below a pivot, aiming at a + 1 (a pivot between x_a and
-        // x_b) less and more a margin. An end kept while the other moved counts as half as far
-        // from the target for each such pass (the Illinois rule), so that where the values
-        // crowd towards one end the pivots still close in from the other.
-        const double top = q.high == kInf ? greatest : q.high;
-        const double target = static_cast<double>(q.a) + 1.0, width = static_cast<double>(q.below_high - q.below_low);
-        const double from = target - std::ldexp(target - static_cast<double>(q.below_low), -q.kept_low);
-        const double to = target + std::ldexp(static_cast<double>(q.below_high) - target, -q.kept_high);
-        const double margin = std::max(0.5, 0.1 * width);
-        auto at = [&](double count) { return q.low + (top - q.low) * ((count - from) / (to - from)); };
-        pivots[2 * k] = at(std::max(target - margin, from + 0.5 * (target - from)));
-        pivots[2 * k + 1] = at(std::min(target + margin, to - 0.5 * (to - target)));
-      }
-      any = true;
-    }
-    if (!any) break;
-    std::int64_t below[4];
-    internal::CountBelow(v.data(), n, pivots, below);
-    for (int k = 0; k < 2; ++k) {
-      Bracket& q = t[k];
-      if (pivots[2 * k] == -kInf && pivots[2 * k + 1] == -kInf) continue;
-      const std::int64_t below_low = q.below_low, below_high = q.below_high;
-      const double low = q.low, high = q.high;
-      note(q, pivots[2 * k], below[2 * k]);
-      note(q, pivots[2 * k + 1], below[2 * k + 1]);
-      const bool low_moved = q.low != low, high_moved = q.high != high;
-      q.kept_low = high_moved && !low_moved ? q.kept_low + 1 : 0;
-      q.kept_high = low_moved && !high_moved ? q.kept_high + 1 : 0;
-      // Many equal values: pivots between them move the ends but not their counts.
-      q.unchanged = q.below_low == below_low && q.below_high == below_high ? q.unchanged + 1 : 0;
-    }
-  }
-  // A bracket left with many values (the passes stopped narrowing it) may hold one value many
-  // times: its least and greatest, by one pass, tell.
-  double uniform[2] = {kNaN, kNaN};
-  if (std::any_of(t, t + 2, [](const Bracket& q) { return !q.Split() && q.below_high - q.below_low > 16; })) {
-    double below[2], from[2], greatest_below[2], least_from[2], none[2] = {kInf, kInf}, nowhere[2] = {-kInf, -kInf};
-    double empty[2][4];  // room for an empty bracket's writes
-    double* into[2] = {empty[0], empty[1]};
-    std::size_t count[2];
-    for (int k = 0; k < 2; ++k) below[k] = t[k].high, from[k] = t[k].low;
-    internal::TailPass(v.data(), n, below, from, none, nowhere, greatest_below, least_from, into, count);
-    for (int k = 0; k < 2; ++k) {
-      if (!t[k].Split() && greatest_below[k] == least_from[k]) uniform[k] = least_from[k];
-    }
-  }
-  // The last pass: the neighbours of the split pivots, or the values of each other bracket.
-  thread_local std::vector<double> gathered[2];
-  double split_a[2], split_b[2], low_end[2], high_end[2], greatest_below[2], least_from[2];
-  double* into[2];
-  std::size_t count[2];
-  for (int k = 0; k < 2; ++k) {
-    const Bracket& q = t[k];
-    const bool split = q.Split(), gather = !split && uniform[k] != uniform[k];
-    split_a[k] = split && q.HasA() ? q.split_a : -kInf;
-    split_b[k] = split && q.HasB() ? q.split_b : kInf;
-    low_end[k] = gather ? q.low : kInf;  // else an empty bracket
-    high_end[k] = gather ? q.high : -kInf;
-    const std::size_t room = gather ? static_cast<std::size_t>(q.below_high - q.below_low) + 4 : 4;
-    if (gathered[k].size() < room) gathered[k].resize(room);
-    into[k] = gathered[k].data();
-  }
-  internal::TailPass(v.data(), n, split_a, split_b, low_end, high_end, greatest_below, least_from, into, count);
-  double q[2];
-  for (int k = 0; k < 2; ++k) {
-    const Bracket& b = t[k];
-    double xa, xb;
-    if (b.Split()) {
-      xa = b.HasA() ? greatest_below[k] : least_from[k];  // a == b when only split_b is known
-      xb = b.a == b.b ? xa : least_from[k];
-    } else if (uniform[k] == uniform[k]) {
-      xa = xb = uniform[k];
-    } else {
-      const auto j = static_cast<std::size_t>(b.a - b.below_low);
-      internal::SelectKth(into[k], count[k], j);
-      xa = into[k][j];
-      xb = b.a == b.b ? xa : internal::FirstAfterKth(into[k], count[k], j, std::less<>());
-    }
-    q[k] = PercentileFromRanks(xa, xb, ranks[k], method);
-  }
-  *result = q[1] - q[0];
+  if (v.size() < internal::kCountedMinValues || v.size() > internal::kCountedMaxValues) return false;
+  const QuantileRanks lo = RanksOfPercentile(v.size(), low, method), hi = RanksOfPercentile(v.size(), high, method);
+  const internal::RankPair ranks[2] = {{lo.a, lo.b}, {hi.a, hi.b}};
+  double xa[2], xb[2];
+  if (!internal::CountedOrderStatistics(v, ranks, xa, xb)) return false;
+  *result = PercentileFromRanks(xa[1], xb[1], hi, method) - PercentileFromRanks(xa[0], xb[0], lo, method);
   return true;
 }
 

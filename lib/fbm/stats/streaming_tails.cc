@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "fbm/core/error.h"
+#include "fbm/stats/internal/counted_selection.h"
 #include "fbm/stats/internal/select.h"
 
 namespace fbm {
@@ -137,16 +138,26 @@ std::pair<double, double> StreamingTails::OrderStatistics(std::size_t a, std::si
   FBM_CHECK(b < count_ && (b == a || b == a + 1));
   // Every value below the keep_small_-th smallest was a candidate and was never dropped, so
   // ranks below keep_small_ of the small buffer are those of all values (when fewer values came
-  // than it keeps, the buffer holds all of them); likewise from the top.
+  // than it keeps, the buffer holds all of them); likewise from the top. A buffer of 64-8 192
+  // values is counted (internal/counted_selection.h: at 400 x 30 000 buffers of 350-700 values,
+  // 2.2-2.6x faster than selecting), a shorter or longer one selected.
+  double x[1], y[1];
   if (b < keep_small_ || small_.size() == count_) {
     FBM_CHECK(b < small_.size());
-    const auto [x, y] = Adjacent(small_, a, std::less<>());
-    return {x, b == a ? x : y};
+    const internal::RankPair ranks[1] = {{a, b}};
+    if (internal::CountedOrderStatistics(small_, ranks, x, y)) return {x[0], y[0]};
+    const auto [xa, xa1] = Adjacent(small_, a, std::less<>());
+    return {xa, b == a ? xa : xa1};
   }
   const std::size_t top_b = count_ - 1 - b, top_a = count_ - 1 - a;  // top_b <= top_a
   FBM_CHECK(top_a < large_.size());
-  const auto [x, y] = Adjacent(large_, top_b, std::greater<>());
-  return {b == a ? x : y, x};
+  // The top_a-th and top_b-th largest are the large buffer's ascending ranks size - 1 - top_a and
+  // size - 1 - top_b.
+  const std::size_t last = large_.size() - 1;
+  const internal::RankPair ranks[1] = {{last - top_a, last - top_b}};
+  if (internal::CountedOrderStatistics(large_, ranks, x, y)) return {x[0], y[0]};
+  const auto [xb, xb1] = Adjacent(large_, top_b, std::greater<>());
+  return {b == a ? xb : xb1, xb};
 }
 
 }  // namespace fbm
