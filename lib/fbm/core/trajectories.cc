@@ -28,16 +28,6 @@ Eigen::Vector3d Trajectories::Position(int marker, int frame) const {
   return {p[0], p[1], p[2]};
 }
 
-void Trajectories::SetPosition(int marker, int frame, const Eigen::Vector3d& position_mm) {
-  FBM_CHECK(marker >= 0 && marker < num_markers_ && frame >= 0 && frame < num_frames_);
-  FBM_CHECK(Storable(position_mm));
-  const std::size_t i = Index(marker, frame);
-  xyz_mm_[3 * i + 0] = static_cast<float>(position_mm.x());
-  xyz_mm_[3 * i + 1] = static_cast<float>(position_mm.y());
-  xyz_mm_[3 * i + 2] = static_cast<float>(position_mm.z());
-  valid_[i] = 1;
-}
-
 void Trajectories::SetMissing(int marker, int frame) {
   FBM_CHECK(marker >= 0 && marker < num_markers_ && frame >= 0 && frame < num_frames_);
   const std::size_t i = Index(marker, frame);

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 
+#include "fbm/core/error.h"
 #include "fbm/core/internal/parallel.h"
 
 namespace fbm {
@@ -39,7 +40,16 @@ class Trajectories {
   }
 
   // Stores a valid sample. Aborts on a position that is not Storable: readers turn those into gaps.
-  void SetPosition(int marker, int frame, const Eigen::Vector3d& position_mm);
+  // Inline: the readers store every sample through it.
+  void SetPosition(int marker, int frame, const Eigen::Vector3d& position_mm) {
+    FBM_CHECK(marker >= 0 && marker < num_markers_ && frame >= 0 && frame < num_frames_);
+    FBM_CHECK(Storable(position_mm));
+    const std::size_t i = Index(marker, frame);
+    xyz_mm_[3 * i + 0] = static_cast<float>(position_mm.x());
+    xyz_mm_[3 * i + 1] = static_cast<float>(position_mm.y());
+    xyz_mm_[3 * i + 2] = static_cast<float>(position_mm.z());
+    valid_[i] = 1;
+  }
   void SetMissing(int marker, int frame);
 
   // Raw access for hot loops: 3 * NumFrames() floats, x y z per frame; NaN where missing.

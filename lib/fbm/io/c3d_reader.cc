@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <type_traits>
 
 #include "fbm/core/error.h"
 #include "fbm/io/file.h"
@@ -450,16 +451,18 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   constexpr int kChunk = 16384;
   std::atomic<long> beyond_float{0};
   // One sample: kept marker k at frame f into the capture (a gap, a non-finite value or one
-  // beyond float stays missing).
-  auto decode = [&](int k, int f) {
+  // beyond float stays missing). The processor's float format is a template argument (`proc`, an
+  // integral_constant), chosen once for the file rather than for every coordinate.
+  auto decode = [&](auto proc, int k, int f) {
+    constexpr internal::Processor kProcessor = decltype(proc)::value;
     const std::uint8_t* w = data + static_cast<std::size_t>(f) * frame_bytes + static_cast<std::size_t>(kept[k]) * 4 * word_size;
     double x, y, z;
     long residual_word;
     if (is_float) {
-      x = dec.Float(w);
-      y = dec.Float(w + 4);
-      z = dec.Float(w + 8);
-      const float r = dec.Float(w + 12);
+      x = internal::DecodeFloat<kProcessor>(w);
+      y = internal::DecodeFloat<kProcessor>(w + 4);
+      z = internal::DecodeFloat<kProcessor>(w + 8);
+      const float r = internal::DecodeFloat<kProcessor>(w + 12);
       residual_word = (r >= 0.0f && r < 32768.0f) ? static_cast<long>(r) : -1;
     } else {
       x = dec.Int16(w);
@@ -482,17 +485,27 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
     cap.residual_steps[i] = static_cast<std::uint8_t>(residual_word & 0xFF);
     cap.camera_masks[i] = static_cast<std::uint8_t>((residual_word >> 8) & 0x7F);
   };
+  // Frames [c0, c1) of kept markers [k_begin, k_end).
+  auto decode_part = [&](auto proc, int c0, int c1, std::size_t k_begin, std::size_t k_end) {
+    for (int f0 = c0; f0 < c1; f0 += kTile) {
+      const int f1 = std::min(c1, f0 + kTile);
+      for (int kb = static_cast<int>(k_begin); kb < static_cast<int>(k_end); kb += kMarkers) {
+        const int ke = std::min(static_cast<int>(k_end), kb + kMarkers);
+        for (int f = f0; f < f1; ++f) {
+          for (int k = kb; k < ke; ++k) decode(proc, k, f);
+        }
+      }
+    }
+  };
+  using internal::Processor;
   for (int c0 = 0; c0 < nf; c0 += kChunk) {
     const int c1 = std::min(nf, c0 + kChunk);
     internal::ParallelFor(static_cast<std::size_t>(nm), [&](std::size_t k_begin, std::size_t k_end) {
-      for (int f0 = c0; f0 < c1; f0 += kTile) {
-        const int f1 = std::min(c1, f0 + kTile);
-        for (int kb = static_cast<int>(k_begin); kb < static_cast<int>(k_end); kb += kMarkers) {
-          const int ke = std::min(static_cast<int>(k_end), kb + kMarkers);
-          for (int f = f0; f < f1; ++f) {
-            for (int k = kb; k < ke; ++k) decode(k, f);
-          }
-        }
+      switch (dec.processor()) {
+        case Processor::kIntel:
+          return decode_part(std::integral_constant<Processor, Processor::kIntel>{}, c0, c1, k_begin, k_end);
+        case Processor::kDec: return decode_part(std::integral_constant<Processor, Processor::kDec>{}, c0, c1, k_begin, k_end);
+        case Processor::kSgi: return decode_part(std::integral_constant<Processor, Processor::kSgi>{}, c0, c1, k_begin, k_end);
       }
     }, static_cast<std::size_t>(std::max(1, (1 << 16) / std::max(1, c1 - c0))));
     if (source != nullptr) {

@@ -28,17 +28,9 @@ float DecodeVaxFloat(const std::uint8_t* b) {
 
 float Decoder::Float(const std::uint8_t* b) const {
   switch (processor_) {
-    case Processor::kIntel: {
-      float f;
-      std::memcpy(&f, b, 4);
-      return f;
-    }
-    case Processor::kDec: return DecodeVaxFloat(b);
-    case Processor::kSgi: {
-      const std::uint32_t bits = (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) |
-                                 (std::uint32_t{b[2]} << 8) | std::uint32_t{b[3]};
-      return std::bit_cast<float>(bits);
-    }
+    case Processor::kIntel: return DecodeFloat<Processor::kIntel>(b);
+    case Processor::kDec: return DecodeFloat<Processor::kDec>(b);
+    case Processor::kSgi: return DecodeFloat<Processor::kSgi>(b);
   }
   return 0.0f;
 }

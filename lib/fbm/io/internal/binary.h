@@ -4,7 +4,9 @@
 //  DEC   (85): little-endian int16, VAX F-float (16-bit halves swapped, exponent bias 129).
 //  SGI   (86): big-endian int16 and IEEE-754 float (MIPS).
 
+#include <bit>
 #include <cstdint>
+#include <cstring>
 #include <string_view>
 
 namespace fbm::internal {
@@ -16,6 +18,21 @@ std::string_view ProcessorName(Processor p);
 // A VAX F-float read from 4 bytes as stored in a DEC file: swap the 16-bit halves, read as
 // IEEE little-endian, divide by 4 (VAX has bias 128 and a 0.1f mantissa, IEEE bias 127 and 1.f).
 float DecodeVaxFloat(const std::uint8_t* bytes);
+
+// A float as processor P stores it, for loops that choose P once (Decoder::Float chooses per call).
+template <Processor P>
+inline float DecodeFloat(const std::uint8_t* b) {
+  if constexpr (P == Processor::kIntel) {
+    float f;
+    std::memcpy(&f, b, 4);
+    return f;
+  } else if constexpr (P == Processor::kDec) {
+    return DecodeVaxFloat(b);
+  } else {
+    return std::bit_cast<float>((std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) |
+                                std::uint32_t{b[3]});
+  }
+}
 
 class Decoder {
  public:
