@@ -100,10 +100,22 @@ void OfferFlagged(const std::uint64_t* flags, std::size_t count, Exact exact, st
 }
 
 // The values of `sample` ranked `from_low` from the bottom and `from_high` from the top, NaN
-// skipped; false when there are too few. The seeds need ranks of a few (about 7 of 500 samples
-// at the default levels): then one pass keeps the lowest and highest few in order; deeper ranks
-// by selection. Both give the same two values.
+// skipped; false when there are too few. By counting (internal/counted_selection.h) when it can;
+// otherwise, for ranks of a few, one pass keeps the lowest and highest few in order, and deeper
+// ranks by selection. All give the same two values.
 bool SampleThresholds(std::vector<double>& sample, std::size_t from_low, std::size_t from_high, double* below, double* above) {
+  // Both ranks by counting when the sample allows (64-8 192 values, none missing): at 400 x
+  // 30 000 the pass took 1.97-1.99 s against 2.00-2.04 s with the few kept in order below.
+  if (sample.size() > from_low + from_high + 1) {
+    const std::size_t top = sample.size() - 1 - from_high;
+    const internal::RankPair ranks[2] = {{from_low, from_low}, {top, top}};
+    double x[2], unused[2];
+    if (internal::CountedOrderStatistics(sample, ranks, x, unused)) {
+      *below = x[0];
+      *above = x[1];
+      return *below < *above;
+    }
+  }
   constexpr std::size_t kFew = 16;
   if (from_low < kFew && from_high < kFew) {
     std::array<double, kFew> low{}, high{};  // ascending, descending
@@ -128,15 +140,7 @@ bool SampleThresholds(std::vector<double>& sample, std::size_t from_low, std::si
   }
   sample.erase(std::remove_if(sample.begin(), sample.end(), [](double x) { return x != x; }), sample.end());
   if (sample.size() <= from_low + from_high + 1) return false;
-  // Both ranks by counting when the sample allows (R^c's seeds from 1 024 samples: ranks about 18).
   const std::size_t top = sample.size() - 1 - from_high;
-  const internal::RankPair ranks[2] = {{from_low, from_low}, {top, top}};
-  double x[2], unused[2];
-  if (internal::CountedOrderStatistics(sample, ranks, x, unused)) {
-    *below = x[0];
-    *above = x[1];
-    return *below < *above;
-  }
   internal::SelectKth(sample.data(), sample.size(), from_low);
   *below = sample[from_low];
   // Every value after from_low is at least *below, and the top's rank lies among them.
