@@ -294,28 +294,28 @@ std::vector<EmResult> FitGaussianMixturesEm(const EmOptions& o, std::span<const 
   if (!binned) ones.assign(x.size(), 1.0), zeros.assign(x.size(), 0.0);
   const EmSupport sup = binned ? EmSupport{Map(bins.mean), Map(bins.count), Map(bins.within), n, floor}
                                : EmSupport{Map(x), Map(ones), Map(zeros), n, floor};
-  // Every start's means first (each k's starts draw from one generator in turn), then the runs,
-  // the largest k first, shared out one at a time.
+  // The runs of every start of every k, the largest k first, shared out one at a time. Each k's
+  // starts draw their means from one generator in turn: a start's job draws its predecessors'
+  // again, so that no job waits for another.
   const auto starts = static_cast<std::size_t>(o.num_starts);
-  std::vector<std::vector<double>> means(ks.size() * starts);
-  for (std::size_t i = 0; i < ks.size(); ++i) {
-    std::mt19937_64 rng(o.seed);
-    for (std::size_t start = 0; start < starts; ++start) {
-      means[i * starts + start] = StartMeans(binned ? std::span<const double>(bins.mean) : x, binned ? bins.count : ones,
-                                             sorted, ks[i], start, &rng);
-    }
-  }
-  std::vector<std::size_t> order(means.size());
+  std::vector<std::size_t> order(ks.size() * starts);
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ks[a / starts] > ks[b / starts]; });
-  std::vector<EmResult> runs(means.size());
+  std::vector<EmResult> runs(order.size());
   const int threads = std::min(num_threads > 0 ? num_threads : internal::HardwareThreads(), static_cast<int>(runs.size()));
   std::vector<EmScratch> scratch(static_cast<std::size_t>(std::max(1, threads)));
+  const std::span<const double> points = binned ? std::span<const double>(bins.mean) : x;
+  const std::span<const double> counts = binned ? std::span<const double>(bins.count) : std::span<const double>(ones);
   internal::ParallelForEachJobOnWorkers(order.size(), [&](std::size_t job, int worker) {
-    const std::size_t run = order[job];
-    runs[run] = RunEm(o, sup, std::move(means[run]), mom.sd, &scratch[static_cast<std::size_t>(worker)]);
+    const std::size_t run = order[job], start = run % starts;
+    const int k = ks[run / starts];
+    std::mt19937_64 rng(o.seed);
+    std::vector<double> means;
+    for (std::size_t s = 0; s <= start; ++s) means = StartMeans(points, counts, sorted, k, s, &rng);
+    runs[run] = RunEm(o, sup, std::move(means), mom.sd, &scratch[static_cast<std::size_t>(worker)]);
   }, static_cast<unsigned>(threads));
-  // Each k's best start (the first of the most likely), and for bins the raw values' likelihood.
+  // Each k's best start (the first of the most likely), and for bins the raw values' likelihood:
+  // on the threads from 16 384 values (below, starting them costs more than it saves).
   std::vector<EmResult> best(ks.size());
   internal::ParallelForEachJob(ks.size(), [&](std::size_t i) {
     EmResult& b = best[i];
@@ -326,7 +326,7 @@ std::vector<EmResult> FitGaussianMixturesEm(const EmOptions& o, std::span<const 
     }
     b.num_support_points = static_cast<int>(binned ? bins.mean.size() : x.size());
     if (binned) b.log_likelihood = b.mixture.LogLikelihood(x);
-  }, static_cast<unsigned>(threads));
+  }, static_cast<unsigned>(binned && x.size() >= 16384 ? threads : 1));
   return best;
 }
 
