@@ -1,5 +1,5 @@
 #pragma once
-// The passes of the percentiles by counting (quantile.cc, CountedRange): each is one vectorised
+// The passes of the order statistics by counting (counted_selection.h): each is one vectorised
 // sweep over the values that only compares them, so the order statistics it leads to are values
 // of the series, exactly those of sorting it. Compiled for AVX2 as well as the baseline (chosen
 // at run time).
