@@ -238,6 +238,101 @@ std::optional<std::uint32_t> FieldParam(const ParameterSet& params, const char* 
   return std::uint32_t{p->AsUint16(0)} + 65536u * std::uint32_t{p->AsUint16(1)};
 }
 
+// Where ParseC3d's samples are and where they go: the frames' bytes from `data` on, each kept
+// marker's four words at `offsets[k]` in a frame; the capture's points (and, when kept, the
+// residual and camera bytes, marker-major like the points).
+struct SampleBlock {
+  const std::uint8_t* data = nullptr;
+  std::size_t frame_bytes = 0;
+  const std::size_t* offsets = nullptr;
+  double coord_scale = 1.0;
+  bool zero_is_missing = true;
+  Trajectories* points = nullptr;
+  std::uint8_t* residual_steps = nullptr;  // null: not kept
+  std::uint8_t* camera_masks = nullptr;
+};
+
+// The samples of frames [c0, c1) of kept markers [k_begin, k_end), with processor P's words
+// (floats when kFloat, else 16-bit integers). Frames are stored frame-major and held
+// marker-major: decoded in tiles of frames and, within a tile, kMarkers markers at a time frame
+// by frame, so that each cache line of a frame that is read (4 float samples) serves all its
+// markers at once while each marker's samples are written contiguously (marker by marker over
+// the tile, every line was read again for each of its markers: at 1 000 x 100 000 the read took
+// about 1 s more). A gap, a non-finite value or one beyond float stays missing; returns how many
+// were beyond float.
+template <Processor P, bool kFloat>
+long DecodeSamples(const SampleBlock& block, int c0, int c1, int k_begin, int k_end) {
+  constexpr int kTile = 256;
+  constexpr int kMarkers = 8;
+  // Frames ahead whose words are prefetched: the words of a marker block are a few lines of each
+  // frame, a frame apart, and the hardware's prefetchers do not follow them across pages. On
+  // the dense human (1 920-byte frames) a read took 9-11 ms instead of 15-18, the 400 x 30 000
+  // chain 0.19-0.21 s instead of 0.31-0.39, the 1 000 x 100 000 chain 1.25-1.3 s instead of
+  // 2.1-3.0 (2, 4, 8 and 16 frames ahead alike).
+  constexpr int kAhead = 8;
+  constexpr std::size_t kWordBytes = kFloat ? 4 : 2;
+  const std::uint8_t* const data = block.data;
+  const std::size_t frame_bytes = block.frame_bytes;
+  const std::size_t* const offsets = block.offsets;
+  const double scale = block.coord_scale;
+  const bool zero_is_missing = block.zero_is_missing;
+  Trajectories& points = *block.points;
+  const std::size_t nf = static_cast<std::size_t>(points.NumFrames());
+  std::uint8_t* const residual_steps = block.residual_steps;
+  std::uint8_t* const camera_masks = block.camera_masks;
+  const Decoder dec(P);
+  long beyond_float = 0;
+  for (int f0 = c0; f0 < c1; f0 += kTile) {
+    const int f1 = std::min(c1, f0 + kTile);
+    for (int kb = k_begin; kb < k_end; kb += kMarkers) {
+      const int ke = std::min(k_end, kb + kMarkers);
+      // The first and last byte of the block's words in a frame.
+      const std::size_t first = offsets[kb], last = offsets[ke - 1] + 4 * kWordBytes - 1;
+      for (int f = f0; f < f1; ++f) {
+        const std::uint8_t* const frame = data + static_cast<std::size_t>(f) * frame_bytes;
+        if (f + kAhead < f1) {
+          const std::uint8_t* const ahead = frame + kAhead * frame_bytes;
+          __builtin_prefetch(ahead + first);
+          __builtin_prefetch(ahead + std::min(first + 64, last));
+          __builtin_prefetch(ahead + last);
+        }
+        for (int k = kb; k < ke; ++k) {
+          const std::uint8_t* w = frame + offsets[k];
+          double x, y, z;
+          long residual_word;
+          if constexpr (kFloat) {
+            x = internal::DecodeFloat<P>(w);
+            y = internal::DecodeFloat<P>(w + 4);
+            z = internal::DecodeFloat<P>(w + 8);
+            const float r = internal::DecodeFloat<P>(w + 12);
+            residual_word = (r >= 0.0f && r < 32768.0f) ? static_cast<long>(r) : -1;
+          } else {
+            x = dec.Int16(w);
+            y = dec.Int16(w + 2);
+            z = dec.Int16(w + 4);
+            residual_word = dec.Int16(w + 6);
+          }
+          const bool zero = x == 0.0 && y == 0.0 && z == 0.0;
+          if (residual_word < 0 || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || (zero && zero_is_missing)) {
+            continue;
+          }
+          const Eigen::Vector3d p = Eigen::Vector3d(x, y, z) * scale;
+          if (!Trajectories::Storable(p)) {
+            ++beyond_float;
+            continue;
+          }
+          points.SetPosition(k, f, p);
+          if (residual_steps == nullptr) continue;
+          const std::size_t i = static_cast<std::size_t>(k) * nf + static_cast<std::size_t>(f);
+          residual_steps[i] = static_cast<std::uint8_t>(residual_word & 0xFF);
+          camera_masks[i] = static_cast<std::uint8_t>((residual_word >> 8) & 0x7F);
+        }
+      }
+    }
+  }
+  return beyond_float;
+}
+
 }  // namespace
 
 Capture ReadC3d(const std::string& path, const ReadOptions& options) {
@@ -437,75 +532,42 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   cap.c3d_point_scale = abs_scale * unit_scale;
   const double coord_scale = (is_float ? 1.0 : scale) * unit_scale;
   const std::uint8_t* data = &b[(data_start_block - 1) * kBlock];
-  // Frames are stored frame-major and held marker-major: decode in tiles of frames and, within a
-  // tile, kMarkers markers at a time frame by frame, so that each cache line of a frame that is
-  // read (4 float samples) serves all its markers at once while each marker's samples are
-  // written contiguously (marker by marker over the tile, every line was read again for each of
-  // its markers: at 1 000 x 100 000 the read took about 1 s more). Chunks
-  // of frames are decoded in turn (markers shared out over threads within a chunk, each thread
+  // Chunks of frames are decoded in turn (DecodeSamples) (markers shared out over threads within a chunk, each thread
   // writing only its own markers' samples), and a mapped file's pages are released behind them.
   // A thread takes at least 65 536 samples (about 1 ms of decoding): the dense human's 129 x 4 000
   // read in 4.9-5.9 ms on two threads against 8.2-9.0 ms on one (at least 2^20 before).
-  constexpr int kTile = 256;
-  constexpr int kMarkers = 8;
+  std::vector<std::size_t> offsets(kept.size());
+  for (std::size_t k = 0; k < kept.size(); ++k) offsets[k] = static_cast<std::size_t>(kept[k]) * 4 * word_size;
+  SampleBlock block;
+  block.data = data;
+  block.frame_bytes = frame_bytes;
+  block.offsets = offsets.data();
+  block.coord_scale = coord_scale;
+  block.zero_is_missing = options.zero_is_missing;
+  block.points = &cap.points;
+  if (quality) block.residual_steps = cap.residual_steps.data(), block.camera_masks = cap.camera_masks.data();
   constexpr int kChunk = 16384;
   std::atomic<long> beyond_float{0};
-  // One sample: kept marker k at frame f into the capture (a gap, a non-finite value or one
-  // beyond float stays missing). The processor's float format is a template argument (`proc`, an
-  // integral_constant), chosen once for the file rather than for every coordinate.
-  auto decode = [&](auto proc, int k, int f) {
-    constexpr internal::Processor kProcessor = decltype(proc)::value;
-    const std::uint8_t* w = data + static_cast<std::size_t>(f) * frame_bytes + static_cast<std::size_t>(kept[k]) * 4 * word_size;
-    double x, y, z;
-    long residual_word;
-    if (is_float) {
-      x = internal::DecodeFloat<kProcessor>(w);
-      y = internal::DecodeFloat<kProcessor>(w + 4);
-      z = internal::DecodeFloat<kProcessor>(w + 8);
-      const float r = internal::DecodeFloat<kProcessor>(w + 12);
-      residual_word = (r >= 0.0f && r < 32768.0f) ? static_cast<long>(r) : -1;
-    } else {
-      x = dec.Int16(w);
-      y = dec.Int16(w + 2);
-      z = dec.Int16(w + 4);
-      residual_word = dec.Int16(w + 6);
-    }
-    const bool zero = x == 0.0 && y == 0.0 && z == 0.0;
-    if (residual_word < 0 || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || (zero && options.zero_is_missing)) {
-      return;
-    }
-    const Eigen::Vector3d p = Eigen::Vector3d(x, y, z) * coord_scale;
-    if (!Trajectories::Storable(p)) {
-      beyond_float.fetch_add(1, std::memory_order_relaxed);
-      return;
-    }
-    cap.points.SetPosition(k, f, p);
-    if (!quality) return;
-    const std::size_t i = static_cast<std::size_t>(k) * nf + f;
-    cap.residual_steps[i] = static_cast<std::uint8_t>(residual_word & 0xFF);
-    cap.camera_masks[i] = static_cast<std::uint8_t>((residual_word >> 8) & 0x7F);
-  };
-  // Frames [c0, c1) of kept markers [k_begin, k_end).
-  auto decode_part = [&](auto proc, int c0, int c1, std::size_t k_begin, std::size_t k_end) {
-    for (int f0 = c0; f0 < c1; f0 += kTile) {
-      const int f1 = std::min(c1, f0 + kTile);
-      for (int kb = static_cast<int>(k_begin); kb < static_cast<int>(k_end); kb += kMarkers) {
-        const int ke = std::min(static_cast<int>(k_end), kb + kMarkers);
-        for (int f = f0; f < f1; ++f) {
-          for (int k = kb; k < ke; ++k) decode(proc, k, f);
-        }
-      }
-    }
+  auto decode_part = [&](auto proc, auto is_float_file, int c0, int c1, std::size_t k_begin, std::size_t k_end) {
+    const long beyond = DecodeSamples<decltype(proc)::value, decltype(is_float_file)::value>(block, c0, c1, static_cast<int>(k_begin), static_cast<int>(k_end));
+    if (beyond > 0) beyond_float.fetch_add(beyond, std::memory_order_relaxed);
   };
   using internal::Processor;
   for (int c0 = 0; c0 < nf; c0 += kChunk) {
     const int c1 = std::min(nf, c0 + kChunk);
     internal::ParallelFor(static_cast<std::size_t>(nm), [&](std::size_t k_begin, std::size_t k_end) {
+      using Float = std::true_type;
+      using Integer = std::false_type;
       switch (dec.processor()) {
         case Processor::kIntel:
-          return decode_part(std::integral_constant<Processor, Processor::kIntel>{}, c0, c1, k_begin, k_end);
-        case Processor::kDec: return decode_part(std::integral_constant<Processor, Processor::kDec>{}, c0, c1, k_begin, k_end);
-        case Processor::kSgi: return decode_part(std::integral_constant<Processor, Processor::kSgi>{}, c0, c1, k_begin, k_end);
+          if (is_float) return decode_part(std::integral_constant<Processor, Processor::kIntel>{}, Float{}, c0, c1, k_begin, k_end);
+          return decode_part(std::integral_constant<Processor, Processor::kIntel>{}, Integer{}, c0, c1, k_begin, k_end);
+        case Processor::kDec:
+          if (is_float) return decode_part(std::integral_constant<Processor, Processor::kDec>{}, Float{}, c0, c1, k_begin, k_end);
+          return decode_part(std::integral_constant<Processor, Processor::kDec>{}, Integer{}, c0, c1, k_begin, k_end);
+        case Processor::kSgi:
+          if (is_float) return decode_part(std::integral_constant<Processor, Processor::kSgi>{}, Float{}, c0, c1, k_begin, k_end);
+          return decode_part(std::integral_constant<Processor, Processor::kSgi>{}, Integer{}, c0, c1, k_begin, k_end);
       }
     }, static_cast<std::size_t>(std::max(1, (1 << 16) / std::max(1, c1 - c0))));
     if (source != nullptr) {
