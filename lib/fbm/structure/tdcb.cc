@@ -21,8 +21,10 @@ Eigen::Vector3d UpVector(Axis a) {
   return Eigen::Vector3d::UnitZ();
 }
 
-double GradientNorm(const Trajectories& t, int m, int f) {
-  return (t.Position(m, f) - t.Position(m, f - 1)).norm();
+// |p(f) - p(f - 1)| for a marker's samples at frame f (`xyz`: its x y z, the frame before's
+// just before), both valid: Position's doubles without its checks.
+double GradientNorm(const float* xyz) {
+  return (Eigen::Vector3d(xyz[0], xyz[1], xyz[2]) - Eigen::Vector3d(xyz[-3], xyz[-2], xyz[-1])).norm();
 }
 
 }  // namespace
@@ -72,16 +74,18 @@ TdcbResult ComputeTdcbOrder(const TdcbOptions& options, const Trajectories& t) {
   std::vector<int> valid(N, 0), with_gradient(N, 0);
   internal::ParallelFor(static_cast<std::size_t>(N), [&](std::size_t begin, std::size_t end) {
     for (int m = 0; m < M; ++m) {
-      for (auto f = static_cast<int>(begin); f < static_cast<int>(end); ++f) {
-        if (!t.IsValid(m, f)) continue;
+      const float* xyz = t.MarkerData(m);
+      const std::uint8_t* ok = t.MarkerValidity(m);
+      for (std::size_t f = begin; f < end; ++f) {
+        if (!ok[f]) continue;
         ++valid[f];
-        if (f > 0 && t.IsValid(m, f - 1)) {
+        if (f > 0 && ok[f - 1]) {
           ++with_gradient[f];
-          sum[f] += GradientNorm(t, m, f);
+          sum[f] += GradientNorm(xyz + 3 * f);
         }
       }
     }
-  }, 4096, static_cast<unsigned>(options.num_threads));
+  }, 1024, static_cast<unsigned>(options.num_threads));
   int best = -1;
   double best_score = INFINITY;
   for (int f = 1; f < N; ++f) {
