@@ -271,18 +271,27 @@ ClusterPoses ComputeClusterPoses(const Trajectories& t, const std::vector<int>& 
 
 double ComputeJointResidual(const Trajectories& t, const ClusterPoses& posed, const std::vector<int>& other) {
   if (other.empty()) return NAN;
-  std::vector<std::vector<Eigen::Vector3d>> points(other.size());
-  int frames = 0;
-  for (std::size_t i = 0; i < posed.frames.size(); ++i) {
-    const int f = posed.frames[i];
-    if (!AllValid(t, other, f)) continue;
-    for (std::size_t j = 0; j < other.size(); ++j) {
-      const float* xyz = t.MarkerData(other[j]) + 3 * static_cast<std::size_t>(f);  // valid: AllValid above
-      points[j].push_back(posed.reference_from_world[i] * Eigen::Vector3d(xyz[0], xyz[1], xyz[2]));
-    }
-    ++frames;
+  // The posed frames where every marker of `other` is valid, then each marker's points at them,
+  // marker by marker: one pass down each marker's samples (frame by frame across the markers,
+  // every sample was a cache miss of its own on long captures).
+  const std::size_t n = posed.frames.size();
+  std::vector<char> used(n, 1);
+  for (int m : other) {
+    const std::uint8_t* valid = t.MarkerValidity(m);
+    for (std::size_t i = 0; i < n; ++i) used[i] &= valid[posed.frames[i]];
   }
+  const auto frames = static_cast<std::size_t>(std::count(used.begin(), used.end(), 1));
   if (frames < 20) return NAN;
+  std::vector<std::vector<Eigen::Vector3d>> points(other.size());
+  for (std::size_t j = 0; j < other.size(); ++j) {
+    const float* xyz = t.MarkerData(other[j]);
+    points[j].reserve(frames);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!used[i]) continue;
+      const float* p = xyz + 3 * static_cast<std::size_t>(posed.frames[i]);
+      points[j].push_back(posed.reference_from_world[i] * Eigen::Vector3d(p[0], p[1], p[2]));
+    }
+  }
   const ConcentricSpheres spheres = FitConcentricSpheres(points);
   return spheres.ok ? spheres.rms_mm : NAN;
 }
