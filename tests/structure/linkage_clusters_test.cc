@@ -1,5 +1,6 @@
 #include "fbm/structure/linkage_clusters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -76,6 +77,92 @@ TEST(LinkageClusters, VetoMatchesBruteForce) {
       EXPECT_EQ(got, BruteForceAverage(d, 0.5, share)) << "seed " << seed << " share " << share;
     }
   }
+}
+
+// Every merge, its linkage and the clusters left as a scan of every pair of clusters at every
+// step finds them, with each pair's linkage recomputed from the matrix (the merge of smallest
+// linkage; among equal ones the pair whose smallest markers come first). Dissimilarities are
+// multiples of 1/8 below 2, so that sums are exact in any order and linkages tie often; all three
+// linkages, unknown pairs, the veto, the known share and cannot-link labels.
+struct ScanResult {
+  std::vector<std::vector<int>> clusters;
+  std::vector<double> heights;
+};
+ScanResult ScanEveryPair(const LinkageOptions& o, const Eigen::MatrixXd& d, const std::vector<int>& labels) {
+  std::vector<std::vector<int>> c;  // by smallest marker, each ascending
+  for (int m = 0; m < d.rows(); ++m) c.push_back({m});
+  auto label_of = [&](const std::vector<int>& x) {
+    for (int m : x) {
+      if (!labels.empty() && labels[m] >= 0) return labels[m];
+    }
+    return -1;
+  };
+  ScanResult r;
+  while (true) {
+    double best = std::numeric_limits<double>::infinity();
+    int bi = -1, bj = -1;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      for (std::size_t j = i + 1; j < c.size(); ++j) {
+        const int li = label_of(c[i]), lj = label_of(c[j]);
+        if (li >= 0 && lj >= 0 && li != lj) continue;
+        double s = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        int n = 0, above = 0;
+        for (int a : c[i]) {
+          for (int b : c[j]) {
+            if (std::isnan(d(a, b))) continue;
+            s += d(a, b), ++n, above += d(a, b) > o.threshold;
+            lo = std::min(lo, d(a, b)), hi = std::max(hi, d(a, b));
+          }
+        }
+        if (n == 0 || n < o.min_known_fraction * static_cast<double>(c[i].size() * c[j].size())) continue;
+        if (above > o.max_share_above * n) continue;
+        const double l = o.linkage == Linkage::kAverage ? s / n : o.linkage == Linkage::kSingle ? lo : hi;
+        if (l < best) best = l, bi = static_cast<int>(i), bj = static_cast<int>(j);
+      }
+    }
+    if (bi < 0 || !(best <= o.threshold)) break;
+    r.heights.push_back(best);
+    c[bi].insert(c[bi].end(), c[bj].begin(), c[bj].end());
+    std::sort(c[bi].begin(), c[bi].end());
+    c.erase(c.begin() + bj);
+  }
+  r.clusters = c;
+  return r;
+}
+
+TEST(LinkageClusters, EveryMergeAsAScanOfEveryPair) {
+  int merges = 0;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    std::mt19937_64 rng(seed);
+    const int M = 5 + static_cast<int>(seed % 40);
+    std::uniform_int_distribution<int> eighths(0, 15);
+    std::uniform_real_distribution<double> u(0, 1);
+    Eigen::MatrixXd d = Eigen::MatrixXd::Zero(M, M);
+    const double unknown = seed % 3 == 0 ? 0.2 : 0.0;
+    for (int a = 0; a < M; ++a) {
+      for (int b = a + 1; b < M; ++b) d(a, b) = d(b, a) = u(rng) < unknown ? NAN : eighths(rng) / 8.0;
+    }
+    std::vector<int> labels;
+    if (seed % 4 == 1) {
+      std::uniform_int_distribution<int> label(-1, 2);
+      for (int m = 0; m < M; ++m) labels.push_back(label(rng));
+    }
+    for (Linkage linkage : {Linkage::kAverage, Linkage::kSingle, Linkage::kComplete}) {
+      for (double share : {1.0, 0.3}) {
+        LinkageOptions o;
+        o.linkage = linkage;
+        o.threshold = 0.75 + (seed % 5) * 0.125;
+        o.max_share_above = share;
+        o.min_known_fraction = seed % 2 ? 0.5 : 0.9;
+        const LinkageClusters got = ComputeLinkageClusters(o, d, labels);
+        const ScanResult want = ScanEveryPair(o, d, labels);
+        EXPECT_EQ(got.clusters, want.clusters) << "seed " << seed << " " << LinkageName(linkage) << " share " << share;
+        EXPECT_EQ(got.merge_heights, want.heights) << "seed " << seed << " " << LinkageName(linkage) << " share " << share;
+        merges += static_cast<int>(want.heights.size());
+      }
+    }
+  }
+  EXPECT_GT(merges, 3000);  // the cases merge a lot, not only a little
 }
 
 // A marker near a joint (2) is rigid with both sides; 3 is rigid with 2 but not with 0: average
