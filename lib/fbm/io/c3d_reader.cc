@@ -267,7 +267,7 @@ long DecodeSamples(const SampleBlock& block, int c0, int c1, int k_begin, int k_
   // Frames ahead whose words are prefetched: the words of a marker block are a few lines of each
   // frame, a frame apart, and the hardware's prefetchers do not follow them across pages. On
   // the dense human (1 920-byte frames) a read took 9-11 ms instead of 15-18, the 400 x 30 000
-  // chain 0.19-0.21 s instead of 0.31-0.39, the 1 000 x 100 000 chain 1.25-1.3 s instead of
+  // chain 0.19-0.24 s instead of 0.29-0.40, the 1 000 x 100 000 chain 1.25-1.3 s instead of
   // 2.1-3.0 (2, 4, 8 and 16 frames ahead alike).
   constexpr int kAhead = 8;
   constexpr std::size_t kWordBytes = kFloat ? 4 : 2;
@@ -532,8 +532,9 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   cap.c3d_point_scale = abs_scale * unit_scale;
   const double coord_scale = (is_float ? 1.0 : scale) * unit_scale;
   const std::uint8_t* data = &b[(data_start_block - 1) * kBlock];
-  // Chunks of frames are decoded in turn (DecodeSamples) (markers shared out over threads within a chunk, each thread
-  // writing only its own markers' samples), and a mapped file's pages are released behind them.
+  // Chunks of frames are decoded in turn by DecodeSamples (markers shared out over threads within
+  // a chunk, each thread writing only its own markers' samples), and a mapped file's pages are
+  // released behind them.
   // A thread takes at least 65 536 samples (about 1 ms of decoding): the dense human's 129 x 4 000
   // read in 4.9-5.9 ms on two threads against 8.2-9.0 ms on one (at least 2^20 before).
   std::vector<std::size_t> offsets(kept.size());

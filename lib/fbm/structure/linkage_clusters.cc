@@ -92,8 +92,8 @@ LinkageClusters ComputeLinkageClusters(const LinkageOptions& options, const Eige
   // Each active cluster's best partner among the higher ones: the smallest linkage, the lowest
   // index among equal ones (-1 and infinity: none). The merge is then the best of the rows, the
   // lowest row among equal ones: the first pair of smallest linkage in the order (i, then j),
-  // as a scan of every pair finds it, in O(M) per merge instead of O(M^2) (1 000 markers: 0.79
-  // and 0.40 s for the two clusterings of `--method auto`).
+  // as a scan of every pair finds it, in O(M) per merge instead of O(M^2) (1 000 markers: the
+  // scan took 0.79 and 0.40 s for the two clusterings of `--method auto`).
   std::vector<int> row_j(M, -1);
   std::vector<double> row_l(M, std::numeric_limits<double>::infinity());
   auto scan_row = [&](int i) {
