@@ -549,26 +549,23 @@ Capture ParseC3d(std::span<const std::uint8_t> b, const std::string& name,
   if (quality) block.residual_steps = cap.residual_steps.data(), block.camera_masks = cap.camera_masks.data();
   constexpr int kChunk = 16384;
   std::atomic<long> beyond_float{0};
-  auto decode_part = [&](auto proc, auto is_float_file, int c0, int c1, std::size_t k_begin, std::size_t k_end) {
-    const long beyond = DecodeSamples<decltype(proc)::value, decltype(is_float_file)::value>(block, c0, c1, static_cast<int>(k_begin), static_cast<int>(k_end));
+  // Kept markers [k_begin, k_end) of frames [c0, c1), with the processor chosen once for the file
+  // (`proc`, an integral_constant).
+  auto decode_part = [&](auto proc, int c0, int c1, std::size_t k_begin, std::size_t k_end) {
+    constexpr Processor kProcessor = decltype(proc)::value;
+    const int kb = static_cast<int>(k_begin), ke = static_cast<int>(k_end);
+    const long beyond = is_float ? DecodeSamples<kProcessor, true>(block, c0, c1, kb, ke)
+                                 : DecodeSamples<kProcessor, false>(block, c0, c1, kb, ke);
     if (beyond > 0) beyond_float.fetch_add(beyond, std::memory_order_relaxed);
   };
-  using internal::Processor;
   for (int c0 = 0; c0 < nf; c0 += kChunk) {
     const int c1 = std::min(nf, c0 + kChunk);
     internal::ParallelFor(static_cast<std::size_t>(nm), [&](std::size_t k_begin, std::size_t k_end) {
-      using Float = std::true_type;
-      using Integer = std::false_type;
       switch (dec.processor()) {
         case Processor::kIntel:
-          if (is_float) return decode_part(std::integral_constant<Processor, Processor::kIntel>{}, Float{}, c0, c1, k_begin, k_end);
-          return decode_part(std::integral_constant<Processor, Processor::kIntel>{}, Integer{}, c0, c1, k_begin, k_end);
-        case Processor::kDec:
-          if (is_float) return decode_part(std::integral_constant<Processor, Processor::kDec>{}, Float{}, c0, c1, k_begin, k_end);
-          return decode_part(std::integral_constant<Processor, Processor::kDec>{}, Integer{}, c0, c1, k_begin, k_end);
-        case Processor::kSgi:
-          if (is_float) return decode_part(std::integral_constant<Processor, Processor::kSgi>{}, Float{}, c0, c1, k_begin, k_end);
-          return decode_part(std::integral_constant<Processor, Processor::kSgi>{}, Integer{}, c0, c1, k_begin, k_end);
+          return decode_part(std::integral_constant<Processor, Processor::kIntel>{}, c0, c1, k_begin, k_end);
+        case Processor::kDec: return decode_part(std::integral_constant<Processor, Processor::kDec>{}, c0, c1, k_begin, k_end);
+        case Processor::kSgi: return decode_part(std::integral_constant<Processor, Processor::kSgi>{}, c0, c1, k_begin, k_end);
       }
     }, static_cast<std::size_t>(std::max(1, (1 << 16) / std::max(1, c1 - c0))));
     if (source != nullptr) {
