@@ -106,53 +106,18 @@ std::vector<Variant> AutoVariants() {
     change(o.automatic);
     v.push_back({name, o});
   };
-  with("auto-no-allowance", [](fbm::AutoOptions& a) { a.deformation_allowance = 0; });
-  // Sensitivity of the one prior in auto's defaults.
-  for (double f : {0.04, 0.06, 0.10, 0.12}) {
+  // The soft-tissue term and the frame percentile of the rigid-part test, each side of its default.
+  for (double mm : {4.0, 6.0, 10.0, 12.0}) {
     char name[48];
-    std::snprintf(name, sizeof name, "auto-allowance-%.2f", f);
-    with(name, [f](fbm::AutoOptions& a) { a.deformation_allowance = f; });
+    std::snprintf(name, sizeof name, "auto-soft-tissue-%g", mm);
+    with(name, [mm](fbm::AutoOptions& a) { a.parts.soft_tissue_mm = mm; });
   }
-  // The local scale (issue 10, fourth session): each marker's smallest R^E added to its pairs' limits.
-  with("auto-no-local-scale", [](fbm::AutoOptions& a) { a.local_scale = false; });
-  with("auto-no-rigid-cores", [](fbm::AutoOptions& a) { a.rigid_cores = false; });
-  with("auto-no-rotation-test", [](fbm::AutoOptions& a) { a.min_rotation_deg = 0; });
-  with("auto-no-noise-floor", [](fbm::AutoOptions& a) { a.noise_floor_factor = 0; });
-  with("auto-scan", [](fbm::AutoOptions& a) { a.clustering = fbm::AutoClustering::kScan; });
-  with("auto-single-linkage", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kSingle; });
-  with("auto-no-rejoin", [](fbm::AutoOptions& a) { a.rejoin_pieces = false; });
-  // Sliding pieces (step 5): off, and joined however little they move.
-  with("auto-no-slide", [](fbm::AutoOptions& a) { a.slide_min_noise = 0; });
-  with("auto-slide-any", [](fbm::AutoOptions& a) { a.slide_min_noise = 1e-9; });
-  // The default before complete linkage and rejoining, with and without the veto.
-  with("auto-average-linkage", [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kAverage, a.rejoin_pieces = false; });
-  with("auto-average-veto-0.25",
-       [](fbm::AutoOptions& a) { a.linkage = fbm::Linkage::kAverage, a.rejoin_pieces = false, a.max_share_above = 0.25; });
+  for (double p : {50.0, 75.0, 95.0}) {
+    char name[48];
+    std::snprintf(name, sizeof name, "auto-frame-percentile-%g", p);
+    with(name, [p](fbm::AutoOptions& a) { a.parts.frame_percentile = p; });
+  }
   with("auto-no-computed", [](fbm::AutoOptions& a) { a.computed_max_range_mm = 0; });
-  with("auto-refine", [](fbm::AutoOptions& a) { a.refine = true; });
-  // The votes' spatial tie-break (issue 10, fourth session): off, and at twice the default.
-  with("auto-vote-distance-0", [](fbm::AutoOptions& a) { a.vote_distance_weight = 0; });
-  with("auto-vote-distance-2", [](fbm::AutoOptions& a) { a.vote_distance_weight = 2; });
-  with("auto-spanning-tree", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kSpanningTree; });
-  // Each link checked by its joint (issue 10, seventh session): off, the default before.
-  with("auto-no-joint-relink", [](fbm::AutoOptions& a) { a.joint_relink = false; });
-  // The relink weighing every residual, also of groups that do not turn against each other (the
-  // default before issue 10's ninth session).
-  with("auto-relink-all-residuals", [](fbm::AutoOptions& a) { a.relink_turning_only = false; });
-  // The default before the nearest-mean tree (issue 10, fifth session).
-  with("auto-votes", [](fbm::AutoOptions& a) { a.parents = fbm::ParentRule::kVotes; });
-  with("auto-axis-off", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kOff; });
-  with("auto-axis-better", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kBetter; });
-  with("auto-axis-accepted", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kAccepted; });
-  // auto's mixture EM before issue 11's fourth session: plain steps to 1e-6, bins above 8 000 values.
-  with("auto-em-plain", [](fbm::AutoOptions& a) { a.UsePlainEm(); });
-  with("auto-axis-rigid", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kRigid; });
-  with("auto-axis-every", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kEvery; });
-  with("auto-axis-rigid-every", [](fbm::AutoOptions& a) { a.axis_markers = fbm::AxisMarkerRule::kRigidEvery; });
-  with("auto-identity-mixture", [](fbm::AutoOptions& a) { a.gmm.transform = fbm::MixtureTransform::kIdentity; });
-  with("auto-with-coherence", [](fbm::AutoOptions& a) { a.use_coherence = true; });
-  // EM stopped earlier (issue 11: better selections for the paper's method in experiments 01, 03).
-  with("auto-em-tolerance-1e-5", [](fbm::AutoOptions& a) { a.gmm.em.tolerance = 1e-5; });
   return v;
 }
 
@@ -379,13 +344,8 @@ int main(int argc, char** argv) {
               fbm::InferFbmStructure(paper, syn.capture, &mixtures, &shared);
               scores[i][k] = ScoreOf(shared.model, syn.truth.structure);
             }
-            // auto's mixture of log R^E, fitted once for the variants that share its options.
-            mixtures.auto_distance = fbm::FitRangeMixture("distance", autos[0].options.automatic.gmm, shared.ranges.distance_range);
             for (std::size_t v = 0; v < autos.size(); ++v) {
-              const auto &g = autos[v].options.automatic.gmm, &g0 = autos[0].options.automatic.gmm;
-              const bool same_gmm = g.transform == g0.transform && g.em.tolerance == g0.em.tolerance &&
-                                    g.em.acceleration == g0.em.acceleration && g.em.max_support_points == g0.em.max_support_points;
-              fbm::InferFbmStructure(autos[v].options, syn.capture, same_gmm ? &mixtures : nullptr, &shared);
+              fbm::InferFbmStructure(autos[v].options, syn.capture, nullptr, &shared);
               scores[i][np + v] = ScoreOf(shared.model, syn.truth.structure);
             }
           }

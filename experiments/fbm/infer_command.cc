@@ -35,11 +35,8 @@ void PrintModelSummary(const FbmModel& m) {
   }
   std::printf("peak marker P0: %s; %zu groups, root G%d\n\n", m.markers[m.peak_marker].c_str(), m.groups.size(),
               m.root_group);
-  // The votes chose the parents of the paper's method (and of auto's `--auto-parents votes`);
-  // auto's tree and joint relink did not, so its lines do not show them.
-  const nlohmann::json* auto_options = m.options.is_object() && m.options.contains("auto") ? &m.options.at("auto") : nullptr;
-  const bool by_votes = m.method != "auto" || (auto_options && auto_options->value("parents", "") == "votes" &&
-                                               !auto_options->value("joint_relink", false));
+  // The votes chose the parents of the paper's method; auto's joint tree did not.
+  const bool by_votes = m.method != "auto";
   for (const auto& g : m.groups) {
     std::string markers;
     for (std::size_t k = 0; k < g.markers.size(); ++k) markers += (k ? " " : "") + m.markers[g.markers[k]];
@@ -61,6 +58,11 @@ void PrintModelSummary(const FbmModel& m) {
     std::string u;
     for (int k : m.computed) u += " " + m.markers[k];
     std::printf("computed (left out):%s\n", u.c_str());
+  }
+  if (!m.axis_markers.empty()) {
+    std::string u;
+    for (int k : m.axis_markers) u += " " + m.markers[k];
+    std::printf("axis markers (rigid with both parts of a joint, in the parent's group):%s\n", u.c_str());
   }
   for (const auto& n : m.source.notes) std::printf("note: %s\n", n.c_str());
   for (const auto& n : m.notes) std::printf("note: %s\n", n.c_str());

@@ -12,56 +12,11 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
     throw Error("--method: expected paper or auto, got '" + a.method + "'");
   }
   AutoOptions& x = o->automatic;
-  if (a.auto_clustering == "scan") {
-    x.clustering = AutoClustering::kScan;
-  } else if (!ParseLinkage(a.auto_clustering, &x.linkage)) {
-    throw Error("--auto-clustering: expected average, single, complete or scan, got '" + a.auto_clustering + "'");
-  }
-  if (a.auto_parents == "votes") {
-    x.parents = ParentRule::kVotes;
-  } else if (a.auto_parents == "tree") {
-    x.parents = ParentRule::kSpanningTree;
-  } else if (a.auto_parents == "nearest") {
-    x.parents = ParentRule::kNearestTree;
-  } else {
-    throw Error("--auto-parents: expected nearest, tree or votes, got '" + a.auto_parents + "'");
-  }
-  {
-    bool known = false;
-    for (auto rule : {AxisMarkerRule::kOff, AxisMarkerRule::kAccepted, AxisMarkerRule::kRigid, AxisMarkerRule::kBetter,
-                      AxisMarkerRule::kEvery, AxisMarkerRule::kRigidEvery, AxisMarkerRule::kBridge}) {
-      if (a.auto_axis_markers == AxisMarkerRuleName(rule)) x.axis_markers = rule, known = true;
-    }
-    if (!known) throw Error("--auto-axis-markers: expected off, accepted, rigid, better, every, rigid-every or bridge, got '" + a.auto_axis_markers + "'");
-  }
-  if (a.auto_transform == "identity") {
-    x.gmm.transform = MixtureTransform::kIdentity;
-  } else if (a.auto_transform != "log") {
-    throw Error("--auto-transform: expected log or identity, got '" + a.auto_transform + "'");
-  }
-  const MixtureTransform transform = x.gmm.transform;
-  if (!ParseMixtureSelector(a.auto_gmm, &x.gmm)) throw Error("--auto-gmm: expected fj, bic, aic or fixed:K, got '" + a.auto_gmm + "'");
-  x.gmm.transform = transform;
-  x.use_coherence = a.auto_coherence;
-  x.refine = a.auto_refine;
-  x.rejoin_pieces = !a.auto_no_rejoin;
-  x.joint_relink = !a.auto_no_joint_relink;
-  x.relink_turning_only = !a.auto_relink_all_residuals;
-  x.max_share_above = a.auto_veto;
-  x.noise_floor_factor = a.auto_noise_floor;
+  x.parts.soft_tissue_mm = a.auto_soft_tissue_mm;
+  x.parts.frame_percentile = a.auto_frame_percentile;
   x.min_valid_fraction = a.auto_min_valid;
-  x.deformation_allowance = a.auto_allowance;
-  x.rigid_cores = !a.auto_no_rigid_cores;
-  x.local_scale = !a.auto_no_local_scale;
-  x.min_rotation_deg = a.auto_min_rotation;
-  x.slide_min_noise = a.auto_slide_min_noise;
-  x.vote_distance_weight = a.auto_vote_distance;
-  x.gmm.em.seed = a.seed;
-  if (a.auto_em == "plain") {
-    x.UsePlainEm();
-  } else if (a.auto_em != "squarem") {
-    throw Error("--auto-em: expected squarem or plain, got '" + a.auto_em + "'");
-  }
+  x.computed_max_range_mm = a.auto_computed_mm;
+  x.parts.num_threads = a.threads;
 }
 
 }  // namespace
@@ -69,50 +24,16 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
 void AddInferOptions(CLI::App* cmd, InferArgs* args) {
   cmd->add_option("--method", args->method, "auto (tuning-free) or paper (the seed paper's method, as published, with its s)")
       ->capture_default_str();
-  cmd->add_option("--auto-clustering", args->auto_clustering,
-                  "auto: complete|average|single linkage, or scan (the paper's first-marker scan)")
+  cmd->add_option("--auto-soft-tissue", args->auto_soft_tissue_mm,
+                  "auto: soft tissue, mm per coordinate: how far a skin marker moves against its bone in the frame percentile's frame")
       ->capture_default_str();
-  cmd->add_option("--auto-parents", args->auto_parents, "auto: nearest (spanning tree of the groups by mean nearest R^E), votes (the paper's) or tree (spanning tree by the smallest R^E)")
-      ->capture_default_str();
-  cmd->add_option("--auto-transform", args->auto_transform, "auto: fit the threshold mixture to log or identity values")
-      ->capture_default_str();
-  cmd->add_option("--auto-gmm", args->auto_gmm, "auto: selector of the threshold mixture (bic, aic, fj, fixed:K)")
-      ->capture_default_str();
-  cmd->add_option("--auto-em", args->auto_em,
-                  "auto: the threshold mixture's EM: squarem (accelerated, 1 000 bins above 1 000 pairs) or plain (plain steps, 8 000 bins; before 2026-12-17)")
-      ->capture_default_str();
-  cmd->add_flag("--auto-no-local-scale", args->auto_no_local_scale,
-                "auto: no local scale (a pair's limit not raised to the sum of its markers' smallest R^E)");
-  cmd->add_flag("--auto-no-rigid-cores", args->auto_no_rigid_cores,
-                "auto: let rigid clusters merge through the deformation allowance");
-  cmd->add_option("--auto-vote-distance", args->auto_vote_distance,
-                  "auto: the votes' spatial tie-break, rigid thresholds of R^E per median marker distance; 0: R^E alone")
-      ->capture_default_str();
-  cmd->add_option("--auto-min-rotation", args->auto_min_rotation,
-                  "auto: rigid cores turning less than this (deg, or 3 noise sd) against each other are one part; 0: never")
-      ->capture_default_str();
-  cmd->add_option("--auto-slide", args->auto_slide_min_noise,
-                  "auto: a rigid two-marker piece that slides without turning in a large cluster's frame (spread within the allowance, "
-                  "by more than this many noise sd) joins it; 0: never")
-      ->capture_default_str();
-  cmd->add_flag("--auto-coherence", args->auto_coherence, "auto: judge pairs by R^c as well as R^E");
-  cmd->add_option("--auto-axis-markers", args->auto_axis_markers,
-                  "auto: markers a group's parent accepts move to it (joint-axis landmarks): off, accepted, rigid, better, every, rigid-every or bridge")
-      ->capture_default_str();
-  cmd->add_flag("--auto-no-joint-relink", args->auto_no_joint_relink,
-                "auto: keep the tree of --auto-parents (do not give a group the parent whose joint explains its motion best)");
-  cmd->add_flag("--auto-relink-all-residuals", args->auto_relink_all_residuals,
-                "auto: let the joint relink weigh groups that do not turn against each other too (their residual is their translation's)");
-  cmd->add_flag("--auto-no-rejoin", args->auto_no_rejoin,
-                "auto: do not join pieces of one body part (clusters that turn or move against each other no more than the allowance explains)");
-  cmd->add_option("--auto-veto", args->auto_veto,
-                  "auto: two clusters do not merge when more than this share of their pairs is above its limit; 1: off")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
-  cmd->add_flag("--auto-refine", args->auto_refine, "auto: move single markers to the cluster they fit best afterwards");
-  cmd->add_option("--auto-noise-floor", args->auto_noise_floor, "auto: a pair's limit is at least F x its noise floor; 0: off")
+  cmd->add_option("--auto-frame-percentile", args->auto_frame_percentile,
+                  "auto: the percentile over frames of the extra residual of two parts' union that decides one body or two")
       ->capture_default_str();
   cmd->add_option("--auto-min-valid", args->auto_min_valid, "auto: a lone marker seen in fewer than this share of frames is unassigned")
+      ->capture_default_str();
+  cmd->add_option("--auto-computed", args->auto_computed_mm,
+                  "auto: points whose distance to an earlier point stays within this (mm) are computed, not measured; 0: off")
       ->capture_default_str();
   cmd->add_option("--s", args->s, "tuning parameter s of eq. (5) for both criteria (default 1)");
   cmd->add_option("--s-distance", args->s_distance, "s for the distance criterion R^E");
@@ -137,9 +58,6 @@ void AddInferOptions(CLI::App* cmd, InferArgs* args) {
   cmd->add_option("--min-common-frames", args->min_common_frames, "fewer shared usable frames make a pair unknown")
       ->capture_default_str();
   cmd->add_option("--gradient-lag", args->gradient_lag, "frames between the positions of a gradient in R^c (the paper: 1)")
-      ->capture_default_str();
-  cmd->add_option("--auto-allowance", args->auto_allowance,
-                  "auto: a pair's limit is at least this share of the median R^E (deformation allowance); 0: off")
       ->capture_default_str();
   cmd->add_option("--min-motion", args->min_motion_mm, "refuse captures where no marker moves this far (mm); 0: off")
       ->capture_default_str();
@@ -183,7 +101,6 @@ FbmOptions InferOptionsFromArgs(const InferArgs& args) {
   o.ranges.num_threads = a->threads;
   o.tdcb.num_threads = a->threads;
   o.gmm.num_threads = a->threads;
-  o.automatic.gmm.num_threads = a->threads;
   o.min_motion_mm = a->min_motion_mm;
 
   return o;

@@ -21,23 +21,15 @@ struct InferArgs {
   double fj_tolerance = FigueiredoJainOptions{}.tolerance;
   int min_common_frames = 20;
   int gradient_lag = 1;
-  double auto_allowance = 0.08;
   int threads = 0;
   double min_motion_mm = 20.0;
   std::uint64_t seed = 1;
-  // auto since issue 10's seventh session (experiment 04: never below the paper at its best s);
-  // the library's FbmOptions keeps the paper's method as its default.
+  // auto by default; the library's FbmOptions keeps the paper's method as its default.
   std::string method = "auto";
-  std::string auto_gmm = "bic", auto_clustering = "complete", auto_parents = "nearest", auto_transform = "log", auto_em = "squarem";
-  bool auto_coherence = false, auto_refine = false, auto_no_rigid_cores = false, auto_no_rejoin = false,
-       auto_no_local_scale = false, auto_no_joint_relink = false,
-       auto_relink_all_residuals = false;
-  double auto_veto = 1.0;
-  std::string auto_axis_markers = "bridge";
-  double auto_min_rotation = 3.0;
-  double auto_slide_min_noise = AutoOptions().slide_min_noise;
-  double auto_vote_distance = 1.0;
-  double auto_noise_floor = 1.25, auto_min_valid = 0.25;
+  double auto_soft_tissue_mm = AutoOptions().parts.soft_tissue_mm;
+  double auto_frame_percentile = AutoOptions().parts.frame_percentile;
+  double auto_min_valid = AutoOptions().min_valid_fraction;
+  double auto_computed_mm = AutoOptions().computed_max_range_mm;
 };
 
 

@@ -42,19 +42,6 @@ void BM_BicEm1d(benchmark::State& state) {
 }
 BENCHMARK(BM_BicEm1d)->Args({1225, 6})->Args({8256, 6})->Args({80000, 6})->Unit(benchmark::kMillisecond);
 
-// The mixture `--method auto` fits (AutoOptions::gmm: BIC over k = 1..6 of log values, SQUAREM,
-// 1 000 bins above 1 000 values) on positive values whose logs are the three Gaussians above
-// scaled by 1/8 (a pairwise range spans a few mm to hundreds); arg 1: 1 for plain EM (before).
-void BM_BicEm1dAuto(benchmark::State& state) {
-  const Eigen::MatrixXd x = (Values(static_cast<int>(state.range(0))).array() / 8).exp();
-  const std::vector<double> v(x.data(), x.data() + x.size());
-  fbm::AutoOptions a;
-  if (state.range(1) == 1) a.UsePlainEm();
-  for (auto _ : state) benchmark::DoNotOptimize(fbm::FitMixture(a.gmm, v).log_likelihood);
-  state.counters["plain_em"] = static_cast<double>(state.range(1));
-}
-BENCHMARK(BM_BicEm1dAuto)->Args({1225, 0})->Args({8256, 0})->Args({80000, 0})->Args({8256, 1})->Args({80000, 1})->Unit(benchmark::kMillisecond);
-
 }  // namespace
 
 BENCHMARK_MAIN();

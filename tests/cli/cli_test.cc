@@ -143,7 +143,7 @@ std::string ChainFile(const std::string& name) {
 }
 
 TEST(CliInfer, PrintsGroupsAndThresholds) {
-  const RunResult r = RunFbm("infer " + ChainFile("i.c3d"));
+  const RunResult r = RunFbm("infer " + ChainFile("i.c3d") + " --method paper");
   EXPECT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("threshold distance"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("G0   root"), std::string::npos) << r.out;
@@ -378,40 +378,25 @@ TEST(CliInfer, AutoOptionsAreUsedAndRecorded) {
   const std::string c3d = testing::TempPath("autoopt.c3d");
   WriteCapture(testing::MakeRandomCapture({.num_markers = 12, .num_frames = 600, .seed = 46}), c3d);
   const std::string model = testing::TempPath("autoopt.json");
-  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-parents tree --auto-no-local-scale --auto-vote-distance 0")
+  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model +
+                   " --min-motion 0 --method auto --auto-soft-tissue 3 --auto-frame-percentile 75 --auto-min-valid 0.5 --auto-computed 0")
                 .exit_code,
             0);
   auto j = nlohmann::json::parse(std::string(MappedFile(model).text()));
   EXPECT_EQ(j.at("method").get<std::string>(), "auto");
-  EXPECT_EQ(j.at("options").at("auto").at("parents").get<std::string>(), "spanning_tree");
-  EXPECT_FALSE(j.at("options").at("auto").at("local_scale").get<bool>());
-  EXPECT_EQ(j.at("options").at("auto").at("vote_distance_weight").get<double>(), 0.0);
+  EXPECT_EQ(j.at("options").at("auto").at("soft_tissue_mm").get<double>(), 3.0);
+  EXPECT_EQ(j.at("options").at("auto").at("frame_percentile").get<double>(), 75.0);
+  EXPECT_EQ(j.at("options").at("auto").at("min_valid_fraction").get<double>(), 0.5);
+  EXPECT_EQ(j.at("options").at("auto").at("computed_max_range_mm").get<double>(), 0.0);
   ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto").exit_code, 0);
   j = nlohmann::json::parse(std::string(MappedFile(model).text()));
-  EXPECT_EQ(j.at("options").at("auto").at("parents").get<std::string>(), "nearest_tree");
-  EXPECT_TRUE(j.at("options").at("auto").at("local_scale").get<bool>());
-  EXPECT_EQ(j.at("options").at("auto").at("vote_distance_weight").get<double>(), 1.0);
-  EXPECT_EQ(j.at("options").at("auto").at("axis_markers").get<std::string>(), "bridge");
-  EXPECT_EQ(j.at("options").at("auto").at("gmm_em").get<std::string>(), "squarem");
-  EXPECT_EQ(j.at("options").at("auto").at("gmm_em_bins_above").get<int>(), 1000);
-  EXPECT_TRUE(j.at("options").at("auto").at("relink_turning_only").get<bool>());
-  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-relink-all-residuals").exit_code, 0);
-  j = nlohmann::json::parse(std::string(MappedFile(model).text()));
-  EXPECT_FALSE(j.at("options").at("auto").at("relink_turning_only").get<bool>());
-  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-em plain").exit_code, 0);
-  j = nlohmann::json::parse(std::string(MappedFile(model).text()));
-  EXPECT_EQ(j.at("options").at("auto").at("gmm_em").get<std::string>(), "plain");
-  EXPECT_EQ(j.at("options").at("auto").at("gmm_em_bins_above").get<int>(), 8000);
-  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-parents votes").exit_code, 0);
-  j = nlohmann::json::parse(std::string(MappedFile(model).text()));
-  EXPECT_EQ(j.at("options").at("auto").at("parents").get<std::string>(), "votes");
-  ASSERT_EQ(RunFbm("infer " + c3d + " -o " + model + " --min-motion 0 --method auto --auto-axis-markers better").exit_code, 0);
-  j = nlohmann::json::parse(std::string(MappedFile(model).text()));
-  EXPECT_EQ(j.at("options").at("auto").at("axis_markers").get<std::string>(), "better");
-  EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-axis-markers sideways").exit_code, 2);
-  EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-vote-distance -1").exit_code, 2);
-  EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-parents forest").exit_code, 2);
-  EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-em fast").exit_code, 2);
+  EXPECT_EQ(j.at("options").at("auto").at("soft_tissue_mm").get<double>(), 8.0);
+  EXPECT_EQ(j.at("options").at("auto").at("frame_percentile").get<double>(), 90.0);
+  EXPECT_EQ(j.at("options").at("auto").at("axis_assignment").get<std::string>(), "best-fit");
+  EXPECT_TRUE(j.contains("axis_markers"));
+  EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-soft-tissue 0").exit_code, 2);
+  EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-frame-percentile 150").exit_code, 2);
+  EXPECT_EQ(RunFbm("infer " + c3d + " --method auto --auto-min-valid -1").exit_code, 2);
 }
 
 // The numpy peer (experiments/peers/numpy_fbm.py, Debian's numpy) computes R^E and R^c its own

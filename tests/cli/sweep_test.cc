@@ -139,7 +139,7 @@ TEST_F(SweepTest, BadSpecsAreOneLineAndExitTwo) {
       {"{\"seeds\": 2, \"axes\": [{\"name\": \"seed\", \"values\": [1, 2]}]}", "\"seeds\""},
       {"{\"seeds\": 2, \"axes\": [{\"name\": \"method\", \"values\": [\"paper\", \"magic\"]}]}", "--method: expected paper or auto"},
       {"{\"seeds\": 2, \"axes\": [{\"name\": \"noise\", \"values\": [\"loud\"]}]}", "--noise"},
-      {"{\"seeds\": 2, \"axes\": [{\"name\": \"auto-refine\", \"values\": [1]}]}", "is a flag"},
+      {"{\"seeds\": 2, \"axes\": [{\"name\": \"no-anthropometry\", \"values\": [1]}]}", "is a flag"},
       {"{\"seeds\": 2, \"axes\": [{\"name\": \"s\", \"values\": [1, 1]}]}", "twice"},
       {"{\"seeds\": 0}", "\"seeds\""},
       {"{\"seeds\": 2, \"extra\": 1}", "unknown key 'extra'"},

@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       o.method = method;
       o.ranges.num_threads = 1;
       o.gmm.num_threads = 1;
-      o.automatic.gmm.num_threads = 1;
+      o.automatic.parts.num_threads = 1;
       const fbm::FbmResult r = fbm::InferFbm(o, c);
       (void)fbm::ModelToJson(r.model).dump();
     }

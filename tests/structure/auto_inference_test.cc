@@ -1,7 +1,8 @@
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
-#include <functional>
 #include <map>
+#include <numeric>
 #include <random>
 #include <set>
 #include <string>
@@ -10,8 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "fbm/core/error.h"
-#include "fbm/gmm/mixture_fit.h"
-#include "fbm/gmm/threshold.h"
+#include "fbm/io/capture_io.h"
 #include "fbm/structure/auto_inference.h"
 #include "fbm/structure/pipeline.h"
 #include "fbm/structure/score.h"
@@ -27,54 +27,6 @@ FbmOptions AutoMethod() {
   return o;
 }
 
-// auto's threshold mixture runs on AutoOptions::kFastEmBins (1 000) equal-count bins above as
-// many values: about 7 values per bin for the dense human's 7 140 pairs. Checked against the same
-// fit on the raw values, on 7 000 values (log R^E) of five mixtures: well separated, overlapping,
-// unequal weights, a lognormal rigid population with a heavy tail, and the dense human's own (a
-// narrow rigid population of 4 %, jointed pairs in three broad ones). The same BIC selection; the
-// lowest component within 0.05 of its sd in mean and 5 % in sd and weight; the crossing of the
-// two lowest (auto's threshold) within 0.2 of the lowest's sd. Measured: at most 0.13 sd (it lies
-// in the gap between the components, where bins are widest); 500 bins give 0.31 and 0.27 sd and
-// 7.7 % in sd, which this test refuses (issue 11, fifteenth session: not kept).
-TEST(AutoInference, BinnedThresholdMixtureMatchesTheRawFit) {
-  const std::vector<std::vector<GaussianComponent>> cases = {
-      {{0.3, 2.0, 0.5}, {0.4, 10.0, 1.0}, {0.3, 25.0, 3.0}},
-      {{0.5, 5.0, 1.0}, {0.5, 8.0, 1.5}},
-      {{0.05, 3.0, 0.4}, {0.95, 60.0, 20.0}},
-      {{0.1, std::log(2.0), 0.4}, {0.9, std::log(80.0), 0.8}},
-      {{0.04, 1.29, 0.02}, {0.07, 2.95, 0.9}, {0.3, 5.03, 0.57}, {0.59, 5.9, 0.4}}};
-  for (std::size_t c = 0; c < cases.size(); ++c) {
-    std::mt19937_64 rng(31 + c);
-    std::vector<double> w;
-    for (const auto& g : cases[c]) w.push_back(g.weight);
-    std::discrete_distribution<int> pick(w.begin(), w.end());
-    std::normal_distribution<double> z;
-    std::vector<double> x(7000);
-    for (double& v : x) {
-      const auto& g = cases[c][pick(rng)];
-      v = g.mean + g.sd * z(rng);
-    }
-    const MixtureFitOptions binned = AutoOptions{}.gmm;
-    ASSERT_EQ(binned.em.max_support_points, AutoOptions::kFastEmBins);
-    MixtureFitOptions raw = binned;
-    raw.em.max_support_points = 0;
-    const MixtureFit a = FitMixture(raw, x), b = FitMixture(binned, x);
-    SCOPED_TRACE("case " + std::to_string(c));
-    ASSERT_EQ(b.mixture.NumComponents(), a.mixture.NumComponents());
-    const auto &g = a.mixture.components, &h = b.mixture.components;
-    EXPECT_NEAR(h[0].mean, g[0].mean, 0.05 * g[0].sd);
-    EXPECT_NEAR(h[0].sd, g[0].sd, 0.05 * g[0].sd);
-    EXPECT_NEAR(h[0].weight, g[0].weight, 0.05 * g[0].weight);
-    if (g.size() >= 2) {
-      bool found_g = false, found_h = false;
-      EXPECT_NEAR(WeightedDensityCrossing(h[0], h[1], &found_h), WeightedDensityCrossing(g[0], g[1], &found_g), 0.2 * g[0].sd);
-      EXPECT_EQ(found_h, found_g);
-    }
-  }
-}
-
-// Rigid chains (the generator's truth): auto recovers every segment and the tree exactly,
-// including the faster 45-degree chains on which the paper's scan splits segments.
 TEST(AutoInference, RecoversRigidChainsExactly) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     synth::RigidChainOptions c;
@@ -124,7 +76,7 @@ TEST(AutoInference, GhostsAreUnassigned) {
   EXPECT_EQ(r.model.groups.size(), 4u);
 }
 
-// Same input, same output (the mixtures are seeded).
+// Same input, same output.
 TEST(AutoInference, Reproducible) {
   synth::RigidChainOptions c;
   c.noise_mm = 0.5;
@@ -158,7 +110,6 @@ TEST(AutoInference, SkippingCoherenceChangesNothing) {
     EXPECT_EQ(a.model.groups[g].parent, b.model.groups[g].parent);
   }
   EXPECT_EQ(a.model.unassigned, b.model.unassigned);
-  EXPECT_EQ(a.model.distance_threshold.value, b.model.distance_threshold.value);
   EXPECT_EQ(a.model.decisions, b.model.decisions);
   // The paper's method needs R^c: it is always computed there.
   FbmOptions paper;
@@ -189,292 +140,6 @@ synth::SynthOptions DemoArtefacts(const std::string& body, std::uint64_t seed) {
   so.artefacts = synth::DemoArtefacts();
   so.seed = seed;
   return so;
-}
-
-// `--auto-axis-markers bridge`: a knee or ankle marker on its hinge's axis keeps its distance to
-// the parent part while the rest of its group turns about the joint, so it goes to the parent
-// (the proximal segment, as Plug-in-Gait counts such landmarks) even where soft tissue makes it
-// fit the distal group better, which `better` requires. Six human ROM captures with the demo's
-// artefacts: with `bridge` clearly more of the six hinge-axis markers (KNE, ANK, ELB) per capture
-// sit in a group led by their own segment.
-TEST(AutoInference, BridgeRuleTakesHingeAxisMarkersToTheProximalPart) {
-  int better_right = 0, bridge_right = 0;
-  for (std::uint64_t seed : {1003, 1004, 1005, 1006, 1007, 1008}) {
-    const synth::SynthResult s = synth::Synthesize(DemoArtefacts("human", seed));
-    std::map<std::string, std::string> segment;
-    for (std::size_t m = 0; m < s.capture.labels.size(); ++m) {
-      segment[s.capture.labels[m]] = s.truth.structure.segment_names[s.truth.structure.marker_segment[m]];
-    }
-    auto right = [&](AxisMarkerRule rule) {
-      FbmOptions o = AutoMethod();
-      o.automatic.axis_markers = rule;
-      const FbmModel m = InferFbm(o, s.capture).model;
-      int n = 0;
-      for (const auto& g : m.groups) {
-        std::map<std::string, int> count;
-        for (int k : g.markers) ++count[segment[m.markers[k]]];
-        for (int k : g.markers) {
-          const std::string& l = m.markers[k];
-          const std::string suffix = l.substr(1);
-          if (suffix != "KNE" && suffix != "ANK" && suffix != "ELB") continue;
-          // Its own segment holds the most of the group's other markers.
-          std::map<std::string, int> others = count;
-          --others[segment[l]];
-          int own = others[segment[l]], best = 0;
-          for (const auto& [name, c] : others) best = std::max(best, c);
-          n += own > 0 && own == best;
-        }
-      }
-      return n;
-    };
-    const int b = right(AxisMarkerRule::kBetter), r = right(AxisMarkerRule::kBridge);
-    better_right += b;
-    bridge_right += r;
-  }
-  // Summed over the captures (one capture can go either way by a marker: the clang build's
-  // captures differ from GCC's in the last bits); GCC: 30 against 23 of 36.
-  EXPECT_GE(bridge_right, better_right + 3) << "bridge " << bridge_right << ", better " << better_right;
-}
-
-// The parent links `fbm score` counts correct, summed over captures, with one of auto's switches
-// off and on (the structure before the parents is computed once), and the links the relink
-// changed in each run.
-struct LinksBothWays {
-  int off_correct = 0, on_correct = 0, links = 0, off_relinks = 0, on_relinks = 0;
-};
-LinksBothWays CountLinksBothWays(const std::vector<synth::SynthOptions>& captures, bool AutoOptions::*flag) {
-  LinksBothWays n;
-  for (const synth::SynthOptions& so : captures) {
-    const synth::SynthResult s = synth::Synthesize(so);
-    FbmOptions o = AutoMethod();
-    o.automatic.*flag = false;
-    FbmResult off = InferFbm(o, s.capture);
-    o.automatic.*flag = true;
-    FbmResult on = off;
-    InferFbmStructure(o, s.capture, nullptr, &on);
-    n.off_correct += ScoreStructure(off.model, s.truth.structure).links_correct;
-    const StructureScore b = ScoreStructure(on.model, s.truth.structure);
-    n.on_correct += b.links_correct;
-    n.links += b.links;
-    n.off_relinks += off.model.decisions["joint_relinks"].get<int>();
-    n.on_relinks += on.model.decisions["joint_relinks"].get<int>();
-  }
-  return n;
-}
-
-// `joint_relink`: on a poor range of motion (every joint at 0.4 of its excursion) R^E barely
-// tells a thigh's true parent, the pelvis, from the back of the thorax (the lumbar joint moves
-// little too), and the nearest-mean tree links thighs to the thorax; a joint between thigh and
-// thorax leaves the lumbar joint's motion in the residual, and relinking by it fixes those links.
-// Four captures, links counted as `fbm score` counts them (GCC: 52 against 47 of 57 correct).
-TEST(AutoInference, JointRelinkGivesPartsTheParentTheirJointExplains) {
-  std::vector<synth::SynthOptions> captures;
-  for (std::uint64_t seed : {2001, 2002, 2003, 2004}) {
-    captures.push_back(DemoArtefacts("human", seed));
-    captures.back().motion.amplitude_scale = 0.4;
-  }
-  const LinksBothWays n = CountLinksBothWays(captures, &AutoOptions::joint_relink);
-  EXPECT_EQ(n.off_relinks, 0);
-  EXPECT_GT(n.on_relinks, 0);
-  EXPECT_GE(n.on_correct, n.off_correct + 3) << "relinked " << n.on_correct << ", tree " << n.off_correct << " of " << n.links;
-}
-
-// `relink_turning_only`: in a dog's gait the trunk's parts barely turn against each other
-// (the pelvis against the thorax 0.30 deg, averaged over 0.25 s: results/04_method_comparison/
-// non_turning_parts), so their joint residual is their relative translation's and any pivot
-// fits; weighing it hung the pelvis from the neck. Three captures (GCC: 54 against 51 of 54
-// correct); the poor-ROM test above runs with the rule on, so it must keep relinking where
-// parts do turn.
-TEST(AutoInference, JointRelinkWeighsOnlyPartsThatTurn) {
-  std::vector<synth::SynthOptions> captures;
-  for (std::uint64_t seed : {3001, 3002, 3003}) {
-    captures.push_back(DemoArtefacts("dog", seed));
-    captures.back().motion.type = synth::MotionType::kGait;
-  }
-  const LinksBothWays n = CountLinksBothWays(captures, &AutoOptions::relink_turning_only);
-  EXPECT_GE(n.on_correct, n.off_correct + 2) << "turning only " << n.on_correct << ", all " << n.off_correct << " of " << n.links;
-}
-
-// Complete linkage splits a body part with many skin markers into pieces (soft tissue moves each
-// marker on its own, so some pair of a large part exceeds any limit); the pieces are close on
-// average and do not turn against each other, so `rejoin_pieces` joins them again. The dense
-// human of `fbm synth --body human-dense --noise 0.5 --breathing 5 --sta 10 --sta-wobble 2
-// --occlusion 0.02 --seed 5` (measured: ARI 0.910 -> 0.989, 4 pieces joined).
-TEST(AutoInference, RejoinsPiecesOfOneBodyPart) {
-  const synth::SynthResult s = synth::Synthesize(DemoArtefacts("human-dense", 5));
-  FbmOptions o = AutoMethod();
-  o.automatic.linkage = Linkage::kComplete;
-  // The clustering alone, as measured: without the axis-marker step and the local scale (with
-  // it the joined ARI is 0.94-0.96 on this capture, by compiler: a knife-edge merge).
-  o.automatic.axis_markers = AxisMarkerRule::kOff;
-  o.automatic.local_scale = false;
-  o.automatic.rejoin_pieces = false;
-  FbmResult split = InferFbm(o, s.capture);
-  o.automatic.rejoin_pieces = true;
-  FbmResult joined = split;
-  InferFbmStructure(o, s.capture, nullptr, &joined);
-  const double ari_split = ScoreStructure(split.model, s.truth.structure).partition.adjusted_rand_index;
-  const double ari_joined = ScoreStructure(joined.model, s.truth.structure).partition.adjusted_rand_index;
-  EXPECT_GT(joined.model.decisions["pieces_rejoined"].get<int>(), 0);
-  EXPECT_LT(joined.model.groups.size(), split.model.groups.size());
-  EXPECT_GT(ari_joined, ari_split + 0.03);
-  EXPECT_GT(ari_joined, 0.95);
-  EXPECT_EQ(split.model.decisions["pieces_rejoined"].get<int>(), 0);
-}
-
-// `fbm synth --body human --amplitude 0.4 --artefacts demo --seed SEED` (experiment 04's poor
-// ROM): the thorax's front (CLAV, STRN, a rigid core of two markers) slides over its back with
-// the 5 mm of breathing, beyond the allowance of a capture whose joints move little. With
-// `slide_min_noise` it joins the back (it moves without turning); the hands, two-marker cores
-// too, turn at the wrist and stay apart; without it the front stays a group of its own.
-TEST(AutoInference, PiecesThatSlideWithoutTurningJoin) {
-  for (std::uint64_t seed : {2, 4}) {
-    synth::SynthOptions so = DemoArtefacts("human", seed);
-    so.motion.amplitude_scale = 0.4;
-    const synth::SynthResult s = synth::Synthesize(so);
-    auto group_of = [&](const FbmModel& m, const std::string& label) {
-      const int marker = static_cast<int>(std::find(m.markers.begin(), m.markers.end(), label) - m.markers.begin());
-      for (const FbmGroup& g : m.groups) {
-        if (std::find(g.markers.begin(), g.markers.end(), marker) != g.markers.end()) return g.id;
-      }
-      return -1;
-    };
-    FbmOptions o = AutoMethod();
-    o.automatic.slide_min_noise = 8;
-    const FbmModel on = InferFbm(o, s.capture).model;
-    o.automatic.slide_min_noise = 0;
-    const FbmModel off = InferFbm(o, s.capture).model;
-    SCOPED_TRACE("seed " + std::to_string(seed));
-    EXPECT_GE(on.decisions["pieces_joined_sliding"].get<int>(), 1);
-    EXPECT_EQ(group_of(on, "CLAV"), group_of(on, "C7"));
-    EXPECT_EQ(group_of(on, "STRN"), group_of(on, "T10"));
-    EXPECT_NE(group_of(on, "RHND"), group_of(on, "RWRA"));
-    EXPECT_NE(group_of(on, "LFIN"), group_of(on, "LWRB"));
-    EXPECT_EQ(off.decisions["pieces_joined_sliding"].get<int>(), 0);
-    EXPECT_NE(group_of(off, "CLAV"), group_of(off, "C7"));
-    EXPECT_GT(ScoreStructure(on, s.truth.structure).partition.adjusted_rand_index,
-              ScoreStructure(off, s.truth.structure).partition.adjusted_rand_index + 0.03);
-  }
-}
-
-// `fbm synth --body dog --motion gait --artefacts demo --seconds 30 --seed SEED`.
-synth::SynthOptions DogGait(std::uint64_t seed) {
-  synth::SynthOptions so = DemoArtefacts("dog", seed);
-  so.motion.type = synth::MotionType::kGait;
-  so.motion.seconds = 30;
-  return so;
-}
-
-// Local scale: each marker's scale is its smallest R^E to any other marker (brute force over the
-// ranges). On the dog's gait (`fbm synth --body dog --motion gait --artefacts demo`, 30 s) the
-// thigh, crus and upper-arm markers carry 10 mm/rad of soft tissue on a body whose joints move
-// less than a human's: under the global limits (the 8 % allowance is about 7 mm there, while
-// their pairs on one bone vary by 9-15 mm) each is a group of its own; with the local scale
-// the bones are whole (measured over seeds 1-4: mean ARI 0.73 -> 0.93).
-TEST(AutoInference, LocalScaleKeepsSoftTissueMarkersOfOneBoneTogether) {
-  double sum_with = 0, sum_without = 0;
-  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const synth::SynthResult s = synth::Synthesize(DogGait(seed));
-    FbmOptions o = AutoMethod();
-    const FbmResult with = InferFbm(o, s.capture);
-    o.automatic.local_scale = false;
-    FbmResult without = with;
-    InferFbmStructure(o, s.capture, nullptr, &without);
-
-    const Eigen::MatrixXd& RE = with.ranges.distance_range;
-    const auto scales = with.model.decisions["local_scale_mm"].get<std::vector<double>>();
-    ASSERT_EQ(scales.size(), s.capture.labels.size());
-    for (int a = 0; a < RE.rows(); ++a) {
-      double best = INFINITY;
-      for (int b = 0; b < RE.rows(); ++b) {
-        if (b != a && !std::isnan(RE(a, b))) best = std::min(best, RE(a, b));
-      }
-      EXPECT_DOUBLE_EQ(scales[a], best) << s.capture.labels[a];
-    }
-    EXPECT_GT(with.model.decisions["pairs_limited_by_local_scale"].get<int>(), 0);
-    EXPECT_EQ(without.model.decisions["pairs_limited_by_local_scale"].get<int>(), 0);
-    const double ari_with = ScoreStructure(with.model, s.truth.structure).partition.adjusted_rand_index;
-    const double ari_without = ScoreStructure(without.model, s.truth.structure).partition.adjusted_rand_index;
-    EXPECT_GT(ari_with, ari_without) << seed;
-    EXPECT_LT(with.model.groups.size(), without.model.groups.size()) << seed;
-    sum_with += ari_with, sum_without += ari_without;
-  }
-  EXPECT_GT(sum_with / 4, 0.90);
-  EXPECT_LT(sum_without / 4, 0.80);
-}
-
-// The scores of the dog's gait (DogGait(seed)) with `base` applied to auto's defaults, and with
-// `change` applied on top, the axis-marker step off in both so that the groups are the same
-// (checked) and only the parents differ, and the joint relink off (it would correct the trees
-// being compared).
-std::pair<StructureScore, StructureScore> ParentsPaired(std::uint64_t seed, const std::function<void(AutoOptions&)>& base,
-                                                        const std::function<void(AutoOptions&)>& change) {
-  const synth::SynthResult s = synth::Synthesize(DogGait(seed));
-  FbmOptions o = AutoMethod();
-  o.automatic.axis_markers = AxisMarkerRule::kOff;
-  o.automatic.joint_relink = false;
-  base(o.automatic);
-  const FbmResult first = InferFbm(o, s.capture);
-  change(o.automatic);
-  FbmResult second = first;
-  InferFbmStructure(o, s.capture, nullptr, &second);
-  EXPECT_EQ(first.model.groups.size(), second.model.groups.size());
-  for (std::size_t g = 0; g < std::min(first.model.groups.size(), second.model.groups.size()); ++g) {
-    EXPECT_EQ(first.model.groups[g].markers, second.model.groups[g].markers);
-  }
-  return {ScoreStructure(first.model, s.truth.structure), ScoreStructure(second.model, s.truth.structure)};
-}
-
-// The votes' spatial tie-break: a dog's gait moves its spine so little that R^E alone sends the
-// pelvis or a limb to a part farther along the body (measured over seeds 1-4, 30 s: rooted
-// accuracy 0.772 -> 0.865, edge F1 0.839 -> 0.909 with the default axis-marker step). The
-// clustering is the same with and without; the axis-marker step, which moves markers to the
-// parent, is off here so that the groups are too.
-TEST(AutoInference, VotesPreferTheNearerOfCandidatesAlikeInRange) {
-  double rooted_with = 0, rooted_without = 0, f1_with = 0, f1_without = 0;
-  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    const auto [a, b] = ParentsPaired(
-        seed, [](AutoOptions& x) { x.parents = ParentRule::kVotes; }, [](AutoOptions& x) { x.vote_distance_weight = 0; });
-    EXPECT_GE(a.edge_f1, b.edge_f1) << seed;
-    rooted_with += a.rooted_accuracy, rooted_without += b.rooted_accuracy, f1_with += a.edge_f1, f1_without += b.edge_f1;
-  }
-  EXPECT_GT(rooted_with, rooted_without + 0.2);  // summed over the 4 captures
-  EXPECT_GT(f1_with, f1_without + 0.2);
-}
-
-// The nearest-mean weights against a hand computation: groups {0, 1}, {2}, {3, 4} with ranges
-// chosen so that each marker's nearest partner in the other group is plain to see.
-TEST(AutoInference, NearestMeanWeightsAverageEachMarkersNearestRangeOverBothGroups) {
-  Eigen::MatrixXd r = Eigen::MatrixXd::Constant(5, 5, NAN);
-  auto set = [&](int a, int b, double v) { r(a, b) = r(b, a) = v; };
-  set(0, 2, 4), set(1, 2, 8);                            // group 0 to 1: nearest 4 and 8; back: 4
-  set(0, 3, 10), set(0, 4, 2), set(1, 3, 6), set(1, 4, 12);  // group 0 to 2: 2, 6; back: 6, 2
-  // groups 1 and 2: no known range
-  const Eigen::MatrixXd w = NearestMeanWeights({{0, 1}, {2}, {3, 4}}, r);
-  EXPECT_DOUBLE_EQ(w(0, 1), 0.5 * ((4.0 + 8.0) / 2 + 4.0));
-  EXPECT_DOUBLE_EQ(w(1, 0), w(0, 1));
-  EXPECT_DOUBLE_EQ(w(0, 2), 0.5 * ((2.0 + 6.0) / 2 + (6.0 + 2.0) / 2));
-  EXPECT_TRUE(std::isinf(w(1, 2)));
-  EXPECT_TRUE(std::isinf(w(2, 1)));
-  EXPECT_TRUE(std::isinf(w(0, 0)));
-}
-
-// The nearest-mean tree against the votes on the dog's gait, the same groups (axis-marker step
-// off): the votes, cast from the last group in TDCB order up, let a hind paw that comes before
-// the pelvis in that order take the thorax and turn the whole hind leg around; the tree, which
-// has no order, links the leg through the pelvis (experiment 04, 50 captures: rooted accuracy
-// 0.772 -> 0.943).
-TEST(AutoInference, NearestTreeLinksWhatTheVotesTurnAround) {
-  double rooted_tree = 0, rooted_votes = 0;
-  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    ASSERT_EQ(AutoOptions{}.parents, ParentRule::kNearestTree);
-    const auto [a, b] = ParentsPaired(seed, [](AutoOptions&) {}, [](AutoOptions& x) { x.parents = ParentRule::kVotes; });
-    // Per capture the two may trade a link (GCC: tree 0.889-0.947, votes 0.737-0.947; clang's
-    // rounding moves a group or two: tree 0.944-0.947, votes 0.722-1); the tree never falls far.
-    EXPECT_GE(a.rooted_accuracy, 0.85) << seed << ": votes " << b.rooted_accuracy;
-    rooted_tree += a.rooted_accuracy, rooted_votes += b.rooted_accuracy;
-  }
-  EXPECT_GT(rooted_tree, rooted_votes + 0.2);  // summed over the 4 captures (GCC +0.27, clang +0.43)
 }
 
 // A copy of `cap` with model outputs appended as points, as Plug-in-Gait writes them: the head's
@@ -564,14 +229,216 @@ TEST(AutoInference, NoiseFreeCapturesHaveNoComputedPoints) {
   EXPECT_GT(r.model.groups.size(), 1u);
 }
 
+// The small bodies of a lab's first test: a 3-segment chain of 9 markers (4 + 2 + 3), 0.05 to
+// 1 mm noise, with and without 10 mm/rad soft tissue. Every seed of 50 per condition recovers the
+// segments and the tree exactly, but for at most 5 %.
+TEST(AutoInference, SmallChainsAreRecoveredExactly) {
+  constexpr double kMinExactShare = 0.95;
+  constexpr int kSeeds = 50;
+  const int per_segment[3] = {4, 2, 3};
+  for (const double noise : {0.05, 1.0}) {
+    for (const double sta : {0.0, 10.0}) {
+      int exact = 0;
+      for (int seed = 1; seed <= kSeeds; ++seed) {
+        synth::SynthOptions so;
+        so.body = "chain";
+        so.chain_segments = 3;
+        so.chain_markers = 4;
+        so.motion.seconds = 20;
+        so.artefacts.noise_mm = noise;
+        so.artefacts.sta_mm_per_rad = sta;
+        so.seed = static_cast<std::uint64_t>(seed);
+        const synth::SynthResult s = synth::Synthesize(so);
+        // Keep 4, 2 and 3 markers of the three segments.
+        std::vector<int> keep;
+        std::vector<int> count(3, 0);
+        for (int m = 0; m < s.capture.NumMarkers(); ++m) {
+          const int seg = s.truth.structure.marker_segment[m];
+          if (seg >= 0 && seg < 3 && count[seg] < per_segment[seg]) keep.push_back(m), ++count[seg];
+        }
+        Capture cap;
+        cap.rate_hz = s.capture.rate_hz;
+        cap.points = Trajectories(static_cast<int>(keep.size()), s.capture.NumFrames());
+        ReferenceStructure truth = s.truth.structure;
+        truth.marker_labels.clear();
+        truth.marker_segment.clear();
+        for (std::size_t k = 0; k < keep.size(); ++k) {
+          cap.labels.push_back(s.capture.labels[keep[k]]);
+          truth.marker_labels.push_back(s.truth.structure.marker_labels[keep[k]]);
+          truth.marker_segment.push_back(s.truth.structure.marker_segment[keep[k]]);
+          for (int f = 0; f < cap.NumFrames(); ++f) {
+            if (s.capture.points.IsValid(keep[k], f)) cap.points.SetPosition(static_cast<int>(k), f, s.capture.points.Position(keep[k], f));
+          }
+        }
+        FbmOptions o = AutoMethod();
+        o.vertical = VerticalRule::kGiven;  // the chain hangs (structure/vertical.h)
+        const StructureScore score = ScoreStructure(InferFbm(o, cap).model, truth);
+        exact += score.partition.adjusted_rand_index > 1 - 1e-12 && score.edge_f1 > 1 - 1e-12;
+      }
+      EXPECT_GE(exact, kMinExactShare * kSeeds) << "noise " << noise << " mm, soft tissue " << sta << " mm/rad";
+    }
+  }
+}
+
+// A marker on a joint (at its centre, so on every axis through it) is one rigid body with both
+// parts it links: it is listed as an axis marker, and the segments stay as they are.
+TEST(AutoInference, MarkersOnAJointAreAxisMarkers) {
+  synth::RigidChainOptions c;
+  c.num_segments = 3;
+  c.markers_per_segment = 3;
+  c.noise_mm = 0.3;
+  synth::RigidChainTruth truth;
+  const Capture chain = synth::GenerateRigidChain(c, &truth);
+  Capture cap = chain;
+  const int M = chain.NumMarkers(), N = chain.NumFrames();
+  cap.points = Trajectories(M + 1, N);
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> noise(0, 0.3);
+  for (int f = 0; f < N; ++f) {
+    for (int m = 0; m < M; ++m) cap.points.SetPosition(m, f, chain.points.Position(m, f));
+    cap.points.SetPosition(M, f, truth.joint_centres_mm[1][f] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+  }
+  cap.labels.push_back("JOINT1");
+  FbmOptions o = AutoMethod();
+  o.vertical = VerticalRule::kGiven;
+  const FbmModel m = InferFbm(o, cap).model;
+  EXPECT_EQ(m.axis_markers, std::vector<int>{M});
+  ASSERT_EQ(m.groups.size(), 3u);
+  for (const auto& g : m.groups) {
+    std::set<int> segments;
+    for (int k : g.markers) {
+      if (k < M) segments.insert(truth.marker_segment[k]);
+    }
+    EXPECT_EQ(segments.size(), 1u);
+  }
+  const int joint_group = m.GroupOf(M);
+  ASSERT_GE(joint_group, 0);
+  std::set<int> beside;
+  for (int k : m.groups[joint_group].markers) {
+    if (k < M) beside.insert(truth.marker_segment[k]);
+  }
+  EXPECT_TRUE(beside.count(0) || beside.count(1)) << "the joint's marker rides on one of the two parts it links";
+}
+
+// The model as labels: its groups as sets of labels, its links as pairs of such sets.
+struct LabelledModel {
+  std::set<std::set<std::string>> groups;
+  std::set<std::set<std::set<std::string>>> links;
+  bool operator==(const LabelledModel&) const = default;
+};
+LabelledModel Labelled(const FbmModel& m) {
+  LabelledModel l;
+  std::vector<std::set<std::string>> g;
+  for (const auto& group : m.groups) {
+    std::set<std::string> labels;
+    for (int k : group.markers) labels.insert(m.markers[k]);
+    g.push_back(labels);
+    l.groups.insert(labels);
+  }
+  for (const auto& group : m.groups) {
+    if (group.parent >= 0) l.links.insert({g[group.id], g[group.parent]});
+  }
+  return l;
+}
+
+// Short human captures with the demo's artefacts, one per case.
+synth::SynthResult PropertyCase(int k) {
+  synth::SynthOptions so = DemoArtefacts(k % 2 ? "human" : "dog", 100 + static_cast<std::uint64_t>(k));
+  so.motion.seconds = 8;
+  return synth::Synthesize(so);
+}
+
+constexpr int kPropertyCases = 20;
+
+// The same groups and tree whatever order the file lists the markers in.
+TEST(AutoInferenceProperty, MarkerOrderDoesNotMatter) {
+  for (int k = 0; k < kPropertyCases; ++k) {
+    const synth::SynthResult s = PropertyCase(k);
+    const Capture& cap = s.capture;
+    std::vector<int> order(cap.NumMarkers());
+    std::iota(order.begin(), order.end(), 0);
+    std::mt19937_64 rng(static_cast<std::uint64_t>(k));
+    std::shuffle(order.begin(), order.end(), rng);
+    Capture shuffled = cap;
+    shuffled.descriptions.clear();
+    shuffled.residual_steps.clear();
+    shuffled.camera_masks.clear();
+    shuffled.points = Trajectories(cap.NumMarkers(), cap.NumFrames());
+    for (int i = 0; i < cap.NumMarkers(); ++i) {
+      shuffled.labels[i] = cap.labels[order[i]];
+      for (int f = 0; f < cap.NumFrames(); ++f) {
+        if (cap.points.IsValid(order[i], f)) shuffled.points.SetPosition(i, f, cap.points.Position(order[i], f));
+      }
+    }
+    EXPECT_EQ(Labelled(InferFbm(AutoMethod(), cap).model), Labelled(InferFbm(AutoMethod(), shuffled).model)) << k;
+  }
+}
+
+// The same groups and tree when the capture is turned and moved: every statistic is of distances
+// and rigid fits. The vertical is given as the turned vertical, so that TDCB orders alike.
+TEST(AutoInferenceProperty, RotationDoesNotMatter) {
+  for (int k = 0; k < kPropertyCases; ++k) {
+    const synth::SynthResult s = PropertyCase(k);
+    std::mt19937_64 rng(static_cast<std::uint64_t>(k));
+    std::normal_distribution<double> n;
+    const Eigen::Matrix3d r = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
+    Capture turned = s.capture;
+    turned.points = s.capture.points.RigidlyMoved(r, Eigen::Vector3d(300 * n(rng), 300 * n(rng), 300 * n(rng)));
+    FbmOptions a = AutoMethod(), b = AutoMethod();
+    a.vertical = b.vertical = VerticalRule::kGiven;
+    a.tdcb.up_direction = Eigen::Vector3d::UnitZ();
+    b.tdcb.up_direction = r * Eigen::Vector3d::UnitZ();
+    EXPECT_EQ(Labelled(InferFbm(a, s.capture).model).groups, Labelled(InferFbm(b, turned).model).groups) << k;
+    EXPECT_EQ(Labelled(InferFbm(a, s.capture).model).links, Labelled(InferFbm(b, turned).model).links) << k;
+  }
+}
+
+// The vertical orders TDCB, which names the groups and roots the tree, but decides no part and
+// no link: the same groups and undirected links whichever axis is given as up.
+TEST(AutoInferenceProperty, TheVerticalDecidesNoPart) {
+  for (int k = 0; k < kPropertyCases; ++k) {
+    const synth::SynthResult s = PropertyCase(k);
+    std::vector<LabelledModel> models;
+    for (const Eigen::Vector3d& up : std::vector<Eigen::Vector3d>{Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                                                   Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()}) {
+      FbmOptions o = AutoMethod();
+      o.vertical = VerticalRule::kGiven;
+      o.tdcb.up_direction = up;
+      models.push_back(Labelled(InferFbm(o, s.capture).model));
+    }
+    for (std::size_t i = 1; i < models.size(); ++i) EXPECT_EQ(models[i], models[0]) << k << " axis " << i;
+  }
+}
+
+// The same groups and tree from the capture stored as C3D, TRC or TSV (each read back as a user's
+// file would be, with the default vertical: the formats' conventions differ, and decide no part).
+TEST(AutoInferenceProperty, TheFileFormatDoesNotMatter) {
+  const std::string dir = ::testing::TempDir();
+  for (int k = 0; k < kPropertyCases; ++k) {
+    const synth::SynthResult s = PropertyCase(k);
+    std::vector<LabelledModel> models;
+    for (const char* ext : {".c3d", ".trc", ".tsv"}) {
+      const std::string path = dir + "/fbm_auto_format_" + std::to_string(k) + ext;
+      WriteCapture(s.capture, path);
+      models.push_back(Labelled(InferFbm(AutoMethod(), ReadCapture(path)).model));
+      std::remove(path.c_str());
+    }
+    EXPECT_EQ(models[1], models[0]) << k << " TRC against C3D";
+    EXPECT_EQ(models[2], models[0]) << k << " TSV against C3D";
+  }
+}
+
 TEST(AutoInference, RejectsInvalidOptions) {
   FbmOptions o = AutoMethod();
   o.automatic.min_valid_fraction = 2;
   std::string error;
   EXPECT_FALSE(o.IsValid(&error));
   FbmOptions v = AutoMethod();
-  v.automatic.max_share_above = -0.1;
+  v.automatic.parts.soft_tissue_mm = 0;
   EXPECT_FALSE(v.IsValid(&error));
+  FbmOptions w = AutoMethod();
+  w.automatic.parts.frame_percentile = 101;
+  EXPECT_FALSE(w.IsValid(&error));
   synth::RigidChainOptions c;
   EXPECT_THROW(InferFbm(o, synth::GenerateRigidChain(c, nullptr)), Error);
 }

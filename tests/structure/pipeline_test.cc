@@ -88,7 +88,7 @@ TEST(Pipeline, ThreadsDoNotChangeTheModel) {
       FbmOptions o;
       o.method = method;
       o.vertical = VerticalRule::kGiven;
-      o.ranges.num_threads = o.tdcb.num_threads = o.gmm.num_threads = o.automatic.gmm.num_threads = threads;
+      o.ranges.num_threads = o.tdcb.num_threads = o.gmm.num_threads = o.automatic.parts.num_threads = threads;
       results.push_back(InferFbm(o, c));
     }
     for (std::size_t i = 1; i < results.size(); ++i) {

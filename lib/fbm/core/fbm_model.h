@@ -75,6 +75,7 @@ struct FbmModel {
   std::vector<std::string> notes;                  // degenerate outcomes worth a look
   std::vector<int> unassigned;                     // markers in no group (auto: ghosts, fragments)
   std::vector<int> computed;                       // points computed, not measured (auto); they ride in the group of the point they follow
+  std::vector<int> axis_markers;                   // markers on a joint's axis, rigid with both parts it links (auto); in the parent's group
   std::vector<std::string> unseen;                 // labels dropped because never seen
   std::vector<double> marker_noise_mm;             // per marker (auto), NaN when unknown; empty for paper
   nlohmann::json decisions = nlohmann::json::object();  // what the method decided, method-specific

@@ -58,6 +58,8 @@ nlohmann::json ModelToJson(const FbmModel& m) {
   for (int k : m.unassigned) unassigned.push_back(L[k]);
   nlohmann::json computed = nlohmann::json::array();
   for (int k : m.computed) computed.push_back(L[k]);
+  nlohmann::json axis = nlohmann::json::array();
+  for (int k : m.axis_markers) axis.push_back(L[k]);
   for (double v : m.marker_noise_mm) noise.push_back(Number(v));
   return {{"schema", "fbm-model"},
           {"schema_version", m.schema_version},
@@ -73,6 +75,7 @@ nlohmann::json ModelToJson(const FbmModel& m) {
           {"root_group", m.root_group},
           {"unassigned", unassigned},
           {"computed", computed},
+          {"axis_markers", axis},
           {"unseen", m.unseen},
           {"marker_noise_mm", noise},
           {"decisions", m.decisions},
@@ -173,6 +176,7 @@ FbmModel ModelFromJson(const nlohmann::json& j, const std::string& name) {
     m.vertical = j.value("vertical", nlohmann::json::object());
     for (const auto& l : j.value("unassigned", nlohmann::json::array())) m.unassigned.push_back(index(l));
     for (const auto& l : j.value("computed", nlohmann::json::array())) m.computed.push_back(index(l));
+    for (const auto& l : j.value("axis_markers", nlohmann::json::array())) m.axis_markers.push_back(index(l));
     m.unseen = j.value("unseen", std::vector<std::string>{});
     for (const auto& v : j.value("marker_noise_mm", nlohmann::json::array())) m.marker_noise_mm.push_back(NumberOr(v));
     m.decisions = j.value("decisions", nlohmann::json::object());

@@ -190,7 +190,7 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& cap) {
   FbmResult r;
   PairwiseRangeOptions ranges = options.ranges;
   // Auto judges pairs by R^E alone unless asked to use R^c: R^c is then not computed.
-  if (options.method == FbmMethod::kAuto && !options.automatic.use_coherence && !options.keep_coherence_range) {
+  if (options.method == FbmMethod::kAuto && !options.keep_coherence_range) {
     ranges.coherence = false;
   }
   r.ranges = ComputePairwiseRanges(ranges, t);
@@ -292,8 +292,7 @@ void InferFbmStructure(const FbmOptions& options, const Capture& cap, const Pape
   }
   model.method = options.method == FbmMethod::kPaper ? "paper" : "auto";
   if (options.method == FbmMethod::kAuto) {
-    InferAutoStructure(options.automatic, options.ranges, t, r.ranges, r.tdcb, &model,
-                       mixtures && mixtures->auto_distance ? &*mixtures->auto_distance : nullptr);
+    InferAutoStructure(options.automatic, options.ranges, t, r.ranges, r.tdcb, &model);
   } else {
     InferPaperStructure(options, r, mixtures, &model);
   }

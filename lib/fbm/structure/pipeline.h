@@ -73,8 +73,6 @@ FbmResult InferFbm(const FbmOptions& options, const Capture& capture);
 // `mixtures` (from FitPaperMixtures with the same options) the paper's method does not refit them.
 struct PaperMixtures {
   RangeMixture distance, coherence;
-  // Optional: auto's mixture of R^E (options.automatic.gmm), reused by `--method auto` calls.
-  std::optional<RangeMixture> auto_distance;
 };
 PaperMixtures FitPaperMixtures(const FbmOptions& options, const PairwiseRanges& ranges);
 void InferFbmStructure(const FbmOptions& options, const Capture& capture, const PaperMixtures* mixtures,
