@@ -26,7 +26,7 @@ if(FBM_BUILD_TESTS)
   fbm_add_test(structure_test
     SOURCES structure/tdcb_test.cc structure/sibling_clusters_test.cc structure/parent_votes_test.cc
             structure/pipeline_test.cc structure/score_test.cc
-            structure/linkage_clusters_test.cc structure/auto_inference_test.cc structure/vertical_test.cc
+            structure/auto_inference_test.cc structure/vertical_test.cc
             structure/paper_method_test.cc structure/relative_rotation_test.cc structure/rigid_parts_test.cc
             structure/rotation_invariance_test.cc structure/floor_points_test.cc
     DEPS fbm_structure fbm_synth fbm_io SANITIZE_FILTER "-RotationInvariance.SameGroupsAndTreeInAnyOrientation:AutoInferenceProperty.*:AutoInference.SmallChainsAreRecoveredExactly")

@@ -117,6 +117,12 @@ std::vector<Variant> AutoVariants() {
     std::snprintf(name, sizeof name, "auto-frame-percentile-%g", p);
     with(name, [p](fbm::AutoOptions& a) { a.parts.frame_percentile = p; });
   }
+  with("auto-soft-tissue-extreme-0", [](fbm::AutoOptions& a) { a.parts.soft_tissue_extreme_mm = 0; });
+  for (double c : {2.0, 3.0}) {
+    char name[48];
+    std::snprintf(name, sizeof name, "auto-capture-soft-tissue-%g", c);
+    with(name, [c](fbm::AutoOptions& a) { a.capture_soft_tissue_factor = c; });
+  }
   with("auto-no-computed", [](fbm::AutoOptions& a) { a.computed_max_range_mm = 0; });
   return v;
 }
@@ -244,9 +250,7 @@ int RunReal(const std::string& out, const std::string& revision) {
     }
     // auto with its defaults, and the clustering variants of the ablation.
     static const std::set<std::string> kRealVariants = {
-        "auto",           "auto-no-local-scale",  "auto-axis-off",          "auto-axis-better", "auto-vote-distance-0", "auto-votes",
-        "auto-no-rejoin", "auto-average-linkage", "auto-average-veto-0.25", "auto-no-computed", "auto-no-joint-relink",
-        "auto-relink-all-residuals", "auto-no-slide"};
+        "auto", "auto-soft-tissue-extreme-0", "auto-capture-soft-tissue-2", "auto-no-computed"};
     for (const Variant& v : AutoVariants()) {
       if (!kRealVariants.count(v.name)) continue;
       fbm::InferFbmStructure(v.options, cap, nullptr, &shared);

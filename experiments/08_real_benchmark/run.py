@@ -76,6 +76,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--fbm", default=os.path.join(ROOT, "build", "fbm"))
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "08_real_benchmark"))
+    ap.add_argument("--auto-options", default="", help="options added to auto's fbm infer (a variant to measure)")
+    ap.add_argument("--auto-only", action="store_true", help="score auto alone (no paper grid)")
     args = ap.parse_args()
     real, labelled = data_dirs()
     if not os.path.isdir(labelled):
@@ -94,8 +96,9 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for t in trials:
             read = ["--strip-subject"] if t.get("truth", {}).get("strip_subject") else []
-            variants = [("auto", ["--method", "auto"])] + [("paper s=%g" % s, ["--method", "paper", "--s", str(s)])
-                                                          for s in S_GRID]
+            variants = [("auto", ["--method", "auto"] + args.auto_options.split())]
+            if not args.auto_only:
+                variants += [("paper s=%g" % s, ["--method", "paper", "--s", str(s)]) for s in S_GRID]
             for method, opts in variants:
                 model = os.path.join(tmp, "model.json")
                 run([args.fbm, "infer", t["file"], "-o", model] + opts + read)
@@ -127,10 +130,12 @@ def summary(rows, out):
     by = {}
     for r in lab:
         by.setdefault(r["method"], []).append(r)
-    best_s = max((m for m in by if m.startswith("paper")), key=lambda m: mean([r["ari"] for r in by[m]]))
-    methods = ["paper s=1", best_s, "auto"]
+    papers = [m for m in by if m.startswith("paper")]
+    best_s = max(papers, key=lambda m: mean([r["ari"] for r in by[m]])) if papers else None
+    methods = (["paper s=1", best_s] if papers else []) + ["auto"]
     lines = ["# Experiment 08: the real benchmark", "",
              "Paper's best s over the grid %s: %s (highest mean ARI, axis markers excluded)." % (S_GRID, best_s), "",
+             "auto's options: %s" % (" ".join(sys.argv[1:]) or "defaults"), "",
              "| trial | markers | " + " | ".join("%s ARI | %s F1 | groups" % (m, m) for m in methods) + " | segments |",
              "|---|---|" + "---|---|---|" * len(methods) + "---|"]
     key = {}

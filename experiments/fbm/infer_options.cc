@@ -14,6 +14,8 @@ void ParseAutoOptions(const InferArgs& a, FbmOptions* o) {
   AutoOptions& x = o->automatic;
   x.parts.soft_tissue_mm = a.auto_soft_tissue_mm;
   x.parts.frame_percentile = a.auto_frame_percentile;
+  x.parts.soft_tissue_extreme_mm = a.auto_soft_tissue_extreme_mm;
+  x.capture_soft_tissue_factor = a.auto_capture_soft_tissue;
   x.min_valid_fraction = a.auto_min_valid;
   x.computed_max_range_mm = a.auto_computed_mm;
   x.parts.num_threads = a.threads;
@@ -26,6 +28,12 @@ void AddInferOptions(CLI::App* cmd, InferArgs* args) {
       ->capture_default_str();
   cmd->add_option("--auto-soft-tissue", args->auto_soft_tissue_mm,
                   "auto: soft tissue, mm per coordinate: how far a skin marker moves against its bone in the frame percentile's frame")
+      ->capture_default_str();
+  cmd->add_option("--auto-soft-tissue-extreme", args->auto_soft_tissue_extreme_mm,
+                  "auto: soft tissue at its extremes, mm: the 99th percentile frame's bound; 0: off")
+      ->capture_default_str();
+  cmd->add_option("--auto-capture-soft-tissue", args->auto_capture_soft_tissue,
+                  "auto: lower the soft tissue to C times the parts' own residual level and find them again; 0: off")
       ->capture_default_str();
   cmd->add_option("--auto-frame-percentile", args->auto_frame_percentile,
                   "auto: the percentile over frames of the extra residual of two parts' union that decides one body or two")

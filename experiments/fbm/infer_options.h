@@ -28,6 +28,8 @@ struct InferArgs {
   std::string method = "auto";
   double auto_soft_tissue_mm = AutoOptions().parts.soft_tissue_mm;
   double auto_frame_percentile = AutoOptions().parts.frame_percentile;
+  double auto_soft_tissue_extreme_mm = AutoOptions().parts.soft_tissue_extreme_mm;
+  double auto_capture_soft_tissue = AutoOptions().capture_soft_tissue_factor;
   double auto_min_valid = AutoOptions().min_valid_fraction;
   double auto_computed_mm = AutoOptions().computed_max_range_mm;
 };

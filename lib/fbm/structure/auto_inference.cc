@@ -211,6 +211,10 @@ bool AutoOptions::IsValid(std::string* error) const {
     *error = "auto: computed_max_range_mm must be finite and >= 0";
     return false;
   }
+  if (!(capture_soft_tissue_factor >= 0) || !std::isfinite(capture_soft_tissue_factor)) {
+    *error = "auto: capture_soft_tissue_factor must be finite and >= 0";
+    return false;
+  }
   if (!(min_valid_fraction >= 0 && min_valid_fraction <= 1)) {
     *error = "auto: min_valid_fraction must be in [0, 1]";
     return false;
@@ -221,9 +225,11 @@ bool AutoOptions::IsValid(std::string* error) const {
 nlohmann::json AutoOptions::ToJson() const {
   return {{"noise_difference_order", noise.difference_order},
           {"soft_tissue_mm", parts.soft_tissue_mm},
+          {"soft_tissue_extreme_mm", parts.soft_tissue_extreme_mm},
           {"frame_percentile", parts.frame_percentile},
           {"max_frames", parts.max_frames},
           {"candidates", parts.candidates},
+          {"capture_soft_tissue_factor", capture_soft_tissue_factor},
           {"axis_assignment", axis_assignment == AxisAssignment::kBestFit ? "best-fit" : "parent"},
           {"min_valid_fraction", min_valid_fraction},
           {"computed_max_range_mm", computed_max_range_mm}};
@@ -251,8 +257,19 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
   // 3. Parts.
   RigidPartsOptions part_options = options.parts;
   if (part_options.num_threads == 0) part_options.num_threads = range_options.num_threads;
-  const RigidPartModel part_model(part_options, t, noise.sigma_mm);
-  const RigidPartsResult found = ComputeRigidParts(part_options, part_model, RE, measured);
+  RigidPartModel part_model(part_options, t, noise.sigma_mm);
+  RigidPartsResult found = ComputeRigidParts(part_options, part_model, RE, measured);
+  // The capture's own soft tissue, when asked for: the parts found, refound with tau lowered to
+  // `capture_soft_tissue_factor` times their own residual level.
+  const double level = WithinPartLevelMm(part_model, found.parts, part_options.frame_percentile);
+  const double c = options.capture_soft_tissue_factor;
+  if (c > 0 && std::isfinite(level) && c * level < part_options.soft_tissue_mm) {
+    const double scale = c * level / part_options.soft_tissue_mm;
+    part_options.soft_tissue_mm *= scale;
+    part_options.soft_tissue_extreme_mm *= scale;
+    part_model = RigidPartModel(part_options, t, noise.sigma_mm);
+    found = ComputeRigidParts(part_options, part_model, RE, measured);
+  }
 
   // 4. Unassigned: lone markers seen briefly or with no known pair.
   std::vector<std::vector<int>> parts;
@@ -345,6 +362,8 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
                       {"merges", found.merge_costs.size()},
                       {"merge_costs", found.merge_costs},
                       {"parts", found.parts.size()},
+                      {"within_part_level_mm", std::isfinite(level) ? nlohmann::json(level) : nlohmann::json(nullptr)},
+                      {"soft_tissue_mm", part_options.soft_tissue_mm},
                       {"links", links},
                       {"axis_markers", model->axis_markers.size()},
                       {"options", options.ToJson()}};

@@ -52,6 +52,15 @@ struct AutoOptions {
   MarkerNoiseOptions noise;
   // The rigid-part test: the soft-tissue term and the frame percentile (structure/rigid_parts.h).
   RigidPartsOptions parts;
+  // The soft-tissue term from the capture: 0 (the default) keeps parts.soft_tissue_mm; C > 0
+  // finds the parts, measures their own soft tissue (the median over parts of the percentile of
+  // their residual per degree of freedom, structure/rigid_parts.h), and where C times that is
+  // below parts.soft_tissue_mm finds the parts again with tau (and its extremes) lowered to it.
+  // Measured (experiment 08, 13 real trials, axis markers excluded): C = 2 mean ARI 0.823, 3
+  // 0.866, off 0.874; experiment 04 (8 captures each, C = 2 against off): poor ROM 0.742 against
+  // 0.582, gait only 0.510 against 0.377, dog gait 0.671 against 0.619, human ROM 0.813 against
+  // 0.809. The real captures decide the default.
+  double capture_soft_tissue_factor = 0.0;
   // Experiment 08 (13 real trials): best fit ARI 0.870 without the axis markers, 0.760 with
   // them; the parent 0.761 and 0.736: a marker near a joint (a heel, an ASIS) passes both tests
   // and the parent takes it from its own part.

@@ -17,6 +17,9 @@ namespace {
 
 constexpr int kMinFrames = 20;          // frames a merge cost needs, as the pairwise ranges
 
+// The frame percentile of soft tissue's extremes (RigidPartsOptions::soft_tissue_extreme_mm).
+constexpr double kExtremePercentile = 99.0;
+
 int Dof(int n) { return n >= 3 ? 3 * n - 6 : (n == 2 ? 1 : 0); }
 
 // One frame's weighted rigid fit of `shape` (the markers' places) to `x`, over the markers with
@@ -55,6 +58,9 @@ FramePose FitFrame(const std::vector<Eigen::Vector3d>& shape, const std::vector<
 bool RigidPartsOptions::IsValid(std::string* error) const {
   if (!(soft_tissue_mm > 0) || !std::isfinite(soft_tissue_mm)) return *error = "soft_tissue_mm must be > 0", false;
   if (!(frame_percentile > 0 && frame_percentile <= 100)) return *error = "frame_percentile must be in (0, 100]", false;
+  if (!(soft_tissue_extreme_mm == 0 || soft_tissue_extreme_mm >= soft_tissue_mm) || !std::isfinite(soft_tissue_extreme_mm)) {
+    return *error = "soft_tissue_extreme_mm must be 0 or at least soft_tissue_mm", false;
+  }
   if (max_frames < kMinFrames) return *error = "max_frames must be >= 20", false;
   if (candidates < 1) return *error = "candidates must be >= 1", false;
   if (num_threads < 0) return *error = "num_threads must be >= 0", false;
@@ -62,7 +68,7 @@ bool RigidPartsOptions::IsValid(std::string* error) const {
 }
 
 RigidPartModel::RigidPartModel(const RigidPartsOptions& options, const Trajectories& t, const std::vector<double>& sigma)
-    : options_(options), trajectories_(t) {
+    : options_(options) {
   const int F = t.NumFrames();
   const int n = std::min(F, options.max_frames);
   for (int k = 0; k < n; ++k) frames_.push_back(static_cast<int>(static_cast<long long>(k) * F / n));
@@ -165,7 +171,10 @@ double RigidPartModel::MergeCost(const Fit& a, const Fit& b, const Fit& ab) cons
     z.push_back(std::max(0.0, ab.rss[k] - a.rss[k] - b.rss[k]) / dof);
   }
   if (static_cast<int>(z.size()) < kMinFrames) return std::numeric_limits<double>::infinity();
-  return Percentile(z, options_.frame_percentile);
+  const double typical = Percentile(z, options_.frame_percentile);
+  if (!(options_.soft_tissue_extreme_mm > 0)) return typical;
+  const double f = options_.soft_tissue_extreme_mm / options_.soft_tissue_mm;
+  return std::max(typical, Percentile(z, kExtremePercentile) / (f * f));
 }
 
 double RigidPartModel::MergeCost(const std::vector<int>& a, const std::vector<int>& b) const {
@@ -173,6 +182,23 @@ double RigidPartModel::MergeCost(const std::vector<int>& a, const std::vector<in
   u.insert(u.end(), b.begin(), b.end());
   std::sort(u.begin(), u.end());
   return MergeCost(FitPart(a), FitPart(b), FitPart(u));
+}
+
+double WithinPartLevelMm(const RigidPartModel& model, const std::vector<std::vector<int>>& parts, double percentile) {
+  std::vector<double> levels;
+  std::vector<double> per_frame;
+  for (const auto& part : parts) {
+    if (part.size() < 3) continue;
+    const RigidPartModel::Fit fit = model.FitPart(part);
+    double variance = 0;
+    for (int m : part) variance += model.variance(m) / part.size();
+    per_frame.clear();
+    for (std::size_t k = 0; k < fit.rss.size(); ++k) {
+      if (fit.seen[k] >= 3) per_frame.push_back(fit.rss[k] / Dof(fit.seen[k]) * variance);
+    }
+    if (static_cast<int>(per_frame.size()) >= kMinFrames) levels.push_back(std::sqrt(Percentile(per_frame, percentile)));
+  }
+  return levels.empty() ? NAN : Percentile(levels, 50.0);
 }
 
 RigidPartsResult ComputeRigidParts(const RigidPartsOptions& options, const RigidPartModel& model,

@@ -42,6 +42,13 @@ struct RigidPartsOptions {
   // The percentile of z_t over the frames that decides, in (0, 100]. 90: a joint that moves in a
   // tenth of the capture separates its parts; single bursts (a swap, a spike) stay above it.
   double frame_percentile = 90.0;
+  // Soft tissue at its extremes, mm: A and B are one body only if, besides, the 99th percentile
+  // of z_t is at most (soft_tissue_extreme_mm / soft_tissue_mm)^2. 20 mm: the middle of the 10-30
+  // mm skin markers reach at the extremes of a movement (Leardini et al. 2005). A joint exercised
+  // in fewer frames than the percentile above leaves (a range-of-motion trial moves each joint in
+  // turn) shows here. Experiment 08: mean ARI 0.874 against 0.882 without it, edge F1 0.842
+  // against 0.827; experiment 04's human ROM 0.79 against 0.75. 0: off.
+  double soft_tissue_extreme_mm = 20.0;
   // Frames of the capture the fits use, evenly spaced; >= 20. 500: the 90th percentile then has
   // 50 frames above it; on the 13 real labelled trials 1 000 frames decide the same parts.
   int max_frames = 500;
@@ -74,8 +81,7 @@ class RigidPartModel {
   double variance(int marker) const { return variance_[marker]; }  // sigma^2 + tau^2, mm^2
 
  private:
-  const RigidPartsOptions options_;
-  const Trajectories& trajectories_;
+  RigidPartsOptions options_;
   std::vector<int> frames_;
   std::vector<double> variance_;
   std::vector<Eigen::Vector3d> grid_;  // marker m's position in grid frame k at m * frames + k
@@ -86,6 +92,11 @@ struct RigidPartsResult {
   std::vector<std::vector<int>> parts;  // marker indices, each part's in increasing order
   std::vector<double> merge_costs;      // the cost of every merge made, in merge order
 };
+
+// The capture's own soft tissue: per part of three or more markers, the given percentile over
+// frames of its residual per degree of freedom (mm, as an RMS per coordinate); the median over
+// the parts. NaN without such parts.
+double WithinPartLevelMm(const RigidPartModel& model, const std::vector<std::vector<int>>& parts, double percentile);
 
 // The parts of `markers` (indices into trajectories) by the agglomeration above. `distance_range`:
 // R^E of every marker pair (NaN: unknown), for the candidates.
