@@ -37,6 +37,15 @@ Trajectories NoisyRigidBody(int n, int frames, double sigma_mm, std::uint64_t se
   return t;
 }
 
+// A chain of segments of three markers with 0.5 mm noise (synth/rigid_chain.h).
+Capture NoisyChain(int segments, synth::RigidChainTruth* truth) {
+  synth::RigidChainOptions c;
+  c.num_segments = segments;
+  c.markers_per_segment = 3;
+  c.noise_mm = 0.5;
+  return synth::GenerateRigidChain(c, truth);
+}
+
 RigidPartsOptions NoiseOnly() {
   RigidPartsOptions o;
   o.soft_tissue_mm = 1e-6;  // the variance is the noise's alone
@@ -76,12 +85,7 @@ TEST(RigidParts, MergeCostOfOneBodyIsTheChiSquaredQuantile) {
 // Across a moving joint the extra residual is the lever arm times the rotation: far above 1;
 // within a segment it is noise plus soft tissue: below 1.
 TEST(RigidParts, JointsSeparateAndSegmentsJoin) {
-  synth::RigidChainOptions c;
-  c.num_segments = 2;
-  c.markers_per_segment = 3;
-  c.noise_mm = 0.5;
-  synth::RigidChainTruth truth;
-  const Capture cap = synth::GenerateRigidChain(c, &truth);
+  const Capture cap = NoisyChain(2, nullptr);
   const std::vector<double> sigma(6, 0.5);
   const RigidPartModel model(RigidPartsOptions{}, cap.points, sigma);
   EXPECT_LT(model.MergeCost({0, 1}, {2}), 1.0);
@@ -108,12 +112,8 @@ std::set<std::set<int>> AsSets(const std::vector<std::vector<int>>& parts) {
 
 // The chain's segments come out as the parts, whatever order the markers are given in.
 TEST(RigidParts, ChainSegmentsAreThePartsInAnyOrder) {
-  synth::RigidChainOptions c;
-  c.num_segments = 4;
-  c.markers_per_segment = 3;
-  c.noise_mm = 0.5;
   synth::RigidChainTruth truth;
-  const Capture cap = synth::GenerateRigidChain(c, &truth);
+  const Capture cap = NoisyChain(4, &truth);
   const PairwiseRanges ranges = ComputePairwiseRanges(PairwiseRangeOptions{}, cap.points);
   const RigidPartModel model(RigidPartsOptions{}, cap.points, std::vector<double>(12, 0.5));
   std::vector<std::vector<int>> expected(4);

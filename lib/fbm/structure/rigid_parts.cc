@@ -108,7 +108,7 @@ RigidPartModel::Fit RigidPartModel::FitPart(const std::vector<int>& markers) con
     w[i] = 1.0 / variance_[markers[i]];
     for (std::size_t k = 0; k < K; ++k) fit.seen[k] += valid[i][k];
   }
-  if (n < 2) return fit;
+  if (n < 2 || K == 0) return fit;
   if (n == 2) {
     // Two markers: the fit aligns their direction, and the residual is along it: w1 w2 / (w1 + w2)
     // (d_t - d)^2, d_t their distance and d the shape's, the mean of d_t (the least-squares shape).
