@@ -1,7 +1,7 @@
 fbm_add_library(fbm_core
   SOURCES fbm/core/error.cc fbm/core/units.cc fbm/core/trajectories.cc fbm/core/parameter_set.cc
           fbm/core/capture.cc fbm/core/data_dir.cc fbm/core/gaps.cc fbm/core/fbm_model.cc fbm/core/reference_structure.cc
-          fbm/core/parallel.cc
+          fbm/core/parallel.cc fbm/core/spanning_tree.cc
           fbm/core/vector_math.cc fbm/core/sort_doubles.cc
   DEPS Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_definitions(fbm_core PRIVATE FBM_DEFAULT_DATA_DIR="${FBM_DEFAULT_DATA_DIR}")

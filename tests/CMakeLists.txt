@@ -5,7 +5,7 @@ if(FBM_BUILD_TESTS)
   target_link_libraries(fbm_test_support PUBLIC fbm_io GTest::gtest)
 
   fbm_add_test(core_test
-    SOURCES core/trajectories_test.cc core/parameter_set_test.cc core/units_test.cc core/gaps_test.cc core/vector_math_test.cc core/parallel_test.cc core/sort_doubles_test.cc
+    SOURCES core/trajectories_test.cc core/parameter_set_test.cc core/units_test.cc core/gaps_test.cc core/vector_math_test.cc core/parallel_test.cc core/sort_doubles_test.cc core/spanning_tree_test.cc
     DEPS fbm_core)
   # It compares inline exp code with the library's kernels, which are built without FMA.
   set_source_files_properties(core/vector_math_test.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

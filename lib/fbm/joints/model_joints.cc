@@ -6,6 +6,7 @@
 
 #include "fbm/core/error.h"
 #include "fbm/core/internal/parallel.h"
+#include "fbm/core/spanning_tree.h"
 
 namespace fbm {
 namespace {
@@ -161,11 +162,8 @@ ModelJoints FitModelJoints(const ModelJointsOptions& options, const Trajectories
   }
 
   if (options.relink && n > 1) {
-    // Prim's minimum spanning tree from the root over the usable pairs.
-    std::vector<char> in_tree(static_cast<std::size_t>(n), 0);
-    std::vector<double> key(static_cast<std::size_t>(n), kInf);
-    std::vector<int> from(static_cast<std::size_t>(n), -1);
-    key[static_cast<std::size_t>(out.root_group)] = 0.0;
+    // The minimum spanning tree from the root over the usable pairs; groups it does not reach
+    // keep their voted parents.
     // Voted links the joint fits cannot judge are kept (weight 0): a group without pose, too few
     // frames, or no relative motion at all (two groups of one body part, which the votes joined).
     std::vector<double> weight = gap;
@@ -175,27 +173,15 @@ ModelJoints FitModelJoints(const ModelJointsOptions& options, const Trajectories
       const std::size_t i = pair_index(g, p);
       if (!HasResidual(status[i])) weight[i] = 0.0;
     }
-    for (int it = 0; it < n; ++it) {
-      int u = -1;
-      for (int v = 0; v < n; ++v) {
-        if (!in_tree[static_cast<std::size_t>(v)] && std::isfinite(key[static_cast<std::size_t>(v)]) &&
-            (u < 0 || key[static_cast<std::size_t>(v)] < key[static_cast<std::size_t>(u)])) {
-          u = v;
-        }
-      }
-      if (u < 0) break;
-      in_tree[static_cast<std::size_t>(u)] = 1;
-      for (int v = 0; v < n; ++v) {
-        if (in_tree[static_cast<std::size_t>(v)] || v == u) continue;
-        const double w = weight[pair_index(u, v)];
-        if (w < key[static_cast<std::size_t>(v)]) {
-          key[static_cast<std::size_t>(v)] = w;
-          from[static_cast<std::size_t>(v)] = u;
-        }
-      }
+    Eigen::MatrixXd w = Eigen::MatrixXd::Constant(n, n, kInf);
+    for (int u = 0; u < n; ++u) {
+      for (int v = u + 1; v < n; ++v) w(u, v) = w(v, u) = weight[pair_index(u, v)];
     }
+    const SpanningForest tree = MinimumSpanningForest(w, out.root_group);
     for (int g = 0; g < n; ++g) {
-      if (g != out.root_group && in_tree[static_cast<std::size_t>(g)]) out.links[static_cast<std::size_t>(g)].parent = from[static_cast<std::size_t>(g)];
+      if (g != out.root_group && tree.from_root[static_cast<std::size_t>(g)]) {
+        out.links[static_cast<std::size_t>(g)].parent = tree.parent[static_cast<std::size_t>(g)];
+      }
     }
     out.relinked = true;
   }

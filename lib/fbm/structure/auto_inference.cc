@@ -10,6 +10,7 @@
 
 #include "fbm/core/error.h"
 #include "fbm/core/internal/parallel.h"
+#include "fbm/core/spanning_tree.h"
 #include "fbm/structure/relative_rotation.h"
 
 namespace fbm {
@@ -78,7 +79,7 @@ std::vector<int> FindAxisMarkers(const RigidPartModel& model, AxisAssignment rul
   for (int g = 0; g < G; ++g) {
     const int p = parent[g];
     if (p < 0) continue;
-    for (const auto [own, other] : {std::pair{g, p}, std::pair{p, g}}) {
+    for (const auto& [own, other] : {std::pair{g, p}, std::pair{p, g}}) {
       if ((*parts)[own].size() < 2) continue;
       for (int m : (*parts)[own]) {
         const double to_other = cost(m, (*parts)[other]);
@@ -102,31 +103,6 @@ std::vector<int> FindAxisMarkers(const RigidPartModel& model, AxisAssignment rul
 }
 
 }  // namespace
-
-std::vector<int> SpanningTreeParents(const Eigen::MatrixXd& weight, int root) {
-  const int G = static_cast<int>(weight.rows());
-  std::vector<int> parent(G, -1);
-  std::vector<double> best(G, std::numeric_limits<double>::infinity());
-  std::vector<int> via(G, root);
-  std::vector<char> in(G, 0);
-  in[root] = 1;
-  for (int g = 0; g < G; ++g) {
-    if (!in[g]) best[g] = weight(root, g), via[g] = root;
-  }
-  for (int step = 1; step < G; ++step) {
-    int next = -1;
-    for (int g = 0; g < G; ++g) {
-      if (!in[g] && (next < 0 || best[g] < best[next])) next = g;
-    }
-    FBM_CHECK(next >= 0);  // step < G: some node is still outside the tree
-    in[next] = 1;
-    parent[next] = via[next];
-    for (int g = 0; g < G; ++g) {
-      if (!in[g] && weight(next, g) < best[g]) best[g] = weight(next, g), via[g] = next;
-    }
-  }
-  return parent;
-}
 
 std::vector<int> FindComputedPoints(const AutoOptions& options, const Eigen::MatrixXd& RE) {
   const int M = static_cast<int>(RE.rows());
@@ -305,7 +281,13 @@ void InferAutoStructure(const AutoOptions& options, const PairwiseRangeOptions& 
       }
       if (root >= 0) break;
     }
-    return std::pair{std::max(root, 0), SpanningTreeParents(*costs, std::max(root, 0))};
+    root = std::max(root, 0);
+    // Parts no joint cost reaches (no candidate pair) hang from the root.
+    std::vector<int> parents = MinimumSpanningForest(*costs, root).parent;
+    for (int g = 0; g < static_cast<int>(p.size()); ++g) {
+      if (g != root && parents[g] < 0) parents[g] = root;
+    }
+    return std::pair{root, parents};
   };
   Eigen::MatrixXd costs;
   auto [root, parent] = tree(parts, &costs);

@@ -85,10 +85,6 @@ struct AutoOptions {
 // -1 for a point that is not computed.
 std::vector<int> FindComputedPoints(const AutoOptions& options, const Eigen::MatrixXd& RE);
 
-// The minimum spanning tree (Prim) of `weight` (symmetric; +infinity: no edge), as a parent per
-// node rooted at `root`; nodes no edge reaches hang from the root. Ties: the lower node.
-std::vector<int> SpanningTreeParents(const Eigen::MatrixXd& weight, int root);
-
 // The joint cost of every pair of parts (step 5), mm; +infinity for pairs not among either's
 // `candidates` nearest parts by R^E (the mean over one part's markers of their smallest R^E to
 // the other). Both parts of three or more markers: the mean of the residuals with each as the
