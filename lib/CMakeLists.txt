@@ -35,7 +35,7 @@ fbm_add_library(fbm_structure
   SOURCES fbm/structure/tdcb.cc fbm/structure/sibling_clusters.cc fbm/structure/parent_votes.cc
           fbm/structure/pipeline.cc fbm/structure/score.cc fbm/structure/range_threshold.cc
           fbm/structure/auto_inference.cc fbm/structure/vertical.cc fbm/structure/internal/floor_points.cc
-          fbm/structure/relative_rotation.cc fbm/structure/rigid_parts.cc
+          fbm/structure/joint_residual.cc fbm/structure/rigid_parts.cc
   DEPS fbm_gmm fbm_stats Boost::headers)
 
 fbm_add_library(fbm_joints

@@ -27,7 +27,7 @@ if(FBM_BUILD_TESTS)
     SOURCES structure/tdcb_test.cc structure/sibling_clusters_test.cc structure/parent_votes_test.cc
             structure/pipeline_test.cc structure/score_test.cc
             structure/auto_inference_test.cc structure/vertical_test.cc
-            structure/paper_method_test.cc structure/relative_rotation_test.cc structure/rigid_parts_test.cc
+            structure/paper_method_test.cc structure/joint_residual_test.cc structure/rigid_parts_test.cc
             structure/rotation_invariance_test.cc structure/floor_points_test.cc
     DEPS fbm_structure fbm_synth fbm_io SANITIZE_FILTER "-RotationInvariance.SameGroupsAndTreeInAnyOrientation:AutoInferenceProperty.*:AutoInference.SmallChainsAreRecoveredExactly")
   target_compile_definitions(structure_test PRIVATE FBM_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -11,7 +11,7 @@
 #include "fbm/core/error.h"
 #include "fbm/core/internal/parallel.h"
 #include "fbm/core/spanning_tree.h"
-#include "fbm/structure/relative_rotation.h"
+#include "fbm/structure/joint_residual.h"
 
 namespace fbm {
 namespace {

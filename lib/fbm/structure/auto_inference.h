@@ -15,7 +15,7 @@
 //     with no known pair, claims no body part (ghosts, unlabelled fragments).
 //  5. Tree: "joined at a joint" against "not joined", by the joint residual of two parts (the RMS
 //     of the distances their markers keep from one point of the other's frame,
-//     structure/relative_rotation.h): adjacent parts leave soft tissue in it, parts with another
+//     structure/joint_residual.h): adjacent parts leave soft tissue in it, parts with another
 //     moving joint between them leave that joint's rotation times its lever arm. The tree is the
 //     minimum spanning tree of these costs, rooted at the part of the TDCB peak marker P0, as the
 //     paper roots it.

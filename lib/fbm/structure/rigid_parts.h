@@ -29,7 +29,7 @@
 #include <Eigen/Core>
 
 #include "fbm/core/trajectories.h"
-#include "fbm/structure/relative_rotation.h"
+#include "fbm/structure/joint_residual.h"
 
 namespace fbm {
 
