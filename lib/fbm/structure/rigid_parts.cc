@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <queue>
 #include <set>
@@ -51,6 +52,13 @@ FramePose FitFrame(const std::vector<Eigen::Vector3d>& shape, const std::vector<
   }
   pose.r = NearestRotation(m);
   return pose;
+}
+
+// The markers of both parts, in increasing order (each part's are).
+std::vector<int> Union(const std::vector<int>& a, const std::vector<int>& b) {
+  std::vector<int> u;
+  std::merge(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(u));
+  return u;
 }
 
 }  // namespace
@@ -178,10 +186,10 @@ double RigidPartModel::MergeCost(const Fit& a, const Fit& b, const Fit& ab) cons
 }
 
 double RigidPartModel::MergeCost(const std::vector<int>& a, const std::vector<int>& b) const {
-  std::vector<int> u = a;
-  u.insert(u.end(), b.begin(), b.end());
-  std::sort(u.begin(), u.end());
-  return MergeCost(FitPart(a), FitPart(b), FitPart(u));
+  std::vector<int> sa = a, sb = b;
+  std::sort(sa.begin(), sa.end());
+  std::sort(sb.begin(), sb.end());
+  return MergeCost(FitPart(sa), FitPart(sb), FitPart(Union(sa, sb)));
 }
 
 double WithinPartLevelMm(const RigidPartModel& model, const std::vector<std::vector<int>>& parts, double percentile) {
@@ -221,22 +229,18 @@ RigidPartsResult ComputeRigidParts(const RigidPartsOptions& options, const Rigid
       near[order[c].second].push_back(i);
     }
   }
-  // Parts by id; a merge makes a new id. part_of: marker position -> live part id.
-  std::vector<std::vector<int>> parts;   // marker indices, sorted
-  std::vector<std::vector<int>> member;  // positions in `markers`
+  // Parts by id, each's markers sorted; a merge makes a new id.
+  std::vector<std::vector<int>> parts;
   std::vector<RigidPartModel::Fit> fits;
   std::vector<char> alive;
-  std::vector<int> part_of(n);
-  for (int i = 0; i < n; ++i) {
-    parts.push_back({markers[i]});
-    member.push_back({i});
+  for (int m : markers) {
+    parts.push_back({m});
     fits.push_back(model.FitPart(parts.back()));
     alive.push_back(1);
-    part_of[i] = i;
   }
   // Parts each part could merge with (cost at most 1). A merged part is tested against those of
   // its halves: a part that neither half is one body with is not one body with both.
-  std::vector<std::set<int>> mergeable;
+  std::vector<std::set<int>> mergeable(n);
   using Entry = std::tuple<double, int, int>;  // cost, lower id, higher id
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
   const unsigned threads = options.num_threads > 0 ? static_cast<unsigned>(options.num_threads) : 0u;
@@ -244,10 +248,7 @@ RigidPartsResult ComputeRigidParts(const RigidPartsOptions& options, const Rigid
     std::vector<double> cost(pairs.size());
     internal::ParallelForEachJob(pairs.size(), [&](std::size_t j) {
       const auto [a, b] = pairs[j];
-      std::vector<int> u = parts[a];
-      u.insert(u.end(), parts[b].begin(), parts[b].end());
-      std::sort(u.begin(), u.end());
-      cost[j] = model.MergeCost(fits[a], fits[b], model.FitPart(u));
+      cost[j] = model.MergeCost(fits[a], fits[b], model.FitPart(Union(parts[a], parts[b])));
     }, threads);
     for (std::size_t j = 0; j < pairs.size(); ++j) {
       if (!(cost[j] <= 1.0)) continue;
@@ -256,24 +257,13 @@ RigidPartsResult ComputeRigidParts(const RigidPartsOptions& options, const Rigid
       mergeable[pairs[j].second].insert(pairs[j].first);
     }
   };
-  auto partners = [&](int p) {
-    std::set<int> s;
-    for (int i : member[p]) {
-      for (int j : near[i]) {
-        if (part_of[j] != p) s.insert(part_of[j]);
-      }
-    }
-    return s;
-  };
-  mergeable.resize(n);
   {
-    std::vector<std::pair<int, int>> pairs;
-    for (int p = 0; p < n; ++p) {
-      for (int q : partners(p)) {
-        if (p < q) pairs.push_back({p, q});
-      }
+    // The first parts are the markers themselves: the candidate marker pairs, each once.
+    std::set<std::pair<int, int>> pairs;
+    for (int i = 0; i < n; ++i) {
+      for (int j : near[i]) pairs.insert({std::min(i, j), std::max(i, j)});
     }
-    push_costs(pairs);
+    push_costs(std::vector<std::pair<int, int>>(pairs.begin(), pairs.end()));
   }
   RigidPartsResult result;
   while (!queue.empty()) {
@@ -282,17 +272,10 @@ RigidPartsResult ComputeRigidParts(const RigidPartsOptions& options, const Rigid
     if (!alive[a] || !alive[b]) continue;
     result.merge_costs.push_back(cost);
     const int id = static_cast<int>(parts.size());
-    std::vector<int> u = parts[a];
-    u.insert(u.end(), parts[b].begin(), parts[b].end());
-    std::sort(u.begin(), u.end());
-    std::vector<int> mem = member[a];
-    mem.insert(mem.end(), member[b].begin(), member[b].end());
     alive[a] = alive[b] = 0;
-    parts.push_back(u);
-    member.push_back(mem);
-    fits.push_back(model.FitPart(u));
+    parts.push_back(Union(parts[a], parts[b]));
+    fits.push_back(model.FitPart(parts.back()));
     alive.push_back(1);
-    for (int i : mem) part_of[i] = id;
     std::set<int> next;
     for (int half : {a, b}) {
       for (int q : mergeable[half]) {
